@@ -1,0 +1,33 @@
+# The DRC valve task: a wall in front of the robot with a hand wheel on a
+# damped revolute joint (valve::valve_joint). Move the valve by editing the
+# X_PC of its weld: the pose of the valve mount on the wall's front face
+# (wall frame: x out of the face, y along it, z up from the floor).
+name: valve
+description: Wall with a valve wheel within reach of the nominal stance.
+robot: package://drake_director_models/atlas/robot.yaml
+base: floating
+directives:
+  - add_model:
+      name: ground
+      file: package://drake_director_models/world/ground.sdf
+  - add_weld:
+      parent: world
+      child: ground::ground
+  - add_model:
+      name: wall
+      file: package://drake_director_models/world/wall.sdf
+  - add_weld:
+      parent: world
+      child: wall::wall
+      X_PC:
+        translation: [1.0, 0.0, 0.0]
+        rotation: !Rpy { deg: [0.0, 0.0, 180.0] }
+  - add_model:
+      name: valve
+      file: package://drake_director_models/world/valve.sdf
+  - add_weld:
+      parent: wall::wall
+      child: valve::mount
+      X_PC:
+        translation: [0.0, -0.15, 1.1]
+        rotation: !Rpy { deg: [0.0, 90.0, 0.0] }

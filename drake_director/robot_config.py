@@ -1,0 +1,175 @@
+"""Robot configuration: everything generic code needs to know about a robot.
+
+Generic code (sim, controller, planner, UI) never names a robot's links or
+joints; it reads them from a robot file such as models/atlas/robot.yaml. A new
+robot is supported by writing another such file next to its model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from drake_director.typed_yaml import ConfigError, field_problem, load_typed_file
+
+Vec3 = tuple[float, float, float]
+Side = Literal["left", "right"]
+
+
+@dataclass
+class Hand:
+    link: str
+    palm_frame: str
+    grasp_frame: str
+    gripper_joints: list[str]
+    gripper_open: float
+    gripper_closed: float
+
+
+@dataclass
+class Foot:
+    link: str
+    sole_frame: str
+    sole_points: list[Vec3]
+    """Contact points in the foot link frame, as in the model's sole shapes."""
+
+    def validate(self) -> None:
+        if len(self.sole_points) < 3:
+            raise field_problem("sole_points", "needs at least 3 points to span a support polygon")
+
+
+@dataclass
+class Sensor:
+    frame: str
+
+
+@dataclass
+class Gains:
+    kp: float
+    kd: float
+
+    def validate(self) -> None:
+        if self.kp < 0 or self.kd < 0:
+            raise field_problem("kp", "gains must not be negative")
+
+
+@dataclass
+class NominalPosture:
+    joints: dict[str, float]
+    """Joint positions; joints not listed stand at 0 (clamped into limits)."""
+    base_xyz: Vec3 | None = None
+    """Base position; None places a floating robot's lowest sole on z = 0."""
+    base_rpy: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass
+class Channels:
+    state: str = "EST_ROBOT_STATE"
+    command: str = "ROBOT_JOINT_COMMAND"
+    sim_status: str = "SIM_STATUS"
+
+
+@dataclass
+class RobotConfig:
+    name: str
+    model: str
+    """Model file, relative to the robot file (or a package:// URL)."""
+    base_link: str
+    floating_base: bool
+    joint_groups: dict[str, list[str]]
+    nominal_posture: NominalPosture
+    pd_gains: dict[str, Gains]
+    """PD gains per joint group, used for joint-level position commands."""
+    hands: dict[Side, Hand] = field(default_factory=dict)
+    feet: dict[Side, Foot] = field(default_factory=dict)
+    sensors: dict[str, Sensor] = field(default_factory=dict)
+    channels: Channels = field(default_factory=Channels)
+    source: str = ""
+    """The file this configuration came from (filled in by the loader)."""
+
+    def validate(self) -> None:
+        grouped = [j for joints in self.joint_groups.values() for j in joints]
+        seen = set()
+        for j in grouped:
+            if j in seen:
+                raise field_problem("joint_groups", f"joint '{j}' is in more than one group")
+            seen.add(j)
+        for group in self.pd_gains:
+            if group not in self.joint_groups:
+                raise field_problem(
+                    f"pd_gains.{group}",
+                    f"is not a joint group; groups are {', '.join(self.joint_groups)}",
+                )
+        for group in self.joint_groups:
+            if group not in self.pd_gains:
+                raise field_problem(f"pd_gains.{group}", "is missing (every joint group needs gains)")
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Every joint of the robot, in the order of its joint groups."""
+        return [j for joints in self.joint_groups.values() for j in joints]
+
+    def model_path(self) -> str:
+        """The model as a file path, or as the package URL it was given as."""
+        if "://" in self.model:
+            return self.model
+        return str((Path(self.source).parent / self.model).resolve())
+
+    def gains_for(self, joint: str) -> Gains:
+        for group, joints in self.joint_groups.items():
+            if joint in joints:
+                return self.pd_gains[group]
+        raise KeyError(joint)
+
+    def error(self, field_name: str, problem: str) -> ConfigError:
+        """A ConfigError that points at this robot file."""
+        return ConfigError(self.source, field_name, problem)
+
+    def check_against_plant(self, plant, model_instance) -> None:
+        """Checks that every name in this file exists in the parsed model."""
+        def has_joint(name: str) -> bool:
+            return plant.HasJointNamed(name, model_instance)
+
+        def has_frame(name: str) -> bool:
+            return plant.HasFrameNamed(name, model_instance)
+
+        if not plant.HasBodyNamed(self.base_link, model_instance):
+            raise self.error("base_link", f"the model has no link '{self.base_link}'")
+        for group, joints in self.joint_groups.items():
+            for j in joints:
+                if not has_joint(j):
+                    raise self.error(f"joint_groups.{group}", f"the model has no joint '{j}'")
+        movable = [
+            plant.get_joint(i).name()
+            for i in plant.GetJointIndices(model_instance)
+            if plant.get_joint(i).num_velocities() == 1
+        ]
+        missing = sorted(set(movable) - set(self.joint_names))
+        if missing:
+            raise self.error("joint_groups", f"joints in no group: {', '.join(missing)}")
+        for j in self.nominal_posture.joints:
+            if j not in self.joint_names:
+                raise self.error(f"nominal_posture.joints.{j}", "is not a joint of the robot")
+        for side, hand in self.hands.items():
+            for attr in ("palm_frame", "grasp_frame"):
+                if not has_frame(getattr(hand, attr)):
+                    raise self.error(f"hands.{side}.{attr}", f"the model has no frame '{getattr(hand, attr)}'")
+            for j in hand.gripper_joints:
+                if j not in self.joint_names:
+                    raise self.error(f"hands.{side}.gripper_joints", f"'{j}' is not a joint of the robot")
+        for side, foot in self.feet.items():
+            if not has_frame(foot.sole_frame):
+                raise self.error(f"feet.{side}.sole_frame", f"the model has no frame '{foot.sole_frame}'")
+            if not plant.HasBodyNamed(foot.link, model_instance):
+                raise self.error(f"feet.{side}.link", f"the model has no link '{foot.link}'")
+        for name, sensor in self.sensors.items():
+            if not has_frame(sensor.frame):
+                raise self.error(f"sensors.{name}.frame", f"the model has no frame '{sensor.frame}'")
+
+
+def load_robot_config(path: str | Path) -> RobotConfig:
+    """Loads a robot file; any wrong or missing field fails here, by name."""
+    config = load_typed_file(path, RobotConfig)
+    config.source = str(Path(path).resolve())
+    return config

@@ -1,0 +1,199 @@
+"""Builds the robot-side Drake Diagram of a scenario.
+
+One function turns a Scenario into a Diagram: MultibodyPlant with the robot
+and the world, Drake's viewer messages (so ``meldis`` shows it), and the
+robot's LCM interface (state out, joint commands in, sim status). Later parts
+(controller, sensors) add themselves to the same builder, with the same port
+names a real robot's interface would have.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.parsing import Parser, ProcessModelDirectives
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.lcm import LcmPublisherSystem
+from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
+
+from drake_director.lcm_pump import LcmPump
+from drake_director.joint_map import JointMap, make_joint_map
+from drake_director.lcmtypes import robot_state_t
+from drake_director.robot_config import RobotConfig, load_robot_config
+from drake_director.scenario import Scenario, make_package_map
+from drake_director.sim.robot_interface import (
+    JointCommandReceiver,
+    RobotStateEncoder,
+    SimStatusPublisher,
+)
+from drake_director.typed_yaml import ConfigError
+
+
+@dataclass
+class Sim:
+    """The built diagram and the handles tests and tools need."""
+
+    diagram: Diagram
+    plant: MultibodyPlant
+    robot: RobotConfig
+    robot_instance: ModelInstanceIndex
+    joints: JointMap
+    receiver: JointCommandReceiver | None
+    X_WB_nominal: RigidTransform
+    q_nominal: np.ndarray
+    """Nominal joint positions, in robot-file order."""
+
+
+def add_robot(parser: Parser, robot: RobotConfig) -> ModelInstanceIndex:
+    """Parses the robot's model, checking the robot file against it."""
+    try:
+        (instance,) = parser.AddModels(robot.model_path())
+    except RuntimeError as e:
+        raise robot.error("model", str(e)) from e
+    robot.check_against_plant(parser.plant(), instance)
+    return instance
+
+
+def nominal_joint_positions(robot: RobotConfig, joints: JointMap) -> np.ndarray:
+    q = np.array([robot.nominal_posture.joints.get(n, 0.0) for n in joints.names])
+    return joints.clamp(q)
+
+
+def nominal_base_pose(robot: RobotConfig) -> RigidTransform:
+    """The base pose of the nominal posture: as given, or with the lowest
+    sole point on z = 0 when the robot file leaves the height open."""
+    posture = robot.nominal_posture
+    rotation = RollPitchYaw(np.array(posture.base_rpy)).ToRotationMatrix()
+    if posture.base_xyz is not None:
+        return RigidTransform(rotation, np.array(posture.base_xyz))
+    plant = MultibodyPlant(0.0)
+    instance = add_robot(Parser(plant), robot)
+    plant.Finalize()
+    joints = make_joint_map(plant, instance, robot)
+    context = plant.CreateDefaultContext()
+    base = plant.GetBodyByName(robot.base_link, instance)
+    plant.SetFreeBodyPose(context, base, RigidTransform(rotation, np.zeros(3)))
+    q = plant.GetPositions(context, instance)
+    q[joints.q_index] = nominal_joint_positions(robot, joints)
+    plant.SetPositions(context, instance, q)
+    lowest = np.inf
+    for foot in robot.feet.values():
+        X_WF = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot.link, instance))
+        for p in foot.sole_points:
+            lowest = min(lowest, (X_WF @ np.array(p))[2])
+    if not np.isfinite(lowest):
+        raise robot.error("nominal_posture.base_xyz", "is needed for a robot without feet")
+    return RigidTransform(rotation, np.array([0.0, 0.0, -lowest]))
+
+
+def build_sim(
+    scenario: Scenario,
+    lcm: DrakeLcmInterface | None,
+    *,
+    meshcat: Meshcat | None = None,
+    builder: DiagramBuilder | None = None,
+) -> Sim:
+    """Builds the sim Diagram of ``scenario``; ``lcm`` None builds the plant
+    alone (for benchmarks), without any LCM interface."""
+    builder = builder or DiagramBuilder()
+    config = MultibodyPlantConfig(
+        time_step=scenario.plant.time_step,
+        discrete_contact_approximation=scenario.plant.discrete_contact_approximation,
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    parser = Parser(plant)
+    parser.package_map().AddMap(make_package_map())
+    robot = load_robot_config(scenario.robot_path())
+    instance = add_robot(parser, robot)
+    try:
+        ProcessModelDirectives(scenario.model_directives(), plant, parser)
+    except RuntimeError as e:
+        raise ConfigError(scenario.source, "directives", str(e)) from e
+
+    X_WB = nominal_base_pose(robot)
+    base = plant.GetBodyByName(robot.base_link, instance)
+    welded = scenario.base == "harnessed" or not robot.floating_base
+    if welded:
+        if scenario.base == "harnessed":
+            X_WB = RigidTransform(X_WB.rotation(), X_WB.translation() + [0, 0, scenario.harness.clearance])
+        plant.WeldFrames(plant.world_frame(), base.body_frame(), X_WB)
+    for index in plant.GetJointActuatorIndices(instance):
+        actuator = plant.get_joint_actuator(index)
+        gains = robot.gains_for(actuator.joint().name())
+        actuator.set_controller_gains(PdControllerGains(p=gains.kp, d=gains.kd))
+    plant.Finalize()
+
+    joints = make_joint_map(plant, instance, robot)
+    q_nominal = nominal_joint_positions(robot, joints)
+    q0 = plant.GetDefaultPositions(instance)
+    q0[joints.q_index] = q_nominal
+    if joints.floating_base:
+        q0[0:4] = X_WB.rotation().ToQuaternion().wxyz()
+        q0[4:7] = X_WB.translation()
+    plant.SetDefaultPositions(instance, q0)
+
+    receiver = None
+    if lcm is not None:
+        receiver = _add_lcm_interface(builder, plant, scene_graph, scenario, robot, instance, joints,
+                                      lcm, None if joints.floating_base else X_WB, q_nominal)
+    else:
+        # Without a command source the servos hold the nominal posture.
+        act = joints.actuated_to_joint
+        hold = builder.AddSystem(
+            ConstantVectorSource(np.concatenate([q_nominal[act], np.zeros(len(act))]))
+        )
+        builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
+    if meshcat is not None:
+        MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
+        )
+    diagram = builder.Build()
+    diagram.set_name(f"drake_director_sim_{scenario.name}")
+    return Sim(diagram, plant, robot, instance, joints, receiver, X_WB, q_nominal)
+
+
+def _add_lcm_interface(builder, plant, scene_graph, scenario, robot, instance, joints, lcm,
+                       X_WB_fixed, q_nominal) -> JointCommandReceiver:
+    builder.AddSystem(LcmPump(lcm, scenario.plant.time_step)).set_name("lcm_pump")
+    DrakeVisualizer.AddToBuilder(
+        builder, scene_graph, lcm=lcm,
+        params=DrakeVisualizerParams(publish_period=scenario.lcm.viewer_period),
+    )
+    encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
+    encoder.set_name("robot_state_encoder")
+    builder.Connect(plant.get_state_output_port(instance), encoder.GetInputPort("state"))
+    builder.Connect(plant.get_net_actuation_output_port(instance), encoder.GetInputPort("actuation"))
+    publisher = builder.AddSystem(
+        LcmPublisherSystem.Make(
+            channel=robot.channels.state,
+            lcm_type=robot_state_t,
+            lcm=lcm,
+            publish_period=scenario.lcm.robot_state_period,
+        )
+    )
+    publisher.set_name("robot_state_publisher")
+    builder.Connect(encoder.get_output_port(), publisher.get_input_port())
+
+    receiver = builder.AddSystem(
+        JointCommandReceiver(lcm, robot.channels.command, joints, q_nominal, scenario.plant.time_step)
+    )
+    receiver.set_name("joint_command_receiver")
+    builder.Connect(receiver.GetOutputPort("desired_state"), plant.get_desired_state_input_port(instance))
+    status = builder.AddSystem(
+        SimStatusPublisher(lcm, robot.channels.sim_status, scenario.name, scenario.base,
+                           scenario.lcm.sim_status_period, receiver)
+    )
+    status.set_name("sim_status_publisher")
+    builder.Connect(receiver.GetOutputPort("counters"), status.get_input_port())
+    return receiver

@@ -1,0 +1,225 @@
+"""The robot side of the LCM interface, as Drake systems.
+
+RobotStateEncoder turns the plant's state into robot_state_t messages (sent by
+an LcmPublisherSystem); JointCommandReceiver turns joint_command_t messages
+into the plant's PD targets, refusing bad commands without stopping the sim;
+SimStatusPublisher reports the receiver's counters and the real-time rate.
+The encoding convention is documented in drake_director/lcmtypes/*.lcm.
+"""
+
+from __future__ import annotations
+
+import collections
+import logging
+import math
+import struct
+import time
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
+
+from drake_director.joint_map import JointMap
+from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
+
+_log = logging.getLogger(__name__)
+
+
+class RobotStateEncoder(LeafSystem):
+    """Plant state and applied actuation in; a robot_state_t message out.
+
+    Input ``state``: the robot instance's [q; v]. Input ``actuation``: the
+    instance's net actuation (actuator order). For a welded base, the base
+    pose is the weld's, given at construction.
+    """
+
+    def __init__(self, robot_name: str, joints: JointMap, X_WB_fixed: RigidTransform | None):
+        super().__init__()
+        self._name = robot_name
+        self._joints = joints
+        self._X_WB_fixed = X_WB_fixed
+        nq = len(joints.names) + (7 if joints.floating_base else 0)
+        nv = len(joints.names) + (6 if joints.floating_base else 0)
+        self._nq = nq
+        self._state = self.DeclareVectorInputPort("state", nq + nv)
+        self._actuation = self.DeclareVectorInputPort("actuation", len(joints.actuated))
+        self.DeclareAbstractOutputPort(
+            "robot_state", lambda: AbstractValue.Make(robot_state_t()), self._calc
+        )
+
+    def _calc(self, context: Context, output: AbstractValue) -> None:
+        j = self._joints
+        x = self._state.Eval(context)
+        q, v = x[: self._nq], x[self._nq :]
+        msg = robot_state_t()
+        msg.utime = int(round(context.get_time() * 1e6))
+        msg.robot_name = self._name
+        msg.floating_base = j.floating_base
+        if j.floating_base:
+            msg.base_quaternion = q[0:4].tolist()
+            msg.base_position = q[4:7].tolist()
+            msg.base_angular_velocity = v[0:3].tolist()
+            msg.base_linear_velocity = v[3:6].tolist()
+        else:
+            X = self._X_WB_fixed
+            msg.base_position = X.translation().tolist()
+            msg.base_quaternion = X.rotation().ToQuaternion().wxyz().tolist()
+            msg.base_linear_velocity = [0.0, 0.0, 0.0]
+            msg.base_angular_velocity = [0.0, 0.0, 0.0]
+        effort = np.zeros(len(j.names))
+        effort[j.actuated_to_joint] = self._actuation.Eval(context)
+        msg.num_joints = len(j.names)
+        msg.joint_name = list(j.names)
+        msg.joint_position = q[j.q_index].tolist()
+        msg.joint_velocity = v[j.v_index].tolist()
+        msg.joint_effort = effort.tolist()
+        output.set_value(msg)
+
+
+class CommandRejected(ValueError):
+    """A joint command that the robot refuses, with the reason."""
+
+
+def decode_joint_command(data: bytes, joints: JointMap) -> tuple[list[int], np.ndarray, np.ndarray]:
+    """Validates a joint_command_t; returns joint indices, positions, velocities."""
+    try:
+        msg = joint_command_t.decode(data)
+    except (ValueError, struct.error) as e:
+        raise CommandRejected(f"undecodable joint_command_t ({e})") from e
+    names = list(msg.joint_name)
+    if len(set(names)) != len(names):
+        raise CommandRejected("a joint is named twice")
+    index = joints.index
+    unknown = [n for n in names if n not in index]
+    if unknown:
+        raise CommandRejected(
+            f"unknown joint(s) {', '.join(unknown)}; the robot's joints are {', '.join(joints.names)}"
+        )
+    position = np.asarray(msg.position, dtype=float)
+    velocity = np.asarray(msg.velocity, dtype=float)
+    if not (np.all(np.isfinite(position)) and np.all(np.isfinite(velocity))):
+        bad = [n for n, p, w in zip(names, position, velocity) if not (math.isfinite(p) and math.isfinite(w))]
+        raise CommandRejected(f"NaN or infinite target for {', '.join(bad)}")
+    return [index[n] for n in names], position, velocity
+
+
+class JointCommandReceiver(LeafSystem):
+    """joint_command_t messages in; the plant's PD desired state out.
+
+    Subscribes on ``lcm`` (pumped by the diagram's LcmPump) and keeps
+    every message that arrived since the last step, so that none is missed
+    and each refusal is counted. Targets are clamped into the joint limits.
+    Discrete state: [q_desired (joints), v_desired (joints), accepted, rejected].
+    Output ``desired_state``: [q_d; v_d] in actuator order, for the plant's
+    desired-state input. Output ``counters``: [accepted, rejected].
+    """
+
+    def __init__(
+        self,
+        lcm: DrakeLcmInterface,
+        channel: str,
+        joints: JointMap,
+        q_initial: np.ndarray,
+        poll_period: float,
+    ):
+        super().__init__()
+        self._joints = joints
+        self._inbox: collections.deque[bytes] = collections.deque()
+        self.last_rejection = ""
+        n = len(joints.names)
+        self._n = n
+        initial = np.concatenate([joints.clamp(np.asarray(q_initial, dtype=float)), np.zeros(n), [0.0, 0.0]])
+        self._xd = self.DeclareDiscreteState(initial)
+        self.DeclarePeriodicDiscreteUpdateEvent(poll_period, 0.0, self._update)
+        act = joints.actuated_to_joint
+        self.DeclareVectorOutputPort(
+            "desired_state",
+            2 * len(act),
+            lambda c, out: out.SetFromVector(
+                np.concatenate([c.get_discrete_state(self._xd).value()[act],
+                                c.get_discrete_state(self._xd).value()[n + act]])
+            ),
+            prerequisites_of_calc={self.xd_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "counters",
+            2,
+            lambda c, out: out.SetFromVector(c.get_discrete_state(self._xd).value()[2 * n :]),
+            prerequisites_of_calc={self.xd_ticket()},
+        )
+        lcm.Subscribe(channel, self._inbox.append)
+
+    def _update(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
+        if not self._inbox:
+            return EventStatus.DidNothing()
+        x = discrete_state.get_mutable_vector(self._xd).get_mutable_value()
+        n = self._n
+        while self._inbox:
+            data = self._inbox.popleft()
+            try:
+                idx, q, v = decode_joint_command(data, self._joints)
+            except CommandRejected as e:
+                x[2 * n + 1] += 1
+                self.last_rejection = str(e)
+                _log.warning("refused joint command: %s", e)
+                continue
+            targets = x[:n].copy()
+            targets[idx] = q
+            x[idx] = self._joints.clamp(targets)[idx]
+            x[n + np.asarray(idx, dtype=int)] = v
+            x[2 * n] += 1
+        return EventStatus.Succeeded()
+
+
+class SimStatusPublisher(LeafSystem):
+    """Publishes sim_status_t: command counters and the measured real-time rate."""
+
+    def __init__(
+        self,
+        lcm: DrakeLcmInterface,
+        channel: str,
+        scenario: str,
+        base_mode: str,
+        period: float,
+        receiver: JointCommandReceiver,
+    ):
+        super().__init__()
+        self._lcm = lcm
+        self._channel = channel
+        self._scenario = scenario
+        self._base_mode = base_mode
+        self._receiver = receiver
+        self._counters = self.DeclareVectorInputPort("counters", 2)
+        self._last_wall: float | None = None
+        self._last_sim = 0.0
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
+
+    def _publish(self, context: Context) -> EventStatus:
+        now = time.monotonic()
+        t = context.get_time()
+        rate = 0.0
+        if self._last_wall is not None and now > self._last_wall:
+            rate = (t - self._last_sim) / (now - self._last_wall)
+        self._last_wall, self._last_sim = now, t
+        accepted, rejected = self._counters.Eval(context)
+        msg = sim_status_t()
+        msg.utime = int(round(t * 1e6))
+        msg.scenario = self._scenario
+        msg.base_mode = self._base_mode
+        msg.realtime_rate = rate
+        msg.commands_accepted = int(accepted)
+        msg.commands_rejected = int(rejected)
+        msg.last_rejection = self._receiver.last_rejection
+        self._lcm.Publish(self._channel, msg.encode())
+        return EventStatus.Succeeded()
+
+
+__all__ = [
+    "CommandRejected",
+    "JointCommandReceiver",
+    "RobotStateEncoder",
+    "SimStatusPublisher",
+    "decode_joint_command",
+]

@@ -1,0 +1,216 @@
+"""Typed loading of YAML configuration into dataclasses.
+
+Configuration files are written by people, so a mistake must be reported once,
+at load time, naming the file and the exact field (``hands.left.grasp_frame``)
+together with what was expected. pydrake's ``yaml_load_typed`` checks types but
+names neither the file nor the path of the field, hence this small loader.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+from pathlib import Path
+from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_hints
+
+import yaml
+
+T = TypeVar("T")
+
+
+class _TagTolerantLoader(yaml.SafeLoader):
+    """Safe loading that keeps Drake's tags (``!Rpy {deg: ...}``) as data."""
+
+
+def _construct_tagged(loader: yaml.SafeLoader, tag_suffix: str, node: yaml.Node) -> Any:
+    if isinstance(node, yaml.MappingNode):
+        return {"_tag": "!" + tag_suffix, **loader.construct_mapping(node, deep=True)}
+    if isinstance(node, yaml.SequenceNode):
+        return loader.construct_sequence(node, deep=True)
+    return loader.construct_scalar(node)
+
+
+_TagTolerantLoader.add_multi_constructor("!", _construct_tagged)
+
+
+class ConfigError(ValueError):
+    """A configuration file has a wrong, missing or unknown field."""
+
+    def __init__(self, source: str | Path, field: str, problem: str):
+        self.source = str(source)
+        self.field = field
+        self.problem = problem
+        where = f"field '{field}'" if field else "top level"
+        super().__init__(f"{self.source}: {where}: {problem}")
+
+
+def load_yaml_file(path: str | Path) -> Any:
+    """Reads a YAML file, turning I/O and syntax errors into ConfigError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ConfigError(path, "", f"cannot read the file ({e.strerror})") from e
+    try:
+        return yaml.load(text, Loader=_TagTolerantLoader)
+    except yaml.YAMLError as e:
+        raise ConfigError(path, "", f"is not valid YAML: {e}") from e
+
+
+def load_typed_file(path: str | Path, schema: type[T]) -> T:
+    """Loads ``path`` into an instance of the dataclass ``schema``."""
+    return from_data(load_yaml_file(path), schema, source=path)
+
+
+def from_data(data: Any, schema: type[T], *, source: str | Path, field: str = "") -> T:
+    """Converts plain YAML data into ``schema``, checking every field."""
+    return _convert(data, schema, str(source), field)
+
+
+def _join(prefix: str, name: str | int) -> str:
+    if isinstance(name, int):
+        return f"{prefix}[{name}]"
+    return f"{prefix}.{name}" if prefix else name
+
+
+def _type_name(tp: Any) -> str:
+    if isinstance(tp, type):
+        return tp.__name__
+    return str(tp).replace("typing.", "")
+
+
+def _convert(value: Any, tp: Any, source: str, field: str) -> Any:
+    origin = get_origin(tp)
+    if tp is Any:
+        return value
+    if origin in (Union, types.UnionType):
+        options = get_args(tp)
+        if value is None and type(None) in options:
+            return None
+        errors = []
+        for option in options:
+            if option is type(None):
+                continue
+            try:
+                return _convert(value, option, source, field)
+            except ConfigError as e:
+                errors.append(e.problem)
+        raise ConfigError(source, field, " or ".join(errors))
+    if origin is Literal:
+        choices = get_args(tp)
+        if value not in choices:
+            raise ConfigError(
+                source, field, f"got {value!r}; valid choices are {', '.join(map(repr, choices))}"
+            )
+        return value
+    if dataclasses.is_dataclass(tp):
+        return _convert_dataclass(value, tp, source, field)
+    if origin in (list, tuple):
+        if not isinstance(value, list):
+            raise ConfigError(source, field, f"expected a list, got {_describe(value)}")
+        args = get_args(tp)
+        if origin is tuple and args and args[-1] is not Ellipsis:
+            if len(value) != len(args):
+                raise ConfigError(
+                    source, field, f"expected a list of {len(args)} items, got {len(value)}"
+                )
+            return tuple(
+                _convert(v, a, source, _join(field, i)) for i, (v, a) in enumerate(zip(value, args))
+            )
+        item = args[0] if args else Any
+        items = [_convert(v, item, source, _join(field, i)) for i, v in enumerate(value)]
+        return tuple(items) if origin is tuple else items
+    if origin is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(source, field, f"expected a mapping, got {_describe(value)}")
+        key_tp, value_tp = get_args(tp) or (Any, Any)
+        return {
+            _convert(k, key_tp, source, field): _convert(v, value_tp, source, _join(field, str(k)))
+            for k, v in value.items()
+        }
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(source, field, f"expected a number, got {_describe(value)}")
+        if not math.isfinite(value):
+            raise ConfigError(source, field, f"expected a finite number, got {value}")
+        return float(value)
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(source, field, f"expected a whole number, got {_describe(value)}")
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(source, field, f"expected true or false, got {_describe(value)}")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(source, field, f"expected text, got {_describe(value)}")
+        return value
+    raise TypeError(f"typed_yaml cannot load fields of type {_type_name(tp)}")
+
+
+def _convert_dataclass(value: Any, tp: type, source: str, field: str) -> Any:
+    if not isinstance(value, dict):
+        raise ConfigError(
+            source, field, f"expected a mapping for {tp.__name__}, got {_describe(value)}"
+        )
+    hints = get_type_hints(tp)
+    fields = {f.name: f for f in dataclasses.fields(tp) if f.init}
+    unknown = [k for k in value if k not in fields]
+    if unknown:
+        raise ConfigError(
+            source,
+            _join(field, str(unknown[0])),
+            f"unknown field; valid fields are {', '.join(fields)}",
+        )
+    kwargs = {}
+    for name, f in fields.items():
+        if name in value:
+            kwargs[name] = _convert(value[name], hints[name], source, _join(field, name))
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ConfigError(source, _join(field, name), "is missing (it is required)")
+    try:
+        obj = tp(**kwargs)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError) as e:
+        raise ConfigError(source, field, str(e)) from e
+    check = getattr(obj, "validate", None)
+    if check is not None:
+        try:
+            check()
+        except _FieldProblem as e:
+            raise ConfigError(source, _join(field, e.field), e.problem) from None
+    return obj
+
+
+class _FieldProblem(Exception):
+    def __init__(self, field: str, problem: str):
+        super().__init__(f"{field}: {problem}")
+        self.field = field
+        self.problem = problem
+
+
+def field_problem(field: str, problem: str) -> Exception:
+    """What a dataclass ``validate()`` raises to report a bad field."""
+    return _FieldProblem(field, problem)
+
+
+def _describe(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return f"{value!r}"
+
+
+__all__ = [
+    "ConfigError",
+    "field_problem",
+    "from_data",
+    "load_typed_file",
+    "load_yaml_file",
+]

@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Regenerates drake_director/lcmtypes/*.py from the .lcm files there.
+
+Usage: python tools/gen_lcmtypes.py [--check]
+--check writes nothing and exits 1 when the checked-in Python differs from a
+fresh lcm-gen run (lcm-gen comes with the lcm wheel).
+"""
+
+import argparse
+import filecmp
+import subprocess
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TYPES = ROOT / "drake_director" / "lcmtypes"
+
+
+def lcm_gen() -> str:
+    candidate = Path(sysconfig.get_path("scripts")) / "lcm-gen"
+    return str(candidate) if candidate.exists() else "lcm-gen"
+
+
+def generate(into: Path) -> Path:
+    sources = sorted(str(p) for p in TYPES.glob("*.lcm"))
+    subprocess.run(
+        [lcm_gen(), "-p", "--ppath", str(into), "--package-prefix", "drake_director", *sources],
+        check=True,
+    )
+    return into / "drake_director" / "lcmtypes"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="compare, do not write")
+    args = parser.parse_args()
+    if not args.check:
+        generate(ROOT)
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        fresh = generate(Path(tmp))
+        names = sorted(p.name for p in fresh.glob("*.py"))
+        kept = sorted(p.name for p in TYPES.glob("*.py"))
+        _, mismatch, errors = filecmp.cmpfiles(fresh, TYPES, names, shallow=False)
+        stale = mismatch + errors + sorted(set(kept) ^ set(names))
+    for name in stale:
+        print(f"drake_director/lcmtypes/{name} is out of date: run python tools/gen_lcmtypes.py",
+              file=sys.stderr)
+    return 1 if stale else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
