@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_load_typed
 from pydrake.multibody.parsing import ModelDirectives, PackageMap
 
 from drake_director.paths import DIAGRAMS_DIR, MODELS_DIR, MODELS_PACKAGE
-from drake_director.typed_yaml import ConfigError, field_problem, load_typed_file
+from drake_director.typed_yaml import ConfigError, dump_yaml, field_problem, load_typed_file
 
 BaseMode = Literal["floating", "harnessed"]
 
@@ -70,9 +70,7 @@ class Scenario:
         """The directives as Drake's typed ModelDirectives."""
         try:
             return yaml_load_typed(
-                schema=ModelDirectives,
-                filename=self.source,
-                allow_yaml_with_no_schema=True,
+                schema=ModelDirectives, data=dump_yaml({"directives": self.directives})
             )
         except (RuntimeError, ValueError, TypeError) as e:
             raise ConfigError(self.source, "directives", str(e)) from e

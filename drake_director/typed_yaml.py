@@ -23,15 +23,37 @@ class _TagTolerantLoader(yaml.SafeLoader):
     """Safe loading that keeps Drake's tags (``!Rpy {deg: ...}``) as data."""
 
 
+class TaggedMapping(dict):
+    """A YAML mapping that carried a tag, such as Drake's ``!Rpy``."""
+
+    def __init__(self, tag: str, items: dict):
+        super().__init__(items)
+        self.tag = tag
+
+
 def _construct_tagged(loader: yaml.SafeLoader, tag_suffix: str, node: yaml.Node) -> Any:
     if isinstance(node, yaml.MappingNode):
-        return {"_tag": "!" + tag_suffix, **loader.construct_mapping(node, deep=True)}
+        return TaggedMapping("!" + tag_suffix, loader.construct_mapping(node, deep=True))
     if isinstance(node, yaml.SequenceNode):
         return loader.construct_sequence(node, deep=True)
     return loader.construct_scalar(node)
 
 
 _TagTolerantLoader.add_multi_constructor("!", _construct_tagged)
+
+
+class _TagKeepingDumper(yaml.SafeDumper):
+    """Writes TaggedMapping back with its tag."""
+
+
+_TagKeepingDumper.add_representer(
+    TaggedMapping, lambda dumper, data: dumper.represent_mapping(data.tag, dict(data))
+)
+
+
+def dump_yaml(data: Any) -> str:
+    """YAML text for data loaded by this module, tags included."""
+    return yaml.dump(data, Dumper=_TagKeepingDumper, sort_keys=False)
 
 
 class ConfigError(ValueError):
@@ -41,8 +63,8 @@ class ConfigError(ValueError):
         self.source = str(source)
         self.field = field
         self.problem = problem
-        where = f"field '{field}'" if field else "top level"
-        super().__init__(f"{self.source}: {where}: {problem}")
+        where = f"field '{field}': " if field else ""
+        super().__init__(f"{self.source}: {where}{problem}")
 
 
 def load_yaml_file(path: str | Path) -> Any:
@@ -209,6 +231,8 @@ def _describe(value: Any) -> str:
 
 __all__ = [
     "ConfigError",
+    "TaggedMapping",
+    "dump_yaml",
     "field_problem",
     "from_data",
     "load_typed_file",

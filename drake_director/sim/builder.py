@@ -21,7 +21,7 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains
+from pydrake.multibody.tree import JointActuatorIndex, ModelInstanceIndex, PdControllerGains
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.lcm import LcmPublisherSystem
 from pydrake.systems.primitives import ConstantVectorSource
@@ -128,8 +128,10 @@ def build_sim(
         if scenario.base == "harnessed":
             X_WB = RigidTransform(X_WB.rotation(), X_WB.translation() + [0, 0, scenario.harness.clearance])
         plant.WeldFrames(plant.world_frame(), base.body_frame(), X_WB)
-    for index in plant.GetJointActuatorIndices(instance):
-        actuator = plant.get_joint_actuator(index)
+    for k in range(plant.num_actuators()):  # the per-instance list exists only once finalized
+        actuator = plant.get_mutable_joint_actuator(JointActuatorIndex(k))
+        if actuator.model_instance() != instance:
+            continue
         gains = robot.gains_for(actuator.joint().name())
         actuator.set_controller_gains(PdControllerGains(p=gains.kp, d=gains.kd))
     plant.Finalize()

@@ -58,7 +58,7 @@ class RobotStateEncoder(LeafSystem):
         msg.robot_name = self._name
         msg.floating_base = j.floating_base
         if j.floating_base:
-            msg.base_quaternion = q[0:4].tolist()
+            msg.base_quaternion = (q[0:4] / np.linalg.norm(q[0:4])).tolist()
             msg.base_position = q[4:7].tolist()
             msg.base_angular_velocity = v[0:3].tolist()
             msg.base_linear_velocity = v[3:6].tolist()

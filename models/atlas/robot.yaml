@@ -17,12 +17,12 @@ joint_groups:
 
 # Gains of the joint-level position interface (PD with effort limits).
 pd_gains:
-  back: {kp: 3000.0, kd: 60.0}
-  neck: {kp: 60.0, kd: 2.0}
-  left_arm: {kp: 400.0, kd: 12.0}
-  right_arm: {kp: 400.0, kd: 12.0}
-  left_leg: {kp: 4000.0, kd: 80.0}
-  right_leg: {kp: 4000.0, kd: 80.0}
+  back: {kp: 5000.0, kd: 100.0}
+  neck: {kp: 100.0, kd: 3.0}
+  left_arm: {kp: 1500.0, kd: 30.0}
+  right_arm: {kp: 1500.0, kd: 30.0}
+  left_leg: {kp: 5000.0, kd: 100.0}
+  right_leg: {kp: 5000.0, kd: 100.0}
   left_gripper: {kp: 2000.0, kd: 20.0}
   right_gripper: {kp: 2000.0, kd: 20.0}
 

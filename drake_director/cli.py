@@ -1,0 +1,100 @@
+"""The ``drake-director`` command: one subcommand per process of the system."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+
+from drake_director.typed_yaml import ConfigError
+
+
+def _positive_or_zero(text: str) -> float:
+    value = float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def _add_sim(sub) -> None:
+    p = sub.add_parser(
+        "sim",
+        help="run the robot side: simulated robot and world, on LCM",
+        description="Simulate a scenario's robot and world and serve the robot's LCM interface "
+        "(state, joint commands, sim status, Drake viewer messages) until stopped.",
+    )
+    p.add_argument("--scenario", default="valve", help="scenario name in diagrams/ or a path to its YAML (default: valve)")
+    p.add_argument("--base", choices=["floating", "harnessed"], help="override the scenario's robot base mode")
+    p.add_argument("--realtime-rate", type=_positive_or_zero, default=1.0,
+                   help="target sim seconds per wall second; 0 runs as fast as possible (default: 1)")
+    p.add_argument("--meshcat", action="store_true", help="also draw the sim in Meshcat on 127.0.0.1")
+    p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
+    p.add_argument("--duration", type=_positive_or_zero, help="stop after this many sim seconds")
+    p.add_argument("--lcm-url", help="LCM URL (default: $LCM_DEFAULT_URL)")
+    p.set_defaults(run=_run_sim)
+
+
+def _run_sim(args) -> int:
+    from drake_director.sim.runner import SimOptions, run_sim
+
+    return run_sim(
+        SimOptions(
+            scenario=args.scenario,
+            base=args.base,
+            realtime_rate=args.realtime_rate,
+            meshcat=args.meshcat or args.meshcat_port is not None,
+            meshcat_port=args.meshcat_port,
+            duration=args.duration,
+            lcm_url=args.lcm_url,
+        )
+    )
+
+
+def _add_demo(sub) -> None:
+    p = sub.add_parser(
+        "demo",
+        help="start every process of a scenario on this machine",
+        description="Start the processes of drake-director for a scenario on this machine "
+        "(the simulated robot with Meshcat on 127.0.0.1) and stop them together on Ctrl-C.",
+    )
+    p.add_argument("scenario", nargs="?", default="valve", help="scenario name in diagrams/ (default: valve)")
+    p.add_argument("--base", choices=["floating", "harnessed"], default="harnessed",
+                   help="robot base mode (default: harnessed, until the balance controller lands)")
+    p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
+    p.add_argument("--duration", type=_positive_or_zero, help="stop after this many wall seconds")
+    p.set_defaults(run=_run_demo)
+
+
+def _run_demo(args) -> int:
+    from drake_director.demo import run_demo
+
+    return run_demo(args.scenario, base=args.base, meshcat_port=args.meshcat_port, duration=args.duration)
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="drake-director",
+        description="Operator interface with shared autonomy for robots simulated or driven through Drake.",
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_sim(sub)
+    _add_demo(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = make_parser().parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.INFO,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        return args.run(args)
+    except ConfigError as e:
+        print(f"drake-director {args.command}: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

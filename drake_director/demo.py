@@ -1,0 +1,105 @@
+"""``drake-director demo``: every process of a scenario on one machine.
+
+The demo is a small supervisor: it starts each process (today the simulated
+robot; the planner and operator UI join it as they land), relays their output
+with a prefix, prints the Meshcat URL, and stops all of them together, by PID,
+on Ctrl-C, on SIGTERM, after ``duration``, or as soon as one of them exits.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+
+from drake_director.scenario import load_scenario
+
+
+@dataclass
+class ProcessSpec:
+    name: str
+    argv: list[str]
+
+
+@dataclass
+class Supervisor:
+    specs: list[ProcessSpec]
+    out: object = sys.stdout
+    processes: dict[str, subprocess.Popen] = field(default_factory=dict)
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def start(self) -> None:
+        for spec in self.specs:
+            proc = subprocess.Popen(
+                spec.argv,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                bufsize=1,
+            )
+            self.processes[spec.name] = proc
+            threading.Thread(target=self._relay, args=(spec.name, proc), daemon=True).start()
+
+    def _relay(self, name: str, proc: subprocess.Popen) -> None:
+        for line in proc.stdout:
+            with self._lock:
+                print(f"[{name}] {line.rstrip()}", file=self.out, flush=True)
+
+    def first_exited(self) -> str | None:
+        for name, proc in self.processes.items():
+            if proc.poll() is not None:
+                return name
+        return None
+
+    def stop(self, timeout: float = 10.0) -> None:
+        """SIGTERM to each child, then SIGKILL to any that outlives timeout."""
+        for proc in self.processes.values():
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGTERM)
+        deadline = time.monotonic() + timeout
+        for proc in self.processes.values():
+            try:
+                proc.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+
+
+def demo_processes(scenario: str, *, base: str, meshcat_port: int | None) -> list[ProcessSpec]:
+    sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", scenario, "--base", base, "--meshcat"]
+    if meshcat_port is not None:
+        sim += ["--meshcat-port", str(meshcat_port)]
+    return [ProcessSpec("sim", sim)]
+
+
+def run_demo(scenario: str, *, base: str = "harnessed", meshcat_port: int | None = None,
+             duration: float | None = None, out=sys.stdout) -> int:
+    load_scenario(scenario)  # a bad scenario fails here, before any process starts
+    supervisor = Supervisor(demo_processes(scenario, base=base, meshcat_port=meshcat_port), out=out)
+    stop = threading.Event()
+    previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    print(f"drake-director demo: starting '{scenario}'; the Meshcat URL follows; Ctrl-C stops all.",
+          file=out, flush=True)
+    supervisor.start()
+    code = 0
+    try:
+        deadline = None if duration is None else time.monotonic() + duration
+        while not stop.is_set():
+            exited = supervisor.first_exited()
+            if exited is not None:
+                code = supervisor.processes[exited].returncode
+                print(f"drake-director demo: '{exited}' exited with code {code}; stopping the rest.",
+                      file=out, flush=True)
+                code = code or 1
+                break
+            if deadline is not None and time.monotonic() >= deadline:
+                break
+            stop.wait(0.2)
+    finally:
+        supervisor.stop()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return code
