@@ -76,7 +76,8 @@ def demo_processes(scenario: str, *, base: str, meshcat_port: int | None) -> lis
 
 
 def run_demo(scenario: str, *, base: str = "harnessed", meshcat_port: int | None = None,
-             duration: float | None = None, out=sys.stdout) -> int:
+             duration: float | None = None, out=None) -> int:
+    out = out or sys.stdout
     load_scenario(scenario)  # a bad scenario fails here, before any process starts
     supervisor = Supervisor(demo_processes(scenario, base=base, meshcat_port=meshcat_port), out=out)
     stop = threading.Event()

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import Simulator
 
+from drake_director.lcm_handle import handle_pending, make_lcm
 from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
 from drake_director.scenario import load_scenario
 from drake_director.sim.builder import build_sim
@@ -15,7 +15,7 @@ from lcm_helpers import Collector
 
 class InProcessSim:
     def __init__(self, scenario="valve", base="harnessed"):
-        self.lcm = DrakeLcm("memq://")
+        self.lcm = make_lcm("memq://")
         self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
         self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
         self.scenario = load_scenario(scenario, base=base)
@@ -26,7 +26,7 @@ class InProcessSim:
     def advance(self, seconds: float) -> None:
         t = self.simulator.get_context().get_time()
         self.simulator.AdvanceTo(t + seconds)
-        self.lcm.HandleSubscriptions(0)
+        handle_pending(self.lcm)
 
     def command(self, names, positions, velocities=None) -> None:
         msg = joint_command_t()
@@ -34,7 +34,7 @@ class InProcessSim:
         msg.joint_name = list(names)
         msg.position = list(positions)
         msg.velocity = list(velocities) if velocities is not None else [0.0] * len(names)
-        self.lcm.Publish("ROBOT_JOINT_COMMAND", msg.encode())
+        self.lcm.publish("ROBOT_JOINT_COMMAND", msg.encode())
 
     def joint(self, name: str, field: str = "joint_position") -> float:
         msg = self.states.last
@@ -158,7 +158,7 @@ def test_bad_commands_are_refused_counted_and_the_sim_keeps_running(harnessed, n
 
 
 def test_undecodable_bytes_on_the_command_channel_are_refused(harnessed):
-    harnessed.lcm.Publish("ROBOT_JOINT_COMMAND", b"\x00\x01 not an lcm message")
+    harnessed.lcm.publish("ROBOT_JOINT_COMMAND", b"\x00\x01 not an lcm message")
     harnessed.advance(0.3)
     assert harnessed.status.last.commands_rejected == 1
     assert "undecodable" in harnessed.status.last.last_rejection

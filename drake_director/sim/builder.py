@@ -10,8 +10,10 @@ names a real robot's interface would have.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+from lcm import LCM
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.lcm import DrakeLcmInterface
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -23,11 +25,10 @@ from pydrake.multibody.plant import (
 )
 from pydrake.multibody.tree import JointActuatorIndex, ModelInstanceIndex, PdControllerGains
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.lcm import LcmPublisherSystem
 from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
 
-from drake_director.lcm_pump import LcmPump
+from drake_director.lcm_handle import LcmMessagePublisher, LcmPump
 from drake_director.joint_map import JointMap, make_joint_map
 from drake_director.lcmtypes import robot_state_t
 from drake_director.robot_config import RobotConfig, load_robot_config
@@ -99,13 +100,20 @@ def nominal_base_pose(robot: RobotConfig) -> RigidTransform:
 
 def build_sim(
     scenario: Scenario,
-    lcm: DrakeLcmInterface | None,
+    lcm: LCM | None,
     *,
+    viewer_lcm: DrakeLcmInterface | None = None,
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
+    servo: Literal["hold", "limp"] = "hold",
 ) -> Sim:
-    """Builds the sim Diagram of ``scenario``; ``lcm`` None builds the plant
-    alone (for benchmarks), without any LCM interface."""
+    """Builds the sim Diagram of ``scenario``.
+
+    ``lcm`` carries the robot interface. With ``lcm`` None the plant runs
+    alone (for benchmarks and tests): its joint servos hold the nominal
+    posture with ``servo="hold"`` and are off with ``servo="limp"``.
+    ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
+    """
     builder = builder or DiagramBuilder()
     config = MultibodyPlantConfig(
         time_step=scenario.plant.time_step,
@@ -147,15 +155,19 @@ def build_sim(
 
     receiver = None
     if lcm is not None:
-        receiver = _add_lcm_interface(builder, plant, scene_graph, scenario, robot, instance, joints,
+        receiver = _add_lcm_interface(builder, plant, scenario, robot, instance, joints,
                                       lcm, None if joints.floating_base else X_WB, q_nominal)
-    else:
-        # Without a command source the servos hold the nominal posture.
+    elif servo == "hold":
         act = joints.actuated_to_joint
         hold = builder.AddSystem(
             ConstantVectorSource(np.concatenate([q_nominal[act], np.zeros(len(act))]))
         )
         builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
+    if viewer_lcm is not None:
+        DrakeVisualizer.AddToBuilder(
+            builder, scene_graph, lcm=viewer_lcm,
+            params=DrakeVisualizerParams(publish_period=scenario.lcm.viewer_period),
+        )
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
@@ -165,24 +177,15 @@ def build_sim(
     return Sim(diagram, plant, robot, instance, joints, receiver, X_WB, q_nominal)
 
 
-def _add_lcm_interface(builder, plant, scene_graph, scenario, robot, instance, joints, lcm,
+def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
                        X_WB_fixed, q_nominal) -> JointCommandReceiver:
     builder.AddSystem(LcmPump(lcm, scenario.plant.time_step)).set_name("lcm_pump")
-    DrakeVisualizer.AddToBuilder(
-        builder, scene_graph, lcm=lcm,
-        params=DrakeVisualizerParams(publish_period=scenario.lcm.viewer_period),
-    )
     encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
     encoder.set_name("robot_state_encoder")
     builder.Connect(plant.get_state_output_port(instance), encoder.GetInputPort("state"))
     builder.Connect(plant.get_net_actuation_output_port(instance), encoder.GetInputPort("actuation"))
     publisher = builder.AddSystem(
-        LcmPublisherSystem.Make(
-            channel=robot.channels.state,
-            lcm_type=robot_state_t,
-            lcm=lcm,
-            publish_period=scenario.lcm.robot_state_period,
-        )
+        LcmMessagePublisher(lcm, robot.channels.state, robot_state_t, scenario.lcm.robot_state_period)
     )
     publisher.set_name("robot_state_publisher")
     builder.Connect(encoder.get_output_port(), publisher.get_input_port())

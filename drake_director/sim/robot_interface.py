@@ -1,7 +1,7 @@
 """The robot side of the LCM interface, as Drake systems.
 
 RobotStateEncoder turns the plant's state into robot_state_t messages (sent by
-an LcmPublisherSystem); JointCommandReceiver turns joint_command_t messages
+an LcmMessagePublisher); JointCommandReceiver turns joint_command_t messages
 into the plant's PD targets, refusing bad commands without stopping the sim;
 SimStatusPublisher reports the receiver's counters and the real-time rate.
 The encoding convention is documented in drake_director/lcmtypes/*.lcm.
@@ -17,11 +17,12 @@ import time
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.lcm import DrakeLcmInterface
+import lcm
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
 
 from drake_director.joint_map import JointMap
+from drake_director.lcm_handle import subscribe
 from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
 
 _log = logging.getLogger(__name__)
@@ -108,7 +109,7 @@ def decode_joint_command(data: bytes, joints: JointMap) -> tuple[list[int], np.n
 class JointCommandReceiver(LeafSystem):
     """joint_command_t messages in; the plant's PD desired state out.
 
-    Subscribes on ``lcm`` (pumped by the diagram's LcmPump) and keeps
+    Subscribes on ``handle`` (pumped by the diagram's LcmPump) and keeps
     every message that arrived since the last step, so that none is missed
     and each refusal is counted. Targets are clamped into the joint limits.
     Discrete state: [q_desired (joints), v_desired (joints), accepted, rejected].
@@ -118,7 +119,7 @@ class JointCommandReceiver(LeafSystem):
 
     def __init__(
         self,
-        lcm: DrakeLcmInterface,
+        handle: lcm.LCM,
         channel: str,
         joints: JointMap,
         q_initial: np.ndarray,
@@ -149,7 +150,7 @@ class JointCommandReceiver(LeafSystem):
             lambda c, out: out.SetFromVector(c.get_discrete_state(self._xd).value()[2 * n :]),
             prerequisites_of_calc={self.xd_ticket()},
         )
-        lcm.Subscribe(channel, self._inbox.append)
+        subscribe(handle, channel, self._inbox.append)
 
     def _update(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
         if not self._inbox:
@@ -178,7 +179,7 @@ class SimStatusPublisher(LeafSystem):
 
     def __init__(
         self,
-        lcm: DrakeLcmInterface,
+        handle: lcm.LCM,
         channel: str,
         scenario: str,
         base_mode: str,
@@ -186,7 +187,7 @@ class SimStatusPublisher(LeafSystem):
         receiver: JointCommandReceiver,
     ):
         super().__init__()
-        self._lcm = lcm
+        self._handle = handle
         self._channel = channel
         self._scenario = scenario
         self._base_mode = base_mode
@@ -212,7 +213,7 @@ class SimStatusPublisher(LeafSystem):
         msg.commands_accepted = int(accepted)
         msg.commands_rejected = int(rejected)
         msg.last_rejection = self._receiver.last_rejection
-        self._lcm.Publish(self._channel, msg.encode())
+        self._handle.publish(self._channel, msg.encode())
         return EventStatus.Succeeded()
 
 

@@ -17,6 +17,7 @@ from pydrake.geometry import Meshcat, MeshcatParams
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import Simulator
 
+from drake_director.lcm_handle import lcm_url, make_lcm
 from drake_director.scenario import BaseMode, load_scenario
 from drake_director.sim.builder import build_sim
 
@@ -45,21 +46,23 @@ class _StopFlag:
         self.stop = True
 
 
-def run_sim(options: SimOptions, out=sys.stdout) -> int:
+def run_sim(options: SimOptions, out=None) -> int:
     """Runs until stopped or ``duration``; returns a process exit code."""
+    out = out or sys.stdout
     scenario = load_scenario(options.scenario, base=options.base)
-    lcm = DrakeLcm(options.lcm_url) if options.lcm_url else DrakeLcm()
+    url = lcm_url(options.lcm_url)
+    handle = make_lcm(url)
     meshcat = None
     if options.meshcat:
         meshcat = Meshcat(MeshcatParams(host="127.0.0.1", port=options.meshcat_port))
-    sim = build_sim(scenario, lcm, meshcat=meshcat)
+    sim = build_sim(scenario, handle, viewer_lcm=DrakeLcm(url), meshcat=meshcat)
     simulator = Simulator(sim.diagram)
     simulator.set_target_realtime_rate(options.realtime_rate)
     simulator.Initialize()
     channels = sim.robot.channels
     print(
         f"drake-director sim: scenario '{scenario.name}', {sim.robot.name} {scenario.base}; "
-        f"LCM {lcm.get_lcm_url()}; state on {channels.state} every "
+        f"LCM {url}; state on {channels.state} every "
         f"{scenario.lcm.robot_state_period * 1e3:g} ms, commands on {channels.command}, "
         f"status on {channels.sim_status}",
         file=out,

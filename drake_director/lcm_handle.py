@@ -1,0 +1,72 @@
+"""LCM handles for drake-director's own messages, and their use in Drake.
+
+Our messages travel on the ``lcm`` package's handle rather than on Drake's
+DrakeLcm: a DrakeLcm subscription keeps only the newest message (queue of
+one), which would hide refused commands in a burst, and DrakeLcm's
+LcmInterfaceSystem calls handlers without the Python GIL held. Drake's own
+viewer messages still go out through a DrakeLcm on the same URL.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Callable
+
+import lcm
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import Context, EventStatus, LeafSystem
+
+QUEUE_CAPACITY = 1000
+"""Messages kept per subscription between two pumps."""
+
+
+def lcm_url(url: str | None = None) -> str:
+    """The URL to use: the one given, else LCM_DEFAULT_URL, else LCM's default."""
+    return url or os.environ.get("LCM_DEFAULT_URL") or "udpm://239.255.76.67:7667?ttl=0"
+
+
+def make_lcm(url: str | None = None) -> lcm.LCM:
+    return lcm.LCM(lcm_url(url))
+
+
+def subscribe(handle: lcm.LCM, channel: str, handler: Callable[[bytes], None]) -> lcm.LCMSubscription:
+    """Subscribes with a deep queue, so that no message of a burst is lost."""
+    subscription = handle.subscribe(channel, lambda _channel, data: handler(data))
+    subscription.set_queue_capacity(QUEUE_CAPACITY)
+    return subscription
+
+
+def handle_pending(handle: lcm.LCM, limit: int = QUEUE_CAPACITY) -> int:
+    """Dispatches every message already received (at most ``limit``)."""
+    count = 0
+    while count < limit and handle.handle_timeout(0) > 0:
+        count += 1
+    return count
+
+
+class LcmPump(LeafSystem):
+    """Dispatches received messages every ``period`` seconds of sim time, from
+    a Python event so that Python handlers run with the GIL held."""
+
+    def __init__(self, handle: lcm.LCM, period: float):
+        super().__init__()
+        self._handle = handle
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._pump)
+
+    def _pump(self, context: Context) -> EventStatus:
+        return EventStatus.Succeeded() if handle_pending(self._handle) else EventStatus.DidNothing()
+
+
+class LcmMessagePublisher(LeafSystem):
+    """Publishes the lcm message on its abstract input every ``period`` s."""
+
+    def __init__(self, handle: lcm.LCM, channel: str, message_type: type, period: float):
+        super().__init__()
+        self._handle = handle
+        self._channel = channel
+        self._input = self.DeclareAbstractInputPort("message", AbstractValue.Make(message_type()))
+        self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
+
+    def _publish(self, context: Context) -> EventStatus:
+        self._handle.publish(self._channel, self._input.Eval(context).encode())
+        return EventStatus.Succeeded()
