@@ -332,32 +332,56 @@ links:
     inertia: {ixx: 0.00015, iyy: 3.33e-05, izz: 0.000123, ixy: 0, ixz: 0, iyz: 0}
     visual:
       - {box: [0.02, 0.12, 0.06], xyz: [0.01, 0, 0], material: gripper}
+    # Finger pads: six spheres whose surfaces lie on the inner face (x = 0).
     collision:
-      - {box: [0.02, 0.12, 0.06], xyz: [0.01, 0, 0]}
+      - {sphere: 0.01, xyz: [0.01, -0.04, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, -0.04, 0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.0, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.0, 0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.04, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.04, 0.02]}
   l_finger_2:
     mass: 0.1
     com: [-0.01, 0, 0]
     inertia: {ixx: 0.00015, iyy: 3.33e-05, izz: 0.000123, ixy: 0, ixz: 0, iyz: 0}
     visual:
       - {box: [0.02, 0.12, 0.06], xyz: [-0.01, 0, 0], material: gripper}
+    # Finger pads: six spheres whose surfaces lie on the inner face (x = 0).
     collision:
-      - {box: [0.02, 0.12, 0.06], xyz: [-0.01, 0, 0]}
+      - {sphere: 0.01, xyz: [-0.01, -0.04, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, -0.04, 0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.0, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.0, 0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.04, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.04, 0.02]}
   r_finger_1:
     mass: 0.1
     com: [0.01, 0, 0]
     inertia: {ixx: 0.00015, iyy: 3.33e-05, izz: 0.000123, ixy: 0, ixz: 0, iyz: 0}
     visual:
       - {box: [0.02, 0.12, 0.06], xyz: [0.01, 0, 0], material: gripper}
+    # Finger pads: six spheres whose surfaces lie on the inner face (x = 0).
     collision:
-      - {box: [0.02, 0.12, 0.06], xyz: [0.01, 0, 0]}
+      - {sphere: 0.01, xyz: [0.01, -0.04, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, -0.04, 0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.0, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.0, 0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.04, -0.02]}
+      - {sphere: 0.01, xyz: [0.01, 0.04, 0.02]}
   r_finger_2:
     mass: 0.1
     com: [-0.01, 0, 0]
     inertia: {ixx: 0.00015, iyy: 3.33e-05, izz: 0.000123, ixy: 0, ixz: 0, iyz: 0}
     visual:
       - {box: [0.02, 0.12, 0.06], xyz: [-0.01, 0, 0], material: gripper}
+    # Finger pads: six spheres whose surfaces lie on the inner face (x = 0).
     collision:
-      - {box: [0.02, 0.12, 0.06], xyz: [-0.01, 0, 0]}
+      - {sphere: 0.01, xyz: [-0.01, -0.04, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, -0.04, 0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.0, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.0, 0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.04, -0.02]}
+      - {sphere: 0.01, xyz: [-0.01, 0.04, 0.02]}
 
 joints:
   back_bkx:

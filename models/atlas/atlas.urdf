@@ -202,22 +202,42 @@
   <link name="l_finger_1">
     <inertial><origin xyz="0.01 0 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.00015" ixy="0" ixz="0" iyy="3.33e-05" iyz="0" izz="0.000123"/></inertial>
     <visual name="l_finger_1_visual_0"><origin xyz="0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><material name="gripper"><color rgba="0.85 0.45 0.1 1.0"/></material></visual>
-    <collision name="l_finger_1_collision_0"><origin xyz="0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_0"><origin xyz="0.01 -0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_1"><origin xyz="0.01 -0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_2"><origin xyz="0.01 0 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_3"><origin xyz="0.01 0 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_4"><origin xyz="0.01 0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_1_collision_5"><origin xyz="0.01 0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
   </link>
   <link name="l_finger_2">
     <inertial><origin xyz="-0.01 0 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.00015" ixy="0" ixz="0" iyy="3.33e-05" iyz="0" izz="0.000123"/></inertial>
     <visual name="l_finger_2_visual_0"><origin xyz="-0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><material name="gripper"><color rgba="0.85 0.45 0.1 1.0"/></material></visual>
-    <collision name="l_finger_2_collision_0"><origin xyz="-0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_0"><origin xyz="-0.01 -0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_1"><origin xyz="-0.01 -0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_2"><origin xyz="-0.01 0 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_3"><origin xyz="-0.01 0 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_4"><origin xyz="-0.01 0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="l_finger_2_collision_5"><origin xyz="-0.01 0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
   </link>
   <link name="r_finger_1">
     <inertial><origin xyz="0.01 0 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.00015" ixy="0" ixz="0" iyy="3.33e-05" iyz="0" izz="0.000123"/></inertial>
     <visual name="r_finger_1_visual_0"><origin xyz="0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><material name="gripper"><color rgba="0.85 0.45 0.1 1.0"/></material></visual>
-    <collision name="r_finger_1_collision_0"><origin xyz="0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_0"><origin xyz="0.01 -0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_1"><origin xyz="0.01 -0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_2"><origin xyz="0.01 0 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_3"><origin xyz="0.01 0 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_4"><origin xyz="0.01 0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_1_collision_5"><origin xyz="0.01 0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
   </link>
   <link name="r_finger_2">
     <inertial><origin xyz="-0.01 0 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="0.00015" ixy="0" ixz="0" iyy="3.33e-05" iyz="0" izz="0.000123"/></inertial>
     <visual name="r_finger_2_visual_0"><origin xyz="-0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><material name="gripper"><color rgba="0.85 0.45 0.1 1.0"/></material></visual>
-    <collision name="r_finger_2_collision_0"><origin xyz="-0.01 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.12 0.06"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_0"><origin xyz="-0.01 -0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_1"><origin xyz="-0.01 -0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_2"><origin xyz="-0.01 0 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_3"><origin xyz="-0.01 0 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_4"><origin xyz="-0.01 0.04 -0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
+    <collision name="r_finger_2_collision_5"><origin xyz="-0.01 0.04 0.02" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><drake:proximity_properties><drake:mu_static value="1.0"/><drake:mu_dynamic value="1.0"/></drake:proximity_properties></collision>
   </link>
   <joint name="back_bkx" type="revolute">
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
