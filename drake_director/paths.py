@@ -1,8 +1,15 @@
-"""Where the project's data lives (models/, diagrams/, task_sequences/)."""
+"""Where the project's data lives (models/, diagrams/).
+
+In a checkout (or an editable install) these are the repository's top-level
+folders; an installed wheel carries the same files in drake_director/_data/.
+"""
 
 from pathlib import Path
 
-PROJECT_ROOT = Path(__file__).resolve().parents[1]
-MODELS_DIR = PROJECT_ROOT / "models"
-DIAGRAMS_DIR = PROJECT_ROOT / "diagrams"
+_PACKAGE = Path(__file__).resolve().parent
+_CHECKOUT = _PACKAGE.parent
+_DATA = _CHECKOUT if (_CHECKOUT / "models" / "package.xml").exists() else _PACKAGE / "_data"
+
+MODELS_DIR = _DATA / "models"
+DIAGRAMS_DIR = _DATA / "diagrams"
 MODELS_PACKAGE = "drake_director_models"

@@ -46,6 +46,11 @@ if [[ ! -x .venv/bin/python ]] || ! .venv/bin/python -c 'import sys; sys.exit(sy
   rm -rf .venv
   "$python" -m venv .venv
 fi
-.venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test]'
+# Reinstall only when the project's requirements changed since the last run.
+stamp=$(sha256sum pyproject.toml | cut -d' ' -f1)
+if [[ "$(cat .venv/.setup-stamp 2>/dev/null)" != "$stamp" ]]; then
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q -e '.[test]'
+  echo "$stamp" > .venv/.setup-stamp
+fi
 echo "setup: ready ($(.venv/bin/python --version), .venv)"
