@@ -20,11 +20,12 @@ def test_every_package_is_listed_in_pyproject():
 
 
 def test_a_built_wheel_runs_the_sim_outside_the_checkout(tmp_path):
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path / "dist"),
+    # The suite runs in the LCM sandbox, offline: build with the installed setuptools.
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", str(tmp_path / "dist"),
                     str(ROOT)], check=True, timeout=300, capture_output=True)
     (wheel,) = (tmp_path / "dist").glob("drake_director-*.whl")
     target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target),
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index", "--target", str(target),
                     str(wheel)], check=True, timeout=300, capture_output=True)
     env = dict(os.environ, PYTHONPATH=str(target))
     code = ("import drake_director.paths as p, sys; print(p.MODELS_DIR); "
