@@ -78,6 +78,8 @@ def nominal_base_pose(robot: RobotConfig) -> RigidTransform:
     rotation = RollPitchYaw(np.array(posture.base_rpy)).ToRotationMatrix()
     if posture.base_xyz is not None:
         return RigidTransform(rotation, np.array(posture.base_xyz))
+    if not robot.floating_base or not robot.feet:
+        raise robot.error("nominal_posture.base_xyz", "is needed for a robot that does not stand on feet")
     plant = MultibodyPlant(0.0)
     instance = add_robot(Parser(plant), robot)
     plant.Finalize()
@@ -93,8 +95,6 @@ def nominal_base_pose(robot: RobotConfig) -> RigidTransform:
         X_WF = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot.link, instance))
         for p in foot.sole_points:
             lowest = min(lowest, (X_WF @ np.array(p))[2])
-    if not np.isfinite(lowest):
-        raise robot.error("nominal_posture.base_xyz", "is needed for a robot without feet")
     return RigidTransform(rotation, np.array([0.0, 0.0, -lowest]))
 
 
