@@ -68,6 +68,41 @@ class Channels:
     state: str = "EST_ROBOT_STATE"
     command: str = "ROBOT_JOINT_COMMAND"
     sim_status: str = "SIM_STATUS"
+    plan: str = "COMMITTED_ROBOT_PLAN"
+    plan_status: str = "PLAN_STATUS"
+    gripper: str = "GRIPPER_COMMAND"
+    stop: str = "STOP_COMMAND"
+
+
+@dataclass
+class TaskGains:
+    """A PD task: desired acceleration = kp * error - kd * rate, in the QP with weight."""
+
+    kp: float
+    kd: float
+    weight: float
+
+
+@dataclass
+class BalanceSettings:
+    """Tuning of the whole-body QP balance controller (see drake_director/control)."""
+
+    control_period: float = 0.002
+    mu: float = 0.7
+    """Friction coefficient the controller assumes (below the sim's)."""
+    com: TaskGains = field(default_factory=lambda: TaskGains(kp=60.0, kd=16.0, weight=100.0))
+    pelvis_orientation: TaskGains = field(default_factory=lambda: TaskGains(kp=100.0, kd=20.0, weight=20.0))
+    torso_orientation: TaskGains = field(default_factory=lambda: TaskGains(kp=100.0, kd=20.0, weight=10.0))
+    posture: TaskGains = field(default_factory=lambda: TaskGains(kp=100.0, kd=20.0, weight=1.0))
+    plan_posture_weight: float = 10.0
+    """Posture weight of the joints a running plan moves."""
+    foot_damping: float = 20.0
+    """Stance feet: commanded acceleration -foot_damping * velocity."""
+    regularization: float = 1e-4
+
+    def validate(self) -> None:
+        if not 0.0 < self.control_period <= 0.01:
+            raise field_problem("control_period", f"{self.control_period} s is outside (0, 0.01]")
 
 
 @dataclass
@@ -85,6 +120,9 @@ class RobotConfig:
     feet: dict[Side, Foot] = field(default_factory=dict)
     sensors: dict[str, Sensor] = field(default_factory=dict)
     channels: Channels = field(default_factory=Channels)
+    torso_link: str | None = None
+    """Link whose orientation the balance controller keeps upright."""
+    balance: BalanceSettings = field(default_factory=BalanceSettings)
     source: str = ""
     """The file this configuration came from (filled in by the loader)."""
 
@@ -136,6 +174,8 @@ class RobotConfig:
 
         if not plant.HasBodyNamed(self.base_link, model_instance):
             raise self.error("base_link", f"the model has no link '{self.base_link}'")
+        if self.torso_link is not None and not plant.HasBodyNamed(self.torso_link, model_instance):
+            raise self.error("torso_link", f"the model has no link '{self.torso_link}'")
         for group, joints in self.joint_groups.items():
             for j in joints:
                 if not has_joint(j):

@@ -6,42 +6,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from drake_director.lcm_handle import handle_pending, make_lcm
-from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
-from drake_director.scenario import load_scenario
-from drake_director.sim.builder import build_sim
-from lcm_helpers import Collector
-
-
-class InProcessSim:
-    def __init__(self, scenario="valve", base="harnessed"):
-        self.lcm = make_lcm("memq://")
-        self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
-        self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
-        self.scenario = load_scenario(scenario, base=base)
-        self.sim = build_sim(self.scenario, self.lcm)
-        self.simulator = Simulator(self.sim.diagram)
-        self.simulator.Initialize()
-
-    def advance(self, seconds: float) -> None:
-        t = self.simulator.get_context().get_time()
-        self.simulator.AdvanceTo(t + seconds)
-        handle_pending(self.lcm)
-
-    def command(self, names, positions, velocities=None) -> None:
-        msg = joint_command_t()
-        msg.num_joints = len(names)
-        msg.joint_name = list(names)
-        msg.position = list(positions)
-        msg.velocity = list(velocities) if velocities is not None else [0.0] * len(names)
-        self.lcm.publish("ROBOT_JOINT_COMMAND", msg.encode())
-
-    def joint(self, name: str, field: str = "joint_position") -> float:
-        msg = self.states.last
-        return getattr(msg, field)[msg.joint_name.index(name)]
-
-    def plant_context(self):
-        return self.sim.plant.GetMyContextFromRoot(self.simulator.get_context())
+from sim_helpers import InProcessSim
 
 
 @pytest.fixture

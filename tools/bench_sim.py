@@ -31,7 +31,7 @@ RUNS = 5
 
 def one_run(base: str) -> float:
     scenario = load_scenario("empty", base=base)
-    sim = build_sim(scenario, None, servo="limp")
+    sim = build_sim(scenario, None, control="limp")
     simulator = Simulator(sim.diagram)
     simulator.Initialize()
     start = time.perf_counter()

@@ -8,6 +8,7 @@ fresh lcm-gen run (lcm-gen comes with the lcm wheel).
 
 import argparse
 import filecmp
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -36,13 +37,17 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare, do not write")
     args = parser.parse_args()
-    if not args.check:
-        generate(ROOT)
-        return 0
     with tempfile.TemporaryDirectory() as tmp:
+        # Always generate afresh: lcm-gen appends to an existing __init__.py.
         fresh = generate(Path(tmp))
         names = sorted(p.name for p in fresh.glob("*.py"))
         kept = sorted(p.name for p in TYPES.glob("*.py"))
+        if not args.check:
+            for name in set(kept) - set(names):
+                (TYPES / name).unlink()
+            for name in names:
+                shutil.copyfile(fresh / name, TYPES / name)
+            return 0
         _, mismatch, errors = filecmp.cmpfiles(fresh, TYPES, names, shallow=False)
         stale = mismatch + errors + sorted(set(kept) ^ set(names))
     for name in stale:

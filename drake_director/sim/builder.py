@@ -29,16 +29,20 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
 
 from drake_director.lcm_handle import LcmMessagePublisher, LcmPump
+from drake_director.control.controller import WholeBodyController
 from drake_director.joint_map import JointMap, make_joint_map
 from drake_director.lcmtypes import robot_state_t
 from drake_director.robot_config import RobotConfig, load_robot_config
 from drake_director.scenario import Scenario, make_package_map
+from drake_director.sim.disturbance import PushDisturbance
 from drake_director.sim.robot_interface import (
     JointCommandReceiver,
     RobotStateEncoder,
     SimStatusPublisher,
 )
 from drake_director.typed_yaml import ConfigError
+
+ControlMode = Literal["auto", "balance", "servo", "limp"]
 
 
 @dataclass
@@ -51,6 +55,8 @@ class Sim:
     robot_instance: ModelInstanceIndex
     joints: JointMap
     receiver: JointCommandReceiver | None
+    controller: WholeBodyController | None
+    pusher: PushDisturbance
     X_WB_nominal: RigidTransform
     q_nominal: np.ndarray
     """Nominal joint positions, in robot-file order."""
@@ -105,13 +111,16 @@ def build_sim(
     viewer_lcm: DrakeLcmInterface | None = None,
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
-    servo: Literal["hold", "limp"] = "hold",
+    control: ControlMode = "auto",
+    qp_solver: str = "proxqp",
 ) -> Sim:
     """Builds the sim Diagram of ``scenario``.
 
-    ``lcm`` carries the robot interface. With ``lcm`` None the plant runs
-    alone (for benchmarks and tests): its joint servos hold the nominal
-    posture with ``servo="hold"`` and are off with ``servo="limp"``.
+    ``lcm`` carries the robot interface (None: no LCM, for benchmarks and
+    tests). ``control`` picks what drives the joints: ``balance``, the
+    whole-body QP controller (grippers on servos); ``servo``, joint-level PD
+    servos holding their targets; ``limp``, nothing (the plant alone);
+    ``auto``, balance for a floating base and servos otherwise.
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
     """
     builder = builder or DiagramBuilder()
@@ -136,9 +145,14 @@ def build_sim(
         if scenario.base == "harnessed":
             X_WB = RigidTransform(X_WB.rotation(), X_WB.translation() + [0, 0, scenario.harness.clearance])
         plant.WeldFrames(plant.world_frame(), base.body_frame(), X_WB)
+    if control == "auto":
+        control = "servo" if welded else "balance"
+    if control == "balance" and welded:
+        raise ConfigError(scenario.source, "base", "the balance controller needs base: floating")
+    servo_joints = _servo_joints(robot, control)
     for k in range(plant.num_actuators()):  # the per-instance list exists only once finalized
         actuator = plant.get_mutable_joint_actuator(JointActuatorIndex(k))
-        if actuator.model_instance() != instance:
+        if actuator.model_instance() != instance or actuator.joint().name() not in servo_joints:
             continue
         gains = robot.gains_for(actuator.joint().name())
         actuator.set_controller_gains(PdControllerGains(p=gains.kp, d=gains.kd))
@@ -153,16 +167,25 @@ def build_sim(
         q0[4:7] = X_WB.translation()
     plant.SetDefaultPositions(instance, q0)
 
-    receiver = None
+    receiver = controller = None
+    if control == "balance":
+        controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver))
+        controller.set_name("whole_body_controller")
+        builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
+        builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
     if lcm is not None:
         receiver = _add_lcm_interface(builder, plant, scenario, robot, instance, joints,
-                                      lcm, None if joints.floating_base else X_WB, q_nominal)
-    elif servo == "hold":
+                                      lcm, None if joints.floating_base else X_WB, q_nominal,
+                                      servo_joints)
+    elif control != "limp":
         act = joints.actuated_to_joint
         hold = builder.AddSystem(
             ConstantVectorSource(np.concatenate([q_nominal[act], np.zeros(len(act))]))
         )
         builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
+    pusher = builder.AddSystem(PushDisturbance())
+    pusher.set_name("push_disturbance")
+    builder.Connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
     if viewer_lcm is not None:
         DrakeVisualizer.AddToBuilder(
             builder, scene_graph, lcm=viewer_lcm,
@@ -174,11 +197,21 @@ def build_sim(
         )
     diagram = builder.Build()
     diagram.set_name(f"drake_director_sim_{scenario.name}")
-    return Sim(diagram, plant, robot, instance, joints, receiver, X_WB, q_nominal)
+    return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal)
+
+
+def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
+    """Joints on PD servos: all of them, only the grippers (under the
+    balance controller), or none (limp)."""
+    if control == "servo":
+        return set(robot.joint_names)
+    if control == "balance":
+        return {j for hand in robot.hands.values() for j in hand.gripper_joints}
+    return set()
 
 
 def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
-                       X_WB_fixed, q_nominal) -> JointCommandReceiver:
+                       X_WB_fixed, q_nominal, servo_joints) -> JointCommandReceiver:
     builder.AddSystem(LcmPump(lcm, scenario.plant.time_step)).set_name("lcm_pump")
     encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
     encoder.set_name("robot_state_encoder")
@@ -191,7 +224,7 @@ def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
     builder.Connect(encoder.get_output_port(), publisher.get_input_port())
 
     receiver = builder.AddSystem(
-        JointCommandReceiver(lcm, robot.channels.command, joints, q_nominal, scenario.plant.time_step)
+        JointCommandReceiver(lcm, robot, joints, q_nominal, scenario.plant.time_step, servo_joints)
     )
     receiver.set_name("joint_command_receiver")
     builder.Connect(receiver.GetOutputPort("desired_state"), plant.get_desired_state_input_port(instance))

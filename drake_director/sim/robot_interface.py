@@ -23,7 +23,8 @@ from pydrake.systems.framework import Context, DiscreteValues, EventStatus, Leaf
 
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
-from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
+from drake_director.lcmtypes import gripper_command_t, joint_command_t, robot_state_t, sim_status_t
+from drake_director.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
 
@@ -107,27 +108,33 @@ def decode_joint_command(data: bytes, joints: JointMap) -> tuple[list[int], np.n
 
 
 class JointCommandReceiver(LeafSystem):
-    """joint_command_t messages in; the plant's PD desired state out.
+    """joint_command_t and gripper_command_t messages in; the plant's PD
+    desired state out.
 
     Subscribes on ``handle`` (pumped by the diagram's LcmPump) and keeps
     every message that arrived since the last step, so that none is missed
-    and each refusal is counted. Targets are clamped into the joint limits.
-    Discrete state: [q_desired (joints), v_desired (joints), accepted, rejected].
-    Output ``desired_state``: [q_d; v_d] in actuator order, for the plant's
-    desired-state input. Output ``counters``: [accepted, rejected].
+    and each refusal is counted. Only ``servo_joints`` take commands (under
+    the balance controller: the grippers); targets are clamped into the
+    joint limits. Discrete state: [q_desired, v_desired (joints), accepted,
+    rejected]. Output ``desired_state``: [q_d; v_d] in actuator order, for
+    the plant's desired-state input. Output ``counters``: [accepted,
+    rejected]. ``last_rejection`` holds the reason of the last refusal.
     """
 
     def __init__(
         self,
         handle: lcm.LCM,
-        channel: str,
+        robot: RobotConfig,
         joints: JointMap,
         q_initial: np.ndarray,
         poll_period: float,
+        servo_joints: set[str],
     ):
         super().__init__()
         self._joints = joints
-        self._inbox: collections.deque[bytes] = collections.deque()
+        self._robot = robot
+        self._servo = servo_joints
+        self._inbox: collections.deque[tuple[str, bytes]] = collections.deque()
         self.last_rejection = ""
         n = len(joints.names)
         self._n = n
@@ -150,7 +157,20 @@ class JointCommandReceiver(LeafSystem):
             lambda c, out: out.SetFromVector(c.get_discrete_state(self._xd).value()[2 * n :]),
             prerequisites_of_calc={self.xd_ticket()},
         )
-        subscribe(handle, channel, self._inbox.append)
+        subscribe(handle, robot.channels.command, lambda d: self._inbox.append(("joints", d)))
+        subscribe(handle, robot.channels.gripper, lambda d: self._inbox.append(("gripper", d)))
+
+    def _decode(self, kind: str, data: bytes) -> tuple[list[int], np.ndarray, np.ndarray]:
+        if kind == "gripper":
+            return decode_gripper_command(data, self._robot, self._joints)
+        idx, q, v = decode_joint_command(data, self._joints)
+        refused = [self._joints.names[i] for i in idx if self._joints.names[i] not in self._servo]
+        if refused:
+            raise CommandRejected(
+                f"{', '.join(refused)} follow(s) the balance controller, not joint commands; "
+                "commit a plan to move them"
+            )
+        return idx, q, v
 
     def _update(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
         if not self._inbox:
@@ -158,13 +178,13 @@ class JointCommandReceiver(LeafSystem):
         x = discrete_state.get_mutable_vector(self._xd).get_mutable_value()
         n = self._n
         while self._inbox:
-            data = self._inbox.popleft()
+            kind, data = self._inbox.popleft()
             try:
-                idx, q, v = decode_joint_command(data, self._joints)
+                idx, q, v = self._decode(kind, data)
             except CommandRejected as e:
                 x[2 * n + 1] += 1
                 self.last_rejection = str(e)
-                _log.warning("refused joint command: %s", e)
+                _log.warning("refused command: %s", e)
                 continue
             targets = x[:n].copy()
             targets[idx] = q
@@ -172,6 +192,21 @@ class JointCommandReceiver(LeafSystem):
             x[n + np.asarray(idx, dtype=int)] = v
             x[2 * n] += 1
         return EventStatus.Succeeded()
+
+
+def decode_gripper_command(data: bytes, robot: RobotConfig, joints: JointMap):
+    """A gripper_command_t as joint targets for that hand's fingers."""
+    try:
+        msg = gripper_command_t.decode(data)
+    except (ValueError, struct.error) as e:
+        raise CommandRejected(f"undecodable gripper_command_t ({e})") from e
+    hand = robot.hands.get(msg.side)
+    if hand is None:
+        raise CommandRejected(f"no hand '{msg.side}'; hands are {', '.join(robot.hands)}")
+    target = hand.gripper_closed if msg.close else hand.gripper_open
+    index = joints.index
+    idx = [index[j] for j in hand.gripper_joints]
+    return idx, np.full(len(idx), target), np.zeros(len(idx))
 
 
 class SimStatusPublisher(LeafSystem):

@@ -3,6 +3,7 @@
 name: atlas
 model: atlas.urdf
 base_link: pelvis
+torso_link: utorso
 floating_base: true
 
 joint_groups:
@@ -88,3 +89,7 @@ channels:
   state: EST_ROBOT_STATE
   command: ROBOT_JOINT_COMMAND
   sim_status: SIM_STATUS
+  plan: COMMITTED_ROBOT_PLAN
+  plan_status: PLAN_STATUS
+  gripper: GRIPPER_COMMAND
+  stop: STOP_COMMAND

@@ -1,0 +1,283 @@
+"""The whole-body inverse-dynamics QP, one solve per control tick.
+
+Decision variables x = [vdot; beta]: generalized accelerations and the
+non-negative weights of friction-pyramid edges at every sole contact point
+(contact force f_i = W beta_i, so friction limits hold by construction).
+Joint torques are not variables: they follow from the actuated rows of the
+dynamics, tau = (M vdot + h - J_c' W beta)[actuated], so torque limits are
+linear inequalities on x, and the unactuated floating-base rows are the
+equality constraints. Stance feet do not accelerate (6 equalities each);
+CoM, pelvis and torso orientation, swing feet and posture are weighted
+least-squares tasks; a small regularization keeps the problem strictly convex.
+
+The controller's model is its own MultibodyPlant of the robot alone, parsed
+from the robot file, so it never reads the simulator's internals.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable
+
+from drake_director.control.qp_solvers import QpData, QpSolveError, make_qp_solver
+from drake_director.joint_map import make_joint_map
+from drake_director.robot_config import RobotConfig, TaskGains
+from drake_director.scenario import make_package_map
+
+_kV = JacobianWrtVariable.kV
+
+
+@dataclass
+class FootTarget:
+    """Desired pose, spatial velocity and acceleration of a swing foot."""
+
+    X_WF: RigidTransform
+    V_WF: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    A_WF: np.ndarray = field(default_factory=lambda: np.zeros(6))
+
+
+@dataclass
+class BalanceReferences:
+    """What the QP tracks this tick; joints in robot-file order."""
+
+    com: np.ndarray
+    com_velocity: np.ndarray
+    com_acceleration: np.ndarray
+    R_pelvis: RotationMatrix
+    R_torso: RotationMatrix
+    q_posture: np.ndarray
+    v_posture: np.ndarray
+    posture_weight: np.ndarray
+    stance: dict[str, bool]
+    swing: dict[str, FootTarget] = field(default_factory=dict)
+
+
+@dataclass
+class QpResult:
+    torque: np.ndarray
+    """Actuator order of the robot's model instance."""
+    vdot: np.ndarray
+    contact_forces: dict[str, np.ndarray]
+    """Per foot, 3 x points world-frame forces."""
+
+
+def _rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Axis times angle of R_desired R', both 3x3 arrays (the SO(3) log)."""
+    E = R_desired @ R.T
+    w = np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
+    cos = min(1.0, max(-1.0, 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)))
+    angle = np.arccos(cos)
+    sin = np.sin(angle)
+    if sin > 1e-6:
+        return w * (0.5 * angle / sin)
+    if cos > 0.0:
+        return 0.5 * w  # small angle
+    # Near pi: the axis is the column of E + I with the largest norm.
+    B = E + np.eye(3)
+    axis = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
+    return np.pi * axis / np.linalg.norm(axis)
+
+
+class WholeBodyQp:
+    def __init__(self, robot: RobotConfig, solver: str = "proxqp"):
+        self.robot = robot
+        self.settings = robot.balance
+        plant = MultibodyPlant(0.0)
+        parser = Parser(plant)
+        parser.package_map().AddMap(make_package_map())
+        (instance,) = parser.AddModels(robot.model_path())
+        plant.Finalize()
+        self.plant = plant
+        self.context = plant.CreateDefaultContext()
+        self.joints = make_joint_map(plant, instance, robot)
+        if not self.joints.floating_base:
+            raise robot.error("floating_base", "the balance controller needs a floating-base robot")
+        self.nv = plant.num_velocities()
+        self.mass = plant.CalcTotalMass(self.context)
+        self.world = plant.world_frame()
+        self.base = plant.GetBodyByName(robot.base_link).body_frame()
+        torso = robot.torso_link or robot.base_link
+        self.torso = plant.GetBodyByName(torso).body_frame()
+        self.feet = {side: plant.GetBodyByName(f.link).body_frame() for side, f in robot.feet.items()}
+        self.sole_points = {side: np.array(f.sole_points, dtype=float).T for side, f in robot.feet.items()}
+        self.sides = list(self.feet)
+        self.n_points = sum(p.shape[1] for p in self.sole_points.values())
+        self.n_beta = 4 * self.n_points
+        self.n = self.nv + self.n_beta
+        actuators = [plant.get_joint_actuator(a) for a in plant.GetJointActuatorIndices(instance)]
+        self.actuated_rows = np.array([a.joint().velocity_start() for a in actuators])
+        self.effort_limit = np.array([a.effort_limit() for a in actuators])
+        self.damping = np.zeros(self.nv)
+        for j in plant.GetJointIndices(instance):
+            joint = plant.get_joint(j)
+            if joint.num_velocities():
+                self.damping[joint.velocity_start():joint.velocity_start() + joint.num_velocities()] = (
+                    joint.default_damping_vector())
+        # Joint rows of vdot, robot-file order.
+        self.joint_rows = self.joints.v_index
+        mu = self.settings.mu
+        edges = np.array([[mu, 0, 1], [-mu, 0, 1], [0, mu, 1], [0, -mu, 1]], dtype=float).T
+        self.pyramid = edges / np.linalg.norm(edges, axis=0)  # 3 x 4, world frame, ground normal +z
+        self.n_eq = 6 + 6 * len(self.feet)
+        self.n_in = len(actuators)
+        self.solver = make_qp_solver(solver, self.n, self.n_eq, self.n_in)
+        self._J_com_prev: np.ndarray | None = None
+        self.period = self.settings.control_period
+        self._zero3 = np.zeros(3)
+        self._lb = np.concatenate([np.full(self.nv, -np.inf), np.zeros(self.n_beta)])
+        self._ub = np.full(self.n, np.inf)
+        self._diag = np.diag_indices(self.n)
+        self._A = np.zeros((self.n_eq, self.n))
+        self._b = np.zeros(self.n_eq)
+        self._C = np.zeros((self.n_in, self.n))
+        self._JcW = np.zeros((self.nv, self.n_beta))
+        self._pyramids = {side: np.kron(np.eye(p.shape[1]), self.pyramid) for side, p in self.sole_points.items()}
+
+    # --- state -----------------------------------------------------------------
+    def set_state(self, q: np.ndarray, v: np.ndarray) -> None:
+        """q, v of the controller's model (base first, model joint order)."""
+        self.plant.SetPositions(self.context, q)
+        self.plant.SetVelocities(self.context, v)
+
+    def com(self) -> np.ndarray:
+        return self.plant.CalcCenterOfMassPositionInWorld(self.context)
+
+    def com_velocity(self) -> np.ndarray:
+        return self.plant.CalcCenterOfMassTranslationalVelocityInWorld(self.context)
+
+    def frame_pose(self, frame) -> RigidTransform:
+        return frame.CalcPoseInWorld(self.context)
+
+    def support_points(self, stance: dict[str, bool]) -> np.ndarray:
+        """World positions (3 x N) of the sole points of the stance feet."""
+        pts = [self.frame_pose(self.feet[s]) @ self.sole_points[s] for s in self.sides if stance.get(s)]
+        return np.hstack(pts) if pts else np.zeros((3, 0))
+
+    # --- the QP ----------------------------------------------------------------
+    def solve(self, refs: BalanceReferences) -> QpResult:
+        plant, ctx, nv, n = self.plant, self.context, self.nv, self.n
+        s = self.settings
+        v = plant.GetVelocities(ctx)
+        q = plant.GetPositions(ctx)
+        M = plant.CalcMassMatrix(ctx)
+        h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx) + self.damping * v
+
+        # Least-squares tasks || J vdot - target ||^2, gathered and weighted together.
+        task_J: list[np.ndarray] = []
+        task_b: list[np.ndarray] = []
+        task_w: list[np.ndarray] = []
+
+        def add_task(J: np.ndarray, target: np.ndarray, weight: float) -> None:
+            task_J.append(J)
+            task_b.append(target)
+            task_w.append(np.full(target.shape[0], weight))
+
+        A = self._A
+        A[6:] = 0.0
+        b = self._b
+        b[6:] = 0.0
+        JcW = self._JcW
+        ub = self._ub
+        ub[nv:] = np.inf
+        col = 0
+        row = 6
+        for side in self.sides:
+            foot = self.feet[side]
+            J6 = plant.CalcJacobianSpatialVelocity(ctx, _kV, foot, self._zero3, self.world, self.world)
+            pts = self.sole_points[side]
+            k = pts.shape[1]
+            Jp = plant.CalcJacobianTranslationalVelocity(ctx, _kV, foot, pts, self.world, self.world)
+            # Each point's force is pyramid @ beta_i, so its generalized force is Jp_i' pyramid beta_i.
+            JcW[:, col:col + 4 * k] = Jp.T @ self._pyramids[side]
+            bias = plant.CalcBiasSpatialAcceleration(ctx, _kV, foot, self._zero3, self.world, self.world)
+            bias6 = np.concatenate([bias.rotational(), bias.translational()])
+            V = J6 @ v
+            if refs.stance.get(side):
+                A[row:row + 6, :nv] = J6
+                b[row:row + 6] = -s.foot_damping * V - bias6
+            else:
+                ub[nv + col: nv + col + 4 * k] = 0.0
+                target = refs.swing.get(side)
+                if target is not None:
+                    X = self.frame_pose(foot)
+                    err = np.concatenate([_rotation_error(target.X_WF.rotation().matrix(),
+                                                          X.rotation().matrix()),
+                                          target.X_WF.translation() - X.translation()])
+                    a_des = target.A_WF + 400.0 * err + 40.0 * (target.V_WF - V)
+                    add_task(J6, a_des - bias6, 100.0)
+            row += 6
+            col += 4 * k
+
+        # Floating-base (unactuated) rows of the dynamics.
+        A[:6, :nv] = M[:6]
+        A[:6, nv:] = -JcW[:6]
+        b[:6] = -h[:6]
+
+        # Torque limits on the actuated rows.
+        rows = self.actuated_rows
+        C = self._C
+        C[:, :nv] = M[rows]
+        C[:, nv:] = -JcW[rows]
+        lower = -self.effort_limit - h[rows]
+        upper = self.effort_limit - h[rows]
+
+        # CoM: for a floating base, the base-translation rows of M v are the
+        # total linear momentum, so J_com = M[3:6] / m. Its bias J'v comes
+        # from the Jacobian's change since the last tick.
+        J_com = M[3:6] / self.mass
+        bias_com = np.zeros(3) if self._J_com_prev is None else (J_com - self._J_com_prev) @ v / self.period
+        self._J_com_prev = J_com
+        c = plant.CalcCenterOfMassPositionInWorld(ctx)
+        cd = J_com @ v
+        a_com = refs.com_acceleration + s.com.kp * (refs.com - c) + s.com.kd * (refs.com_velocity - cd)
+        add_task(J_com, a_com - bias_com, s.com.weight)
+
+        for frame, R_des, gains in ((self.base, refs.R_pelvis, s.pelvis_orientation),
+                                    (self.torso, refs.R_torso, s.torso_orientation)):
+            self._orientation_task(add_task, frame, R_des, gains, v)
+
+        Jt = np.vstack(task_J)
+        bt = np.concatenate(task_b)
+        wt = np.concatenate(task_w)
+        H = np.zeros((n, n))
+        g = np.zeros(n)
+        Jtw = Jt.T * wt
+        H[:nv, :nv] = Jtw @ Jt
+        g[:nv] = -Jtw @ bt
+
+        # Posture of every joint: identity rows, straight onto the diagonal.
+        jr = self.joint_rows
+        w_post = refs.posture_weight * s.posture.weight
+        a_post = (s.posture.kp * (refs.q_posture - q[self.joints.q_index])
+                  + s.posture.kd * (refs.v_posture - v[jr]))
+        H[jr, jr] += w_post
+        g[jr] -= w_post * a_post
+
+        H[self._diag] += s.regularization
+        x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, self._lb, ub))
+        vdot, beta = x[:nv], x[nv:]
+        tau = M[rows] @ vdot + h[rows] - JcW[rows] @ beta
+        if not np.isfinite(tau.sum()):
+            raise QpSolveError("non-finite torques")
+        np.clip(tau, -self.effort_limit, self.effort_limit, out=tau)
+        forces = {}
+        offset = 0
+        for side in self.sides:
+            k = self.sole_points[side].shape[1]
+            forces[side] = self.pyramid @ beta[offset:offset + 4 * k].reshape(k, 4).T
+            offset += 4 * k
+        return QpResult(tau, vdot, forces)
+
+    def _orientation_task(self, add_task, frame, R_des: RotationMatrix, gains: TaskGains, v) -> None:
+        plant, ctx = self.plant, self.context
+        J = plant.CalcJacobianSpatialVelocity(ctx, _kV, frame, self._zero3, self.world, self.world)[:3]
+        bias = plant.CalcBiasSpatialAcceleration(ctx, _kV, frame, self._zero3, self.world,
+                                                 self.world).rotational()
+        R = self.frame_pose(frame).rotation().matrix()
+        alpha = gains.kp * _rotation_error(R_des.matrix(), R) - gains.kd * (J @ v)
+        add_task(J, alpha - bias, gains.weight)

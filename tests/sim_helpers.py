@@ -1,0 +1,86 @@
+"""An in-process sim on memq:// LCM, stepped by hand, for tests."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from drake_director.lcm_handle import handle_pending, make_lcm
+from drake_director.lcmtypes import (
+    gripper_command_t,
+    joint_command_t,
+    joint_trajectory_t,
+    plan_status_t,
+    robot_state_t,
+    robot_stop_t,
+    sim_status_t,
+)
+from drake_director.scenario import load_scenario
+from drake_director.sim.builder import build_sim
+from lcm_helpers import Collector
+
+
+class InProcessSim:
+    def __init__(self, scenario="valve", base="harnessed"):
+        self.lcm = make_lcm("memq://")
+        self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
+        self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
+        self.plan_status = Collector(self.lcm, "PLAN_STATUS", plan_status_t)
+        self.scenario = load_scenario(scenario, base=base)
+        self.sim = build_sim(self.scenario, self.lcm)
+        self.simulator = Simulator(self.sim.diagram)
+        self.simulator.Initialize()
+
+    def advance(self, seconds: float) -> None:
+        t = self.simulator.get_context().get_time()
+        self.simulator.AdvanceTo(t + seconds)
+        handle_pending(self.lcm)
+
+    def command(self, names, positions, velocities=None) -> None:
+        msg = joint_command_t()
+        msg.num_joints = len(names)
+        msg.joint_name = list(names)
+        msg.position = list(positions)
+        msg.velocity = list(velocities) if velocities is not None else [0.0] * len(names)
+        self.lcm.publish("ROBOT_JOINT_COMMAND", msg.encode())
+
+    def joint(self, name: str, field: str = "joint_position") -> float:
+        msg = self.states.last
+        return getattr(msg, field)[msg.joint_name.index(name)]
+
+    def plant_context(self):
+        return self.sim.plant.GetMyContextFromRoot(self.simulator.get_context())
+
+
+    def send_plan(self, plan_id: int, names, times, positions) -> None:
+        msg = joint_trajectory_t()
+        msg.plan_id = plan_id
+        msg.num_joints = len(names)
+        msg.joint_name = list(names)
+        msg.num_knots = len(times)
+        msg.times = list(times)
+        msg.positions = [list(map(float, row)) for row in positions]
+        self.lcm.publish("COMMITTED_ROBOT_PLAN", msg.encode())
+
+    def stop(self, reason: str = "operator stop") -> None:
+        msg = robot_stop_t()
+        msg.reason = reason
+        self.lcm.publish("STOP_COMMAND", msg.encode())
+
+    def gripper(self, side: str, close: bool) -> None:
+        msg = gripper_command_t()
+        msg.side = side
+        msg.close = close
+        self.lcm.publish("GRIPPER_COMMAND", msg.encode())
+
+    def joints_now(self, names) -> np.ndarray:
+        msg = self.states.last
+        return np.array([msg.joint_position[msg.joint_name.index(n)] for n in names])
+
+    def com(self) -> np.ndarray:
+        return self.sim.plant.CalcCenterOfMassPositionInWorld(
+            self.plant_context(), [self.sim.robot_instance])
+
+    def pelvis_height(self) -> float:
+        return self.sim.plant.GetBodyByName(self.sim.robot.base_link).EvalPoseInWorld(
+            self.plant_context()).translation()[2]

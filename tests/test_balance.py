@@ -1,0 +1,188 @@
+"""The whole-body QP controller standing, pushed, executing, refusing and stopping plans.
+
+All in sim time, in one process; assertions are on the plant's state and on
+what the robot reports on the plan-status channel.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_director.control.qp_solvers import QpSolveError
+from drake_director.lcmtypes import plan_status_t
+from sim_helpers import InProcessSim
+
+ARMS = {
+    "left": (["l_arm_shz", "l_arm_shx", "l_arm_ely", "l_arm_elx"], [-0.1, -0.5, 1.0, 1.0]),
+    "right": (["r_arm_shz", "r_arm_shx", "r_arm_ely", "r_arm_elx"], [0.1, 0.5, 1.0, -1.0]),
+}
+
+
+@pytest.fixture
+def robot():
+    return InProcessSim(scenario="empty", base="floating")
+
+
+def assert_standing(run: InProcessSim) -> None:
+    assert run.pelvis_height() > 0.8
+    assert run.sim.controller.status.controller_ok
+    limits = run.sim.joints.effort_limit
+    for msg in run.states.messages:
+        assert np.all(np.abs(msg.joint_effort) <= limits + 1e-6)
+
+
+def test_stands_ten_seconds_with_the_com_still(robot):
+    com0 = robot.com()
+    drift = 0.0
+    for _ in range(20):
+        robot.advance(0.5)
+        drift = max(drift, np.linalg.norm(robot.com() - com0))
+    assert drift < 0.005
+    assert_standing(robot)
+    assert robot.plan_status.last.status == plan_status_t.IDLE
+
+
+@pytest.mark.parametrize("direction", [(1, 0, 0), (-1, 0, 0), (0, 1, 0)])
+def test_survives_a_40_newton_second_push(robot, direction):
+    robot.advance(0.5)
+    pelvis = robot.sim.plant.GetBodyByName("pelvis")
+    start_xy = pelvis.EvalPoseInWorld(robot.plant_context()).translation()[:2]
+    robot.sim.pusher.push(pelvis.index(), 400.0 * np.array(direction, dtype=float), 0.6, 0.1)
+    moved = 0.0
+    for _ in range(30):
+        robot.advance(0.1)
+        xy = pelvis.EvalPoseInWorld(robot.plant_context()).translation()[:2]
+        moved = max(moved, np.linalg.norm(xy - start_xy))
+    assert moved > 0.02  # it was pushed
+    assert_standing(robot)
+    final_xy = pelvis.EvalPoseInWorld(robot.plant_context()).translation()[:2]
+    assert np.linalg.norm(final_xy - start_xy) < 0.02  # and came back
+
+
+def hand_error_to_planned_pose(run: InProcessSim, side: str, names, q_final) -> float:
+    """Distance between the grasp frame and where the plan's final posture
+    puts it, given where the rest of the robot is now."""
+    plant = run.sim.plant
+    context = run.plant_context()
+    planned = plant.CreateDefaultContext()
+    plant.SetPositions(planned, plant.GetPositions(context))
+    for name, q in zip(names, q_final):
+        plant.GetJointByName(name).set_angle(planned, q)
+    frame = plant.GetFrameByName(run.sim.robot.hands[side].grasp_frame)
+    return np.linalg.norm(frame.CalcPoseInWorld(context).translation()
+                          - frame.CalcPoseInWorld(planned).translation())
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_executes_a_reach_plan_and_stays_standing(robot, side):
+    robot.advance(0.3)
+    names, q_goal = ARMS[side]
+    q0 = robot.joints_now(names)
+    mid = (q0 + np.array(q_goal)) / 2
+    robot.send_plan(7, names, [0.0, 1.0, 2.0], [q0, mid, q_goal])
+    robot.advance(0.1)
+    assert robot.plan_status.last.status == plan_status_t.EXECUTING
+    assert robot.plan_status.last.plan_id == 7
+    robot.advance(1.0)
+    assert 0.3 < robot.plan_status.last.progress < 0.8
+    robot.advance(2.0)
+    status = robot.plan_status.last
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    assert hand_error_to_planned_pose(robot, side, names, q_goal) < 0.02
+    assert_standing(robot)
+
+
+def test_stop_halts_a_running_plan_and_holds_the_posture(robot):
+    robot.advance(0.3)
+    names, q_goal = ARMS["left"]
+    q0 = robot.joints_now(names)
+    robot.send_plan(11, names, [0.0, 4.0], [q0, q_goal])
+    robot.advance(1.5)
+    robot.stop("operator pressed stop")
+    robot.advance(0.2)
+    held = robot.joints_now(names)
+    assert robot.plan_status.last.status == plan_status_t.STOPPED
+    assert robot.plan_status.last.plan_id == 11
+    assert "operator pressed stop" in robot.plan_status.last.reason
+    robot.advance(2.0)
+    assert np.max(np.abs(robot.joints_now(names) - held)) < 0.03
+    assert np.max(np.abs(robot.joints_now(names) - np.array(q_goal))) > 0.1  # it did not finish
+    assert_standing(robot)
+
+
+def refusal_cases(q0):
+    names = ARMS["left"][0]
+    far = q0.copy()
+    far[0] += 0.5
+    return {
+        "NaN": (names, [0.0, 1.0], [q0, [np.nan] * 4], "NaN"),
+        "inf": (names, [0.0, 1.0], [q0, [np.inf] * 4], "NaN or infinite"),
+        "unknown joint": (names[:3] + ["l_arm_wrist"], [0.0, 1.0], [q0, q0], "unknown joint(s) l_arm_wrist"),
+        "times": (names, [0.0, 1.0, 1.0], [q0, q0, q0], "times do not increase at knot 2"),
+        "start": (names, [0.0, 1.0], [far, far], "starts 0.500 from the current l_arm_shz"),
+        "limits": (names, [0.0, 1.0], [q0, [q0[0], q0[1], q0[2], 3.0]], "l_arm_elx = 3.000 at knot 1 is outside"),
+        "speed": (names, [0.0, 0.01], [q0, np.array(q0) + [0.0, 0.0, 0.0, 0.3]], "above its velocity limit"),
+    }
+
+
+@pytest.mark.parametrize("case", ["NaN", "inf", "unknown joint", "times", "start", "limits", "speed"])
+def test_bad_plans_are_refused_with_a_reason_and_the_robot_stays_up(robot, case):
+    robot.advance(0.3)
+    q0 = robot.joints_now(ARMS["left"][0])
+    names, times, positions, reason = refusal_cases(q0)[case]
+    before = robot.joints_now(ARMS["left"][0])
+    robot.send_plan(99, names, times, positions)
+    robot.advance(1.0)
+    status = robot.plan_status.last
+    assert status.status == plan_status_t.FAILED
+    assert status.plan_id == 99
+    assert reason in status.reason
+    assert np.max(np.abs(robot.joints_now(ARMS["left"][0]) - before)) < 0.02
+    assert_standing(robot)
+
+
+def test_undecodable_plan_bytes_are_reported_not_raised(robot):
+    robot.lcm.publish("COMMITTED_ROBOT_PLAN", b"garbage")
+    robot.advance(0.3)
+    assert robot.plan_status.last.status == plan_status_t.FAILED
+    assert "undecodable" in robot.plan_status.last.reason
+    assert_standing(robot)
+
+
+def test_joint_commands_to_balanced_joints_are_refused_but_grippers_work(robot):
+    robot.command(["l_arm_elx"], [1.0])
+    robot.gripper("left", True)
+    robot.advance(1.0)
+    assert robot.status.last.commands_rejected == 1
+    assert "follow(s) the balance controller" in robot.status.last.last_rejection
+    assert robot.status.last.commands_accepted == 1
+    closed = robot.sim.robot.hands["left"].gripper_closed
+    assert robot.joints_now(["l_finger_1_joint"])[0] == pytest.approx(closed, abs=0.005)
+    robot.gripper("left", False)
+    robot.advance(1.0)
+    assert robot.joints_now(["l_finger_1_joint"])[0] == pytest.approx(0.0, abs=0.005)
+    assert_standing(robot)
+
+
+def test_a_failing_qp_is_reported_torques_held_then_damped(robot, monkeypatch):
+    robot.advance(0.3)
+    controller = robot.sim.controller
+
+    def fail(data):
+        raise QpSolveError("injected failure")
+
+    monkeypatch.setattr(controller.qp.solver, "solve", fail)
+    robot.advance(0.02)
+    status = robot.plan_status.last
+    assert status.controller_ok is False
+    assert "injected failure" in status.reason
+    tau_context = controller.GetMyContextFromRoot(robot.simulator.get_context())
+    held = controller.GetOutputPort("actuation").Eval(tau_context).copy()
+    assert np.any(held != 0.0)
+    robot.advance(0.2)
+    damped = controller.GetOutputPort("actuation").Eval(tau_context)
+    assert np.linalg.norm(damped) < np.linalg.norm(held)
+    monkeypatch.undo()
+    robot.advance(0.2)
+    assert robot.plan_status.last.controller_ok is True
