@@ -58,8 +58,9 @@ def _add_demo(sub) -> None:
         "(the simulated robot with Meshcat on 127.0.0.1) and stop them together on Ctrl-C.",
     )
     p.add_argument("scenario", nargs="?", default="valve", help="scenario name in diagrams/ (default: valve)")
-    p.add_argument("--base", choices=["floating", "harnessed"], default="harnessed",
-                   help="robot base mode (default: harnessed, until the balance controller lands)")
+    p.add_argument("--base", choices=["floating", "harnessed"], default="floating",
+                   help="robot base mode: floating stands under the balance controller, "
+                   "harnessed hangs on joint servos (default: floating)")
     p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
     p.add_argument("--duration", type=_positive_or_zero, help="stop after this many wall seconds")
     p.set_defaults(run=_run_demo)

@@ -75,7 +75,7 @@ def demo_processes(scenario: str, *, base: str, meshcat_port: int | None) -> lis
     return [ProcessSpec("sim", sim)]
 
 
-def run_demo(scenario: str, *, base: str = "harnessed", meshcat_port: int | None = None,
+def run_demo(scenario: str, *, base: str = "floating", meshcat_port: int | None = None,
              duration: float | None = None, out=None) -> int:
     out = out or sys.stdout
     load_scenario(scenario)  # a bad scenario fails here, before any process starts

@@ -72,6 +72,7 @@ class Channels:
     plan_status: str = "PLAN_STATUS"
     gripper: str = "GRIPPER_COMMAND"
     stop: str = "STOP_COMMAND"
+    footsteps: str = "COMMITTED_FOOTSTEP_PLAN"
 
 
 @dataclass
@@ -81,6 +82,23 @@ class TaskGains:
     kp: float
     kd: float
     weight: float
+
+
+@dataclass
+class StepLimits:
+    """What one footstep may do, relative to the stance foot's sole frame."""
+
+    max_forward: float = 0.45
+    max_backward: float = 0.25
+    min_width: float = 0.15
+    """Lateral distance between the sole frames, toward the stepping side."""
+    max_width: float = 0.45
+    max_yaw: float = 0.8
+    max_height_change: float = 0.25
+    min_swing_height: float = 0.02
+    max_swing_height: float = 0.35
+    min_step_duration: float = 0.4
+    min_transfer_duration: float = 0.2
 
 
 @dataclass
@@ -99,6 +117,14 @@ class BalanceSettings:
     foot_damping: float = 20.0
     """Stance feet: commanded acceleration -foot_damping * velocity."""
     regularization: float = 1e-4
+    swing_foot: TaskGains = field(default_factory=lambda: TaskGains(kp=400.0, kd=40.0, weight=100.0))
+    walking_leg_posture_weight: float = 0.01
+    """Posture weight of the leg joints while walking (the feet lead them)."""
+    settle_duration: float = 1.0
+    """Double support after the last footstep before the plan succeeds."""
+    zmp_height: float | None = None
+    """CoM height for the ZMP planner; None uses the height at the start."""
+    steps: StepLimits = field(default_factory=StepLimits)
 
     def validate(self) -> None:
         if not 0.0 < self.control_period <= 0.01:

@@ -22,10 +22,11 @@ from pydrake.systems.framework import Context, DiscreteValues, EventStatus, Leaf
 
 from drake_director.control.plans import JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
+from drake_director.control.walking import WalkingPlan, check_steps, decode_footsteps, plan_walking
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
-from drake_director.lcmtypes import joint_trajectory_t, plan_status_t, robot_stop_t
+from drake_director.lcmtypes import footstep_plan_t, joint_trajectory_t, plan_status_t, robot_stop_t
 from drake_director.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
@@ -101,12 +102,20 @@ class WholeBodyController(LeafSystem):
         if handle is not None:
             subscribe(handle, robot.channels.plan, lambda d: self._inbox.append(("plan", d)))
             subscribe(handle, robot.channels.stop, lambda d: self._inbox.append(("stop", d)))
+            subscribe(handle, robot.channels.footsteps, lambda d: self._inbox.append(("footsteps", d)))
             self.DeclarePeriodicPublishEvent(0.05, 0.0, self._publish_status)
         self._refs: BalanceReferences | None = None
         self._plan: JointTrajectoryPlan | None = None
+        self._walk: WalkingPlan | None = None
+        self._X_FS = {side: self.qp.plant.GetFrameByName(f.sole_frame).GetFixedPoseInBodyFrame()
+                      for side, f in robot.feet.items()}
+        self._leg_joints = np.array(sorted({i for side, f in robot.feet.items()
+                                            for i in self._leg_joint_indices(f.link)}), dtype=int)
         self._plan_start = 0.0
         self._failures = 0
         self._t = 0.0
+        self._standing_height: float | None = None
+        self._fallen = False
 
     # --- state mapping ---------------------------------------------------------
     def _set_model_state(self, x: np.ndarray) -> np.ndarray:
@@ -149,31 +158,88 @@ class WholeBodyController(LeafSystem):
             try:
                 if kind == "plan":
                     self._start_plan(joint_trajectory_t.decode(data), t, q_joints)
+                elif kind == "footsteps":
+                    self._start_walking(footstep_plan_t.decode(data), t)
                 else:
                     self._stop(robot_stop_t.decode(data), q_joints)
             except (ValueError, IndexError) as e:  # undecodable bytes
                 self._report(-1, plan_status_t.FAILED, f"undecodable {kind} message ({e})")
 
+    def _busy(self) -> str:
+        running = self._plan or self._walk
+        if running is None:
+            return ""
+        return f"the robot is executing plan {running.plan_id}; stop it or wait for it to finish"
+
     def _start_plan(self, msg: joint_trajectory_t, t: float, q_joints: np.ndarray) -> None:
         try:
+            if busy := self._busy():
+                raise PlanRefused(f"plan {msg.plan_id}: {busy}")
             plan = check_joint_trajectory(msg, self._sim, q_joints, self._start_tolerance)
         except PlanRefused as e:
             _log.warning("refused plan: %s", e)
-            self._report(int(msg.plan_id), plan_status_t.FAILED, str(e))
+            self._report(int(msg.plan_id), plan_status_t.FAILED, str(e), "joint_trajectory")
             return
-        if self._plan is not None:
-            _log.info("plan %d replaces plan %d", plan.plan_id, self._plan.plan_id)
         self._plan = plan
         self._plan_start = t
         self._report(plan.plan_id, plan_status_t.EXECUTING, "", "joint_trajectory")
+
+    def _soles(self) -> dict:
+        qp = self.qp
+        return {side: qp.frame_pose(qp.feet[side]) @ self._X_FS[side] for side in qp.sides}
+
+    def _start_walking(self, msg: footstep_plan_t, t: float) -> None:
+        qp = self.qp
+        settings = self.robot.balance
+        try:
+            if busy := self._busy():
+                raise PlanRefused(f"footstep plan {msg.plan_id}: {busy}")
+            steps = decode_footsteps(msg, qp.sides)
+            soles = self._soles()
+            check_steps(int(msg.plan_id), steps, soles, settings.steps)
+            walk = plan_walking(int(msg.plan_id), steps, soles, self._X_FS, qp.com(), qp.com_velocity(),
+                                t, settings.settle_duration, settings.zmp_height)
+        except PlanRefused as e:
+            _log.warning("refused footstep plan: %s", e)
+            self._report(int(msg.plan_id), plan_status_t.FAILED, str(e), "footsteps")
+            return
+        self._walk = walk
+        self._plan_start = t
+        self._report(walk.plan_id, plan_status_t.EXECUTING, "", "footsteps")
+
+    def _leg_joint_indices(self, foot_link: str) -> list[int]:
+        """Robot-file indices of the joints between the base and a foot."""
+        plant = self.qp.plant
+        inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j)
+                   for j in plant.GetJointIndices()}
+        body = plant.GetBodyByName(foot_link)
+        base = plant.GetBodyByName(self.robot.base_link).index()
+        index = self._ctrl.index
+        out = []
+        while body.index() != base and body.index() in inboard:
+            joint = inboard[body.index()]
+            if joint.name() in index:
+                out.append(index[joint.name()])
+            body = joint.parent_body()
+        return out
 
     def _stop(self, msg: robot_stop_t, q_joints: np.ndarray) -> None:
         refs = self._refs
         refs.q_posture = q_joints.copy()
         refs.v_posture[:] = 0.0
         refs.posture_weight[:] = 1.0
-        plan_id = self._plan.plan_id if self._plan is not None else -1
+        running = self._plan or self._walk
+        plan_id = running.plan_id if running is not None else -1
         self._plan = None
+        if self._walk is not None:
+            # Put the swing foot down where it is and balance between the feet.
+            self._walk = None
+            refs.stance = {side: True for side in self.qp.sides}
+            refs.swing = {}
+            support = self.qp.support_points(refs.stance)
+            refs.com = np.array([*support[:2].mean(axis=1), self.qp.com()[2]])
+            refs.com_velocity[:] = 0.0
+            refs.com_acceleration[:] = 0.0
         self._report(plan_id, plan_status_t.STOPPED, msg.reason or "stop command")
 
     def _report(self, plan_id: int, status: int, reason: str, plan_type: str | None = None) -> None:
@@ -194,7 +260,9 @@ class WholeBodyController(LeafSystem):
         if self._refs is None:
             self._refs = self._initial_references(q_joints)
         self._handle_messages(t, q_joints)
+        self._check_fallen()
         self._track_plan(t, q_joints)
+        self._track_walking(t, q_joints)
         tau_out = discrete_state.get_mutable_vector(self._tau).get_mutable_value()
         start = time.perf_counter()
         try:
@@ -211,7 +279,7 @@ class WholeBodyController(LeafSystem):
                 tau_out[:] = np.clip(damp, -self.qp.effort_limit, self.qp.effort_limit)[self._to_sim]
             return EventStatus.Succeeded()
         self.status.qp_solve_ms.append(1e3 * (time.perf_counter() - start))
-        if not self.status.controller_ok:
+        if not self.status.controller_ok and not self._fallen:
             self.status.controller_ok = True
             self.status.reason = ""
         self._failures = 0
@@ -240,6 +308,49 @@ class WholeBodyController(LeafSystem):
                 else:
                     self._report(plan.plan_id, plan_status_t.FAILED,
                                  f"did not reach the final posture (error {error:.3f} rad)")
+
+    def _check_fallen(self) -> None:
+        """A base far below its standing height above the feet means a fall:
+        the running plan fails and the status says so."""
+        qp = self.qp
+        height = qp.frame_pose(qp.base).translation()[2] - min(
+            X.translation()[2] for X in self._soles().values())
+        if self._standing_height is None:
+            self._standing_height = height
+        fallen = height < 0.6 * self._standing_height
+        if fallen and not self._fallen:
+            running = self._plan or self._walk
+            self._plan = self._walk = None
+            self.status.controller_ok = False
+            self._report(running.plan_id if running else -1, plan_status_t.FAILED,
+                         f"the robot fell (base {height:.2f} m above its feet); help it up or reset the sim")
+        self._fallen = fallen
+
+    def _track_walking(self, t: float, q_joints: np.ndarray) -> None:
+        walk, refs = self._walk, self._refs
+        if walk is None:
+            return
+        phase = walk.phase_at(t)
+        refs.stance = {side: side != phase.swing for side in self.qp.sides}
+        refs.swing = {} if phase.swing is None else {phase.swing: walk.swing_target(phase, t)}
+        tc = min(t, walk.duration)
+        z, zd, zdd = (walk.com_z.EvalDerivative(tc, k)[0, 0] for k in range(3))
+        refs.com = np.array([*walk.com_xy.value(tc).ravel(), z])
+        refs.com_velocity = np.array([*walk.com_xy_dot.value(tc).ravel(), zd])
+        refs.com_acceleration = np.array([*walk.com_xy_ddot.value(tc).ravel(), zdd])
+        R = RotationMatrix.MakeZRotation(walk.yaw.value(tc)[0, 0])
+        refs.R_pelvis = refs.R_torso = R
+        refs.posture_weight[:] = 1.0
+        refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
+        self.status.progress = min(1.0, (t - self._plan_start) / (walk.duration - self._plan_start))
+        if t >= walk.duration:
+            self._walk = None
+            refs.swing = {}
+            refs.com_velocity[:] = 0.0
+            refs.com_acceleration[:] = 0.0
+            refs.q_posture = q_joints.copy()
+            refs.posture_weight[:] = 1.0
+            self._report(walk.plan_id, plan_status_t.SUCCEEDED, "")
 
     def _publish_status(self, context: Context | None) -> EventStatus:
         st = self.status

@@ -208,8 +208,9 @@ class WholeBodyQp:
                     err = np.concatenate([_rotation_error(target.X_WF.rotation().matrix(),
                                                           X.rotation().matrix()),
                                           target.X_WF.translation() - X.translation()])
-                    a_des = target.A_WF + 400.0 * err + 40.0 * (target.V_WF - V)
-                    add_task(J6, a_des - bias6, 100.0)
+                    gains = s.swing_foot
+                    a_des = target.A_WF + gains.kp * err + gains.kd * (target.V_WF - V)
+                    add_task(J6, a_des - bias6, gains.weight)
             row += 6
             col += 4 * k
 

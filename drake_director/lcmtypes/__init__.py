@@ -4,6 +4,7 @@ DO NOT MODIFY BY HAND!!!!
 lcm-gen 1.5.3
 """
 
+from .footstep_plan_t import footstep_plan_t as footstep_plan_t
 from .gripper_command_t import gripper_command_t as gripper_command_t
 from .joint_command_t import joint_command_t as joint_command_t
 from .joint_trajectory_t import joint_trajectory_t as joint_trajectory_t

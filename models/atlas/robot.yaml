@@ -93,3 +93,4 @@ channels:
   plan_status: PLAN_STATUS
   gripper: GRIPPER_COMMAND
   stop: STOP_COMMAND
+  footsteps: COMMITTED_FOOTSTEP_PLAN

@@ -1,0 +1,250 @@
+"""Walking from a footstep plan: checks, ZMP-planned CoM, swing-foot trajectories.
+
+A footstep plan becomes a timeline of phases. Each step is a weight
+transfer in double support (the ZMP moves onto the stance foot) followed by
+a single-support swing of the other foot; after the last step the ZMP moves
+between the feet and the robot settles. Drake's ZmpPlanner turns the ZMP
+timeline into a CoM trajectory (with its acceleration as feed-forward for
+the QP); swing feet follow smooth trajectories that clear the higher of
+their start and goal by the step's swing height.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.planning import ZmpPlanner
+from pydrake.trajectories import PiecewisePolynomial
+
+from drake_director.control.plans import PlanRefused
+from drake_director.control.whole_body_qp import FootTarget
+from drake_director.lcmtypes import footstep_plan_t
+from drake_director.robot_config import StepLimits
+
+
+@dataclass
+class Footstep:
+    side: str
+    X_WS: RigidTransform
+    """Where the foot's sole frame lands (level, with the step's yaw)."""
+    swing_height: float
+    step_duration: float
+    transfer_duration: float
+
+
+@dataclass
+class Phase:
+    start: float
+    end: float
+    swing: str | None
+    """The foot in the air, or None in double support."""
+    swing_position: PiecewisePolynomial | None = None
+    yaw_start: float = 0.0
+    yaw_end: float = 0.0
+
+
+@dataclass
+class WalkingPlan:
+    plan_id: int
+    phases: list[Phase]
+    com_xy: PiecewisePolynomial
+    com_xy_dot: PiecewisePolynomial
+    com_xy_ddot: PiecewisePolynomial
+    com_z: PiecewisePolynomial
+    yaw: PiecewisePolynomial
+    """Heading of the pelvis: the mean of the feet's yaws."""
+    X_FS: dict[str, RigidTransform]
+    """Sole frame in the foot link frame, per side."""
+    steps: list[Footstep]
+
+    @property
+    def duration(self) -> float:
+        return self.phases[-1].end
+
+    def phase_at(self, t: float) -> Phase:
+        for phase in self.phases:
+            if t < phase.end:
+                return phase
+        return self.phases[-1]
+
+    def swing_target(self, phase: Phase, t: float) -> FootTarget:
+        """Desired pose and motion of the swinging foot's link frame."""
+        s = min(max(t, phase.start), phase.end)
+        p = phase.swing_position.value(s).ravel()
+        pd = phase.swing_position.EvalDerivative(s, 1).ravel()
+        pdd = phase.swing_position.EvalDerivative(s, 2).ravel()
+        T = phase.end - phase.start
+        u = (s - phase.start) / T
+        blend = u * u * (3 - 2 * u)
+        blend_d = 6 * u * (1 - u) / T
+        blend_dd = (6 - 12 * u) / (T * T)
+        dyaw = _wrap(phase.yaw_end - phase.yaw_start)
+        yaw = phase.yaw_start + blend * dyaw
+        X_WS = RigidTransform(RotationMatrix.MakeZRotation(yaw), p)
+        X_WF = X_WS @ self.X_FS[phase.swing].inverse()
+        # The foot origin is offset from the sole frame; its velocity follows
+        # from the yaw rate (small) and is neglected, the position gain fixes it.
+        V = np.concatenate([[0.0, 0.0, blend_d * dyaw], pd])
+        A = np.concatenate([[0.0, 0.0, blend_dd * dyaw], pdd])
+        return FootTarget(X_WF, V, A)
+
+
+def _wrap(angle: float) -> float:
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+def _yaw(R: RotationMatrix) -> float:
+    return RollPitchYaw(R).yaw_angle()
+
+
+def decode_footsteps(msg: footstep_plan_t, sides: list[str]) -> list[Footstep]:
+    """Footsteps from a message, refusing malformed ones."""
+    if msg.num_steps < 1:
+        raise PlanRefused(f"footstep plan {msg.plan_id}: has no steps")
+    values = np.concatenate([np.ravel(msg.position), msg.yaw, msg.swing_height,
+                             msg.step_duration, msg.transfer_duration])
+    if not np.all(np.isfinite(values)):
+        raise PlanRefused(f"footstep plan {msg.plan_id}: contains NaN or infinite values")
+    steps = []
+    for k in range(msg.num_steps):
+        if msg.side[k] not in sides:
+            raise PlanRefused(f"footstep plan {msg.plan_id}: step {k} names foot '{msg.side[k]}'; "
+                              f"feet are {', '.join(sides)}")
+        X = RigidTransform(RotationMatrix.MakeZRotation(msg.yaw[k]), np.asarray(msg.position[k]))
+        steps.append(Footstep(msg.side[k], X, msg.swing_height[k], msg.step_duration[k],
+                              msg.transfer_duration[k]))
+    return steps
+
+
+def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTransform],
+                limits: StepLimits) -> None:
+    """Refuses steps the robot cannot take from where its feet are."""
+    where = dict(soles)
+    if set(soles) != {"left", "right"}:
+        raise PlanRefused(f"footstep plan {plan_id}: walking needs a robot with a left and a right foot")
+    left, right = "left", "right"
+
+    previous = None
+    for k, step in enumerate(steps):
+        name = f"footstep plan {plan_id}: step {k} ({step.side})"
+        if step.side == previous:
+            raise PlanRefused(f"{name}: steps must alternate feet")
+        previous = step.side
+        if step.step_duration < limits.min_step_duration:
+            raise PlanRefused(f"{name}: step duration {step.step_duration:g} s is below "
+                              f"{limits.min_step_duration:g} s")
+        if step.transfer_duration < limits.min_transfer_duration:
+            raise PlanRefused(f"{name}: transfer duration {step.transfer_duration:g} s is below "
+                              f"{limits.min_transfer_duration:g} s")
+        if not limits.min_swing_height <= step.swing_height <= limits.max_swing_height:
+            raise PlanRefused(f"{name}: swing height {step.swing_height:g} m is outside "
+                              f"[{limits.min_swing_height:g}, {limits.max_swing_height:g}]")
+        stance = right if step.side == left else left
+        X_stance = where[stance]
+        p = X_stance.inverse() @ step.X_WS.translation()
+        lateral = p[1] if step.side == left else -p[1]
+        if not -limits.max_backward <= p[0] <= limits.max_forward:
+            raise PlanRefused(f"{name}: {p[0]:+.2f} m forward of the stance foot is outside "
+                              f"[-{limits.max_backward:g}, {limits.max_forward:g}]")
+        if not limits.min_width <= lateral <= limits.max_width:
+            raise PlanRefused(f"{name}: {lateral:.2f} m beside the stance foot is outside "
+                              f"[{limits.min_width:g}, {limits.max_width:g}] (feet would cross or "
+                              "split)")
+        if abs(p[2]) > limits.max_height_change:
+            raise PlanRefused(f"{name}: a {p[2]:+.2f} m height change exceeds "
+                              f"{limits.max_height_change:g} m")
+        dyaw = _wrap(_yaw(step.X_WS.rotation()) - _yaw(X_stance.rotation()))
+        if abs(dyaw) > limits.max_yaw:
+            raise PlanRefused(f"{name}: turns {dyaw:+.2f} rad from the stance foot, more than "
+                              f"{limits.max_yaw:g}")
+        where[step.side] = step.X_WS
+
+
+def plan_walking(
+    plan_id: int,
+    steps: list[Footstep],
+    soles: dict[str, RigidTransform],
+    X_FS: dict[str, RigidTransform],
+    com: np.ndarray,
+    com_velocity: np.ndarray,
+    t0: float,
+    settle: float,
+    zmp_height: float | None = None,
+) -> WalkingPlan:
+    """The walking timeline for ``steps``, starting at time t0 from the
+    current sole poses and CoM."""
+    where = {side: X for side, X in soles.items()}
+    sides = list(soles)
+
+    # The CoM rides at `height` above the lower foot: stepping up it rises
+    # while the lower foot swings up, stepping down it lowers while the
+    # swinging foot reaches down, so neither leg has to over-extend.
+    def floor() -> float:
+        z = [X.translation()[2] for X in where.values()]
+        # The lower leg, crouched at the nominal height, can extend a little.
+        return min(z) + min(0.5 * (max(z) - min(z)), 0.04)
+
+    t = t0
+    zmp_t = [t]
+    zmp_p = [com[:2].copy()]
+    floor0 = floor()
+    height = com[2] - floor0 if zmp_height is None else zmp_height
+    floor_t = [t]
+    floor_z = [floor0]
+    yaw_t = [t]
+    yaw_v = [np.mean([_yaw(X.rotation()) for X in where.values()])]
+    phases = []
+    for step in steps:
+        stance = next(s for s in sides if s != step.side)
+        stance_xy = where[stance].translation()[:2]
+        # Weight transfer onto the stance foot.
+        phases.append(Phase(t, t + step.transfer_duration, None))
+        t += step.transfer_duration
+        zmp_t.append(t)
+        zmp_p.append(stance_xy.copy())
+        floor_t.append(t)
+        floor_z.append(floor())
+        # Swing.
+        p0 = where[step.side].translation()
+        p1 = step.X_WS.translation()
+        top = max(p0[2], p1[2]) + step.swing_height
+        T = step.step_duration
+        knots = np.column_stack([
+            p0,
+            [*(p0[:2] + 0.15 * (p1[:2] - p0[:2])), top],
+            [*(p0[:2] + 0.85 * (p1[:2] - p0[:2])), top],
+            [*p1[:2], p1[2] - 0.003],  # press lightly onto the ground at touchdown
+        ])
+        times = [t, t + 0.3 * T, t + 0.7 * T, t + T]
+        swing = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+            times, knots, np.zeros(3), np.zeros(3))
+        phases.append(Phase(t, t + T, step.side, swing, _yaw(where[step.side].rotation()),
+                            _yaw(step.X_WS.rotation())))
+        t += T
+        zmp_t.append(t)
+        zmp_p.append(stance_xy.copy())
+        where[step.side] = step.X_WS
+        floor_t.append(t)
+        floor_z.append(floor())
+        yaw_t.append(t)
+        yaw_v.append(yaw_v[-1] + _wrap(np.mean([_yaw(X.rotation()) for X in where.values()]) - yaw_v[-1]))
+    # Back to double support, centred between the feet.
+    middle = np.mean([X.translation()[:2] for X in where.values()], axis=0)
+    t_mid = t + steps[-1].transfer_duration
+    phases.append(Phase(t, t_mid + settle, None))
+    zmp_t += [t_mid, t_mid + settle]
+    zmp_p += [middle, middle]
+    zmp = PiecewisePolynomial.FirstOrderHold(zmp_t, np.array(zmp_p).T)
+    planner = ZmpPlanner()
+    planner.Plan(zmp, np.concatenate([com[:2], com_velocity[:2]]), height)
+    floor_t.append(t_mid + settle)
+    floor_z.append(floor_z[-1])
+    yaw_t.append(t_mid + settle)
+    yaw_v.append(yaw_v[-1])
+    com_z = PiecewisePolynomial.CubicShapePreserving(
+        floor_t, (np.array(floor_z) + height)[None, :], True)
+    yaw = PiecewisePolynomial.CubicShapePreserving(yaw_t, np.array(yaw_v)[None, :], True)
+    return WalkingPlan(plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
+                       planner.get_nominal_comdd(), com_z, yaw, X_FS, steps)
