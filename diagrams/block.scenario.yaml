@@ -1,7 +1,7 @@
 # A 15 cm step in front of the robot, to step up onto and down from.
-# The block's near edge is 0.3 m ahead of the pelvis; it is 0.4 m deep.
+# The block's near edge is 0.25 m ahead of the pelvis; it is 0.4 m deep.
 name: block
-description: Flat ground with a 15 cm block 0.3 m ahead.
+description: Flat ground with a 15 cm block 0.25 m ahead.
 robot: package://drake_director_models/atlas/robot.yaml
 base: floating
 directives:
@@ -18,4 +18,4 @@ directives:
       parent: world
       child: block::block
       X_PC:
-        translation: [0.5, 0.0, 0.0]
+        translation: [0.45, 0.0, 0.0]

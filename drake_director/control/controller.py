@@ -22,7 +22,13 @@ from pydrake.systems.framework import Context, DiscreteValues, EventStatus, Leaf
 
 from drake_director.control.plans import JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
-from drake_director.control.walking import WalkingPlan, check_steps, decode_footsteps, plan_walking
+from drake_director.control.walking import (
+    WalkingPlan,
+    check_steps,
+    decode_footsteps,
+    plan_put_down,
+    plan_walking,
+)
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
@@ -167,7 +173,7 @@ class WholeBodyController(LeafSystem):
 
     def _busy(self) -> str:
         running = self._plan or self._walk
-        if running is None:
+        if running is None or (self._walk is not None and not self._walk.report):
             return ""
         return f"the robot is executing plan {running.plan_id}; stop it or wait for it to finish"
 
@@ -232,14 +238,17 @@ class WholeBodyController(LeafSystem):
         plan_id = running.plan_id if running is not None else -1
         self._plan = None
         if self._walk is not None:
-            # Put the swing foot down where it is and balance between the feet.
-            self._walk = None
-            refs.stance = {side: True for side in self.qp.sides}
-            refs.swing = {}
-            support = self.qp.support_points(refs.stance)
-            refs.com = np.array([*support[:2].mean(axis=1), self.qp.com()[2]])
-            refs.com_velocity[:] = 0.0
-            refs.com_acceleration[:] = 0.0
+            # Put a swinging foot straight down, then balance between the feet.
+            qp = self.qp
+            self._walk = plan_put_down(self._walk, self._t, self._soles(), qp.com(), qp.com_velocity(),
+                                       self.robot.balance.settle_duration)
+            if self._walk is None:
+                refs.stance = {side: True for side in qp.sides}
+                refs.swing = {}
+                support = qp.support_points(refs.stance)
+                refs.com = np.array([*support[:2].mean(axis=1), qp.com()[2]])
+                refs.com_velocity[:] = 0.0
+                refs.com_acceleration[:] = 0.0
         self._report(plan_id, plan_status_t.STOPPED, msg.reason or "stop command")
 
     def _report(self, plan_id: int, status: int, reason: str, plan_type: str | None = None) -> None:
@@ -342,7 +351,8 @@ class WholeBodyController(LeafSystem):
         refs.R_pelvis = refs.R_torso = R
         refs.posture_weight[:] = 1.0
         refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
-        self.status.progress = min(1.0, (t - self._plan_start) / (walk.duration - self._plan_start))
+        if walk.report:
+            self.status.progress = min(1.0, (t - self._plan_start) / (walk.duration - self._plan_start))
         if t >= walk.duration:
             self._walk = None
             refs.swing = {}
@@ -350,7 +360,8 @@ class WholeBodyController(LeafSystem):
             refs.com_acceleration[:] = 0.0
             refs.q_posture = q_joints.copy()
             refs.posture_weight[:] = 1.0
-            self._report(walk.plan_id, plan_status_t.SUCCEEDED, "")
+            if walk.report:
+                self._report(walk.plan_id, plan_status_t.SUCCEEDED, "")
 
     def _publish_status(self, context: Context | None) -> EventStatus:
         st = self.status

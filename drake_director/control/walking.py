@@ -58,6 +58,8 @@ class WalkingPlan:
     X_FS: dict[str, RigidTransform]
     """Sole frame in the foot link frame, per side."""
     steps: list[Footstep]
+    report: bool = True
+    """False for the put-down after a stop: its end is not a plan's success."""
 
     @property
     def duration(self) -> float:
@@ -182,9 +184,7 @@ def plan_walking(
     # while the lower foot swings up, stepping down it lowers while the
     # swinging foot reaches down, so neither leg has to over-extend.
     def floor() -> float:
-        z = [X.translation()[2] for X in where.values()]
-        # The lower leg, crouched at the nominal height, can extend a little.
-        return min(z) + min(0.5 * (max(z) - min(z)), 0.04)
+        return min(X.translation()[2] for X in where.values())
 
     t = t0
     zmp_t = [t]
@@ -248,3 +248,42 @@ def plan_walking(
     yaw = PiecewisePolynomial.CubicShapePreserving(yaw_t, np.array(yaw_v)[None, :], True)
     return WalkingPlan(plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
                        planner.get_nominal_comdd(), com_z, yaw, X_FS, steps)
+
+
+def plan_put_down(
+    walk: WalkingPlan,
+    t: float,
+    soles: dict[str, RigidTransform],
+    com: np.ndarray,
+    com_velocity: np.ndarray,
+    settle: float,
+    duration: float = 0.6,
+) -> WalkingPlan | None:
+    """After a stop in mid-swing: lower the swinging foot straight down to the
+    height it lifted from, then settle between the feet. None when no foot
+    is in the air."""
+    phase = walk.phase_at(t)
+    if phase.swing is None or t >= walk.duration:
+        return None
+    side = phase.swing
+    stance = next(s for s in soles if s != side)
+    p_now = soles[side].translation()
+    ground = phase.swing_position.value(phase.start).ravel()[2]
+    target = np.array([p_now[0], p_now[1], ground - 0.003])
+    down = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+        [t, t + duration], np.column_stack([p_now, target]), np.zeros(3), np.zeros(3))
+    yaw_now = _yaw(soles[side].rotation())
+    t1 = t + duration
+    stance_xy = soles[stance].translation()[:2]
+    middle = (stance_xy + target[:2]) / 2
+    zmp = PiecewisePolynomial.FirstOrderHold(
+        [t, t1, t1 + 0.4, t1 + 0.4 + settle], np.column_stack([stance_xy, stance_xy, middle, middle]))
+    height = com[2] - min(soles[stance].translation()[2], ground)
+    planner = ZmpPlanner()
+    planner.Plan(zmp, np.concatenate([com[:2], com_velocity[:2]]), height)
+    end = t1 + 0.4 + settle
+    com_z = PiecewisePolynomial.ZeroOrderHold([t, end], np.array([[com[2], com[2]]]))
+    yaw = PiecewisePolynomial.ZeroOrderHold([t, end], np.array([[walk.yaw.value(t)[0, 0]] * 2]))
+    phases = [Phase(t, t1, side, down, yaw_now, yaw_now), Phase(t1, end, None)]
+    return WalkingPlan(walk.plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
+                       planner.get_nominal_comdd(), com_z, yaw, walk.X_FS, [], report=False)

@@ -132,6 +132,10 @@ class WholeBodyQp:
         self._lb = np.concatenate([np.full(self.nv, -np.inf), np.zeros(self.n_beta)])
         self._ub = np.full(self.n, np.inf)
         self._diag = np.diag_indices(self.n)
+        self.limit_lookahead = 0.05
+        margin = 0.01
+        self._q_lower = self.joints.lower + margin
+        self._q_upper = self.joints.upper - margin
         self._A = np.zeros((self.n_eq, self.n))
         self._b = np.zeros(self.n_eq)
         self._C = np.zeros((self.n_in, self.n))
@@ -260,7 +264,17 @@ class WholeBodyQp:
         g[jr] -= w_post * a_post
 
         H[self._diag] += s.regularization
-        x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, self._lb, ub))
+        # Joint limits: accelerations that stop each joint before its limit
+        # within the look-ahead, q + v h + vdot h^2 / 2 in [lower, upper].
+        lb = self._lb
+        hla = self.limit_lookahead
+        qj = q[self.joints.q_index]
+        vj = v[jr]
+        lo = 2.0 * (self._q_lower - qj - vj * hla) / hla**2
+        hi = 2.0 * (self._q_upper - qj - vj * hla) / hla**2
+        lb[jr] = np.minimum(lo, hi)
+        ub[jr] = np.maximum(lo, hi)
+        x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         vdot, beta = x[:nv], x[nv:]
         tau = M[rows] @ vdot + h[rows] - JcW[rows] @ beta
         if not np.isfinite(tau.sum()):

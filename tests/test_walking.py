@@ -1,0 +1,172 @@
+"""Walking from footstep plans: forward, turning, a block, refusals, stop."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydrake.math import RollPitchYaw, RotationMatrix
+
+from drake_director.lcmtypes import plan_status_t
+from sim_helpers import InProcessSim
+from walking_helpers import footstep_message, sole_poses, turn_in_place_steps
+
+
+def walk(run: InProcessSim, msg, timeout: float) -> plan_status_t:
+    """Sends the plan and advances until it ends; returns the final status."""
+    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", msg.encode())
+    run.advance(0.1)
+    assert run.plan_status.last.status == plan_status_t.EXECUTING, run.plan_status.last.reason
+    t_end = run.simulator.get_context().get_time() + timeout
+    while run.simulator.get_context().get_time() < t_end:
+        run.advance(0.25)
+        if run.plan_status.last.status != plan_status_t.EXECUTING:
+            break
+    return run.plan_status.last
+
+
+def pelvis_pose(run):
+    X = run.sim.plant.GetBodyByName("pelvis").EvalPoseInWorld(run.plant_context())
+    return X.translation(), RollPitchYaw(X.rotation()).yaw_angle()
+
+
+def expected_pelvis(start_soles, start_pelvis_xy, steps):
+    """Where the pelvis should end: at the final feet as it stood over the first ones."""
+    mid0 = (start_soles["left"].translation() + start_soles["right"].translation())[:2] / 2
+    final = {side: None for side in ("left", "right")}
+    yaws = {}
+    for side, p, yaw in steps:
+        final[side] = np.asarray(p, dtype=float)
+        yaws[side] = yaw
+    for side in final:
+        if final[side] is None:
+            final[side] = start_soles[side].translation()
+            yaws[side] = 0.0
+    yaw = (yaws["left"] + yaws["right"]) / 2
+    offset = start_pelvis_xy - mid0
+    mid = (final["left"] + final["right"])[:2] / 2
+    return mid + RotationMatrix.MakeZRotation(yaw).matrix()[:2, :2] @ offset, yaw
+
+
+def assert_walked_to(run, soles0, pelvis0, steps, status):
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    xy, yaw = pelvis_pose(run)
+    want_xy, want_yaw = expected_pelvis(soles0, pelvis0[:2], steps)
+    assert np.linalg.norm(xy[:2] - want_xy) < 0.05
+    assert abs(yaw - want_yaw) < np.radians(5)
+    assert run.sim.controller.status.controller_ok
+    assert xy[2] > 0.8
+
+
+@pytest.fixture
+def robot():
+    run = InProcessSim(scenario="empty", base="floating")
+    run.advance(0.5)
+    return run
+
+
+def test_walks_six_steps_one_and_a_half_metres_forward(robot):
+    soles, (pelvis0, _) = sole_poses(robot), pelvis_pose(robot)
+    yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
+    x0 = soles["left"].translation()[0]
+    steps = [(side, [x0 + 0.25 * (k + 1), yl if side == "left" else yr, 0.0], 0.0)
+             for k, side in enumerate(["left", "right"] * 3)]
+    status = walk(robot, footstep_message(1, steps), 20.0)
+    assert_walked_to(robot, soles, pelvis0, steps, status)
+    assert pelvis_pose(robot)[0][0] > 1.3
+
+
+def test_turns_ninety_degrees_in_place(robot):
+    soles, (pelvis0, _) = sole_poses(robot), pelvis_pose(robot)
+    steps = turn_in_place_steps(soles, np.pi / 2, 3)
+    status = walk(robot, footstep_message(2, steps), 20.0)
+    assert_walked_to(robot, soles, pelvis0, steps, status)
+
+
+def test_steps_up_onto_and_down_from_a_15cm_block():
+    run = InProcessSim(scenario="block", base="floating")
+    run.advance(0.5)
+    soles, (pelvis0, _) = sole_poses(run), pelvis_pose(run)
+    yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
+    # Block from x = 0.25 to 0.65, 15 cm tall; feet land fully on and past it.
+    up = [("left", [0.41, yl, 0.15], 0.0), ("right", [0.41, yr, 0.15], 0.0)]
+    status = walk(run, footstep_message(3, up, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    for frame in sole_poses(run).values():
+        assert frame.translation()[2] == pytest.approx(0.15, abs=0.01)
+    assert pelvis_pose(run)[0][2] > 0.95
+    down = [("left", [0.81, yl, 0.0], 0.0), ("right", [0.81, yr, 0.0], 0.0)]
+    status = walk(run, footstep_message(4, down, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
+    assert_walked_to(run, soles, pelvis0, up + down, status)
+    for frame in sole_poses(run).values():
+        assert frame.translation()[2] == pytest.approx(0.0, abs=0.01)
+
+
+def refusal(soles, case):
+    yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
+    x = soles["left"].translation()[0]
+    cases = {
+        "too long": ([("left", [x + 0.8, yl, 0.0], 0.0)], {}, "forward of the stance foot is outside"),
+        "crossing": ([("left", [x + 0.2, yr - 0.1, 0.0], 0.0)], {}, "feet would cross"),
+        "too high": ([("left", [x + 0.2, yl, 0.4], 0.0)], {}, "height change exceeds"),
+        "turn": ([("left", [x + 0.1, yl, 0.0], 1.5)], {}, "turns +1.50 rad"),
+        "same foot": ([("left", [x + 0.2, yl, 0.0], 0.0), ("left", [x + 0.4, yl, 0.0], 0.0)], {},
+                      "steps must alternate feet"),
+        "fast": ([("left", [x + 0.2, yl, 0.0], 0.0)], {"step_duration": 0.05}, "step duration 0.05 s"),
+        "NaN": ([("left", [x + 0.2, np.nan, 0.0], 0.0)], {}, "NaN"),
+        "unknown foot": ([("middle", [x + 0.2, 0.0, 0.0], 0.0)], {}, "names foot 'middle'"),
+    }
+    return cases[case]
+
+
+@pytest.mark.parametrize("case", ["too long", "crossing", "too high", "turn", "same foot", "fast",
+                                  "NaN", "unknown foot"])
+def test_impossible_footstep_plans_are_refused_and_the_robot_stays(robot, case):
+    soles = sole_poses(robot)
+    steps, timing, reason = refusal(soles, case)
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(9, steps, **timing).encode())
+    robot.advance(0.5)
+    status = robot.plan_status.last
+    assert status.status == plan_status_t.FAILED
+    assert status.plan_type == "footsteps"
+    assert reason in status.reason
+    after = sole_poses(robot)
+    for side in soles:
+        assert np.linalg.norm(after[side].translation() - soles[side].translation()) < 0.005
+    assert robot.sim.controller.status.controller_ok
+
+
+def test_a_plan_is_refused_while_another_runs(robot):
+    soles = sole_poses(robot)
+    yl = soles["left"].translation()[1]
+    x = soles["left"].translation()[0]
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN",
+                      footstep_message(20, [("left", [x + 0.2, yl, 0.0], 0.0)]).encode())
+    robot.advance(0.2)
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN",
+                      footstep_message(21, [("left", [x + 0.1, yl, 0.0], 0.0)]).encode())
+    robot.advance(0.1)
+    assert robot.plan_status.last.plan_id == 21
+    assert "executing plan 20" in robot.plan_status.last.reason
+
+
+def test_stop_while_walking_puts_the_foot_down_and_balances(robot):
+    soles = sole_poses(robot)
+    yl = soles["left"].translation()[1]
+    x = soles["left"].translation()[0]
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(
+        30, [("left", [x + 0.3, yl, 0.0], 0.0)], swing_height=0.1, step_duration=1.5).encode())
+    robot.advance(0.6 + 0.5)  # mid-swing
+    lifted = sole_poses(robot)["left"].translation()
+    assert lifted[2] > 0.05
+    robot.stop("operator stop")
+    robot.advance(0.2)
+    assert robot.plan_status.last.status == plan_status_t.STOPPED
+    robot.advance(2.0)
+    # Put down about where it was stopped, not where the plan was going.
+    landed = sole_poses(robot)["left"].translation()
+    assert np.linalg.norm(landed[:2] - lifted[:2]) < 0.05
+    assert robot.plan_status.last.status == plan_status_t.STOPPED
+    for frame in sole_poses(robot).values():
+        assert frame.translation()[2] == pytest.approx(0.0, abs=0.01)
+    assert robot.sim.controller.status.controller_ok
+    assert pelvis_pose(robot)[0][2] > 0.8
