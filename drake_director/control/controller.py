@@ -63,8 +63,8 @@ class ControllerStatus:
     progress: float = 0.0
     reason: str = ""
     controller_ok: bool = True
-    qp_solve_ms: list[float] = field(default_factory=list)
-    """Wall time of every QP solve (assembly included), for benchmarks."""
+    tick_ms: list[float] = field(default_factory=list)
+    """Wall time of every QP tick (assembly and solve), for benchmarks."""
 
 
 class WholeBodyController(LeafSystem):
@@ -287,7 +287,7 @@ class WholeBodyController(LeafSystem):
                 damp = -5.0 * v[self.qp.actuated_rows]
                 tau_out[:] = np.clip(damp, -self.qp.effort_limit, self.qp.effort_limit)[self._to_sim]
             return EventStatus.Succeeded()
-        self.status.qp_solve_ms.append(1e3 * (time.perf_counter() - start))
+        self.status.tick_ms.append(1e3 * (time.perf_counter() - start))
         if not self.status.controller_ok and not self._fallen:
             self.status.controller_ok = True
             self.status.reason = ""

@@ -16,6 +16,7 @@ from the robot file, so it never reads the simulator's internals.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -133,6 +134,8 @@ class WholeBodyQp:
         self._ub = np.full(self.n, np.inf)
         self._diag = np.diag_indices(self.n)
         self.limit_lookahead = 0.05
+        self.solve_ms: list[float] = []
+        """Wall time of each solver call (not the assembly), for benchmarks."""
         margin = 0.01
         self._q_lower = self.joints.lower + margin
         self._q_upper = self.joints.upper - margin
@@ -274,7 +277,9 @@ class WholeBodyQp:
         hi = 2.0 * (self._q_upper - qj - vj * hla) / hla**2
         lb[jr] = np.minimum(lo, hi)
         ub[jr] = np.maximum(lo, hi)
+        start = time.perf_counter()
         x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
+        self.solve_ms.append(1e3 * (time.perf_counter() - start))
         vdot, beta = x[:nv], x[nv:]
         tau = M[rows] @ vdot + h[rows] - JcW[rows] @ beta
         if not np.isfinite(tau.sum()):

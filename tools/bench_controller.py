@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Benchmark: the balance controller closed loop, in sim time.
+
+Runs, each several times (median reported, with the spread as noise):
+- plant alone: the floating robot standing on joint servos, no QP;
+- standing: 10 s under the whole-body QP controller;
+- reach: a 2 s left-arm joint-space plan and 1 s of settling;
+- walking: 6 steps, 1.5 m forward;
+and times the QP solver alone (p50/p95 over the standing runs; every
+backend is measured on 2 s of standing so the default is chosen by data).
+Prints one JSON object as its last line.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from pydrake.systems.analysis import Simulator  # noqa: E402
+
+from drake_director.control.qp_solvers import SOLVERS  # noqa: E402
+from drake_director.lcmtypes import plan_status_t  # noqa: E402
+from drake_director.scenario import load_scenario  # noqa: E402
+from drake_director.sim.builder import build_sim  # noqa: E402
+from sim_helpers import InProcessSim  # noqa: E402
+from walking_helpers import footstep_message, sole_poses  # noqa: E402
+
+RUNS = 3
+
+
+def timed_advance(simulator, seconds: float) -> float:
+    t0 = simulator.get_context().get_time()
+    start = time.perf_counter()
+    simulator.AdvanceTo(t0 + seconds)
+    return seconds / (time.perf_counter() - start)
+
+
+def plant_alone() -> float:
+    sim = build_sim(load_scenario("empty", base="floating"), None, control="servo")
+    simulator = Simulator(sim.diagram)
+    simulator.Initialize()
+    return timed_advance(simulator, 10.0)
+
+
+def standing(solver: str = "proxqp", seconds: float = 10.0) -> tuple[float, list[float], list[float]]:
+    sim = build_sim(load_scenario("empty", base="floating"), None, qp_solver=solver)
+    simulator = Simulator(sim.diagram)
+    simulator.Initialize()
+    rtf = timed_advance(simulator, seconds)
+    return rtf, sim.controller.qp.solve_ms, sim.controller.status.tick_ms
+
+
+def reach() -> float:
+    run = InProcessSim(scenario="empty", base="floating")
+    run.advance(0.3)
+    names = ["l_arm_shz", "l_arm_shx", "l_arm_ely", "l_arm_elx"]
+    q0 = run.joints_now(names)
+    run.send_plan(1, names, [0.0, 2.0], [q0, [-0.1, -0.5, 1.0, 1.0]])
+    rtf = timed_advance(run.simulator, 3.0)
+    run.lcm.handle_timeout(0)
+    return rtf
+
+
+def walking() -> float:
+    run = InProcessSim(scenario="empty", base="floating")
+    run.advance(0.5)
+    soles = sole_poses(run)
+    y = {side: soles[side].translation()[1] for side in soles}
+    x0 = soles["left"].translation()[0]
+    steps = [(side, [x0 + 0.25 * (k + 1), y[side], 0.0], 0.0)
+             for k, side in enumerate(["left", "right"] * 3)]
+    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    run.advance(0.05)
+    rtf = timed_advance(run.simulator, 10.0)
+    run.advance(0.5)
+    if run.plan_status.last.status != plan_status_t.SUCCEEDED:
+        raise SystemExit(f"bench_controller: the walk did not succeed: {run.plan_status.last.reason}")
+    return rtf
+
+
+def median_and_noise(values: list[float]) -> tuple[float, float]:
+    m = statistics.median(values)
+    return m, (max(values) - min(values)) / m
+
+
+def main() -> int:
+    plant = [plant_alone() for _ in range(RUNS)]
+    stand_runs = [standing() for _ in range(RUNS)]
+    stand = [r for r, _, _ in stand_runs]
+    solve = np.concatenate([s for _, s, _ in stand_runs])
+    tick = np.concatenate([t for _, _, t in stand_runs])
+    reach_runs = [reach() for _ in range(RUNS)]
+    walk_runs = [walking() for _ in range(RUNS)]
+    backends = {}
+    for name in SOLVERS:
+        _, s, _ = standing(name, 2.0)
+        backends[name] = round(float(np.median(s)), 3)
+    out = {}
+    noise = {}
+    for key, values in (("plant_alone_rtf", plant), ("standing_rtf", stand), ("reach_rtf", reach_runs),
+                        ("walking_rtf", walk_runs)):
+        m, n = median_and_noise(values)
+        out[key] = round(m, 3)
+        noise[key] = round(100 * n, 1)
+    out["standing_to_plant_ratio"] = round(out["standing_rtf"] / out["plant_alone_rtf"], 3)
+    out["qp_solve_p50_ms"] = round(float(np.percentile(solve, 50)), 3)
+    out["qp_solve_p95_ms"] = round(float(np.percentile(solve, 95)), 3)
+    out["qp_tick_p50_ms"] = round(float(np.percentile(tick, 50)), 3)
+    out["qp_tick_p95_ms"] = round(float(np.percentile(tick, 95)), 3)
+    out["solver_p50_ms"] = backends
+    out["noise_pct"] = noise
+    out["control_period_s"] = 0.002
+    print(f"standing {out['standing_rtf']}x (plant alone {out['plant_alone_rtf']}x), "
+          f"reach {out['reach_rtf']}x, walking {out['walking_rtf']}x, "
+          f"QP solve p50 {out['qp_solve_p50_ms']} ms")
+    print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
