@@ -1,0 +1,83 @@
+"""Grasp the valve handle with the left gripper and turn the valve a quarter turn."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RotationMatrix
+
+from conftest import ROOT
+from drake_director.lcmtypes import plan_status_t
+from ik_helpers import ArmIk
+from sim_helpers import InProcessSim
+
+# Palm toward the wall (+x), fingers closing vertically across the rim's top.
+R_GRASP_AT_TOP = RotationMatrix(np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]))
+RIM_RADIUS = 0.18
+
+
+@pytest.fixture
+def near_valve(tmp_path) -> InProcessSim:
+    """The valve scenario with the wall moved within the left arm's reach."""
+    text = (ROOT / "diagrams" / "valve.scenario.yaml").read_text()
+    text = text.replace("translation: [1.0, 0.0, 0.0]", "translation: [0.8, 0.0, 0.0]")
+    text = text.replace("translation: [0.0, -0.15, 1.1]", "translation: [0.0, -0.3, 0.9]")
+    path = Path(tmp_path) / "valve_near.scenario.yaml"
+    path.write_text(text)
+    run = InProcessSim(scenario=str(path), base="floating")
+    run.advance(0.5)
+    return run
+
+
+def run_plan(run: InProcessSim, plan_id: int, arm, targets, duration: float) -> plan_status_t:
+    start = run.joints_now(arm)
+    positions = [start, *targets]
+    run.send_plan(plan_id, arm, np.linspace(0.0, duration, len(positions)), positions)
+    for _ in range(int((duration + 3.0) / 0.1)):
+        run.advance(0.1)
+        status = run.plan_status.last
+        if status.plan_id == plan_id and status.status != plan_status_t.EXECUTING:
+            return status
+    return run.plan_status.last
+
+
+def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):
+    run = near_valve
+    plant, context = run.sim.plant, run.plant_context()
+    valve = plant.GetJointByName("valve_joint")
+    X_WM = plant.GetFrameByName("mount", plant.GetModelInstanceByName("valve")).CalcPoseInWorld(context)
+    center = X_WM @ np.array([0.0, 0.0, 0.1])
+    np.testing.assert_allclose(X_WM.rotation().col(2), [-1.0, 0.0, 0.0], atol=1e-9)
+
+    def rim(theta: float, back: float = 0.0) -> RigidTransform:
+        R = RotationMatrix.MakeXRotation(theta)
+        return RigidTransform(R @ R_GRASP_AT_TOP,
+                              center + R.matrix() @ [0.0, 0.0, RIM_RADIUS] + [-back, 0.0, 0.0])
+
+    robot = run.sim.robot
+    arm = robot.joint_groups["left_arm"]
+    grasp = robot.hands["left"].grasp_frame
+    ik = ArmIk(robot)
+    q_now = plant.GetPositions(context, run.sim.robot_instance)
+    q_pre = ik.solve(q_now, arm, grasp, rim(0.0, 0.12))
+    q_grasp = ik.solve(q_now, arm, grasp, rim(0.0), q_pre)
+    turn, seed = [], q_grasp
+    for theta in np.radians(np.linspace(-11, -110, 10)):  # clockwise seen from the robot
+        seed = ik.solve(q_now, arm, grasp, rim(theta), seed)
+        turn.append(ik.joint_values(seed, arm))
+
+    assert run_plan(run, 1, arm, [ik.joint_values(q_pre, arm)], 2.5).status == plan_status_t.SUCCEEDED
+    assert run_plan(run, 2, arm, [ik.joint_values(q_grasp, arm)], 1.5).status == plan_status_t.SUCCEEDED
+    before = valve.get_angle(context)
+    run.gripper("left", True)
+    run.advance(1.0)
+    fingers = run.joints_now(robot.hands["left"].gripper_joints)
+    assert np.all(fingers < robot.hands["left"].gripper_closed - 0.005)  # stopped on the rim
+    status = run_plan(run, 3, arm, turn, 5.0)
+    assert status.status in (plan_status_t.SUCCEEDED, plan_status_t.FAILED)
+    turned = abs(valve.get_angle(context) - before)
+    assert turned >= np.radians(90), f"turned {np.degrees(turned):.1f} degrees"
+    assert run.pelvis_height() > 0.8
+    assert run.sim.controller.status.controller_ok
