@@ -135,3 +135,21 @@ def test_every_message_in_a_burst_is_counted(harnessed):
     harnessed.command(["bogus"], [0.0])
     harnessed.advance(0.3)
     assert (harnessed.status.last.commands_accepted, harnessed.status.last.commands_rejected) == (5, 1)
+
+
+def test_gripper_commands_close_and_open_a_hand(harnessed):
+    hand = harnessed.sim.robot.hands["right"]
+    harnessed.gripper("right", True)
+    harnessed.advance(1.0)
+    np.testing.assert_allclose(harnessed.joints_now(hand.gripper_joints), hand.gripper_closed, atol=0.005)
+    harnessed.gripper("right", False)
+    harnessed.advance(1.0)
+    np.testing.assert_allclose(harnessed.joints_now(hand.gripper_joints), hand.gripper_open, atol=0.005)
+    assert harnessed.status.last.commands_accepted == 2
+
+
+def test_a_gripper_command_for_an_unknown_hand_is_refused(harnessed):
+    harnessed.gripper("third", True)
+    harnessed.advance(0.3)
+    assert harnessed.status.last.commands_rejected == 1
+    assert "no hand 'third'; hands are left, right" in harnessed.status.last.last_rejection

@@ -146,7 +146,13 @@ def test_a_plan_is_refused_while_another_runs(robot):
                       footstep_message(21, [("left", [x + 0.1, yl, 0.0], 0.0)]).encode())
     robot.advance(0.1)
     assert robot.plan_status.last.plan_id == 21
+    assert robot.plan_status.last.status == plan_status_t.FAILED
     assert "executing plan 20" in robot.plan_status.last.reason
+    # The running plan goes on to the end.
+    robot.advance(3.0)
+    assert robot.plan_status.last.plan_id == 20
+    assert robot.plan_status.last.status == plan_status_t.SUCCEEDED
+    assert sole_poses(robot)["left"].translation()[0] == pytest.approx(x + 0.2, abs=0.02)
 
 
 def test_stop_while_walking_puts_the_foot_down_and_balances(robot):

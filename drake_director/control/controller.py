@@ -177,18 +177,26 @@ class WholeBodyController(LeafSystem):
             return ""
         return f"the robot is executing plan {running.plan_id}; stop it or wait for it to finish"
 
-    def _start_plan(self, msg: joint_trajectory_t, t: float, q_joints: np.ndarray) -> None:
+    def _accept(self, plan_id: int, plan_type: str, t: float, make):
+        """Checks and builds a plan (``make`` raises PlanRefused); the robot
+        starts it, or says why not, on the status channel."""
         try:
             if busy := self._busy():
-                raise PlanRefused(f"plan {msg.plan_id}: {busy}")
-            plan = check_joint_trajectory(msg, self._sim, q_joints, self._start_tolerance)
+                raise PlanRefused(f"plan {plan_id}: {busy}")
+            plan = make()
         except PlanRefused as e:
-            _log.warning("refused plan: %s", e)
-            self._report(int(msg.plan_id), plan_status_t.FAILED, str(e), "joint_trajectory")
-            return
-        self._plan = plan
+            _log.warning("refused %s plan: %s", plan_type, e)
+            self._report(plan_id, plan_status_t.FAILED, str(e), plan_type)
+            return None
         self._plan_start = t
-        self._report(plan.plan_id, plan_status_t.EXECUTING, "", "joint_trajectory")
+        self._report(plan_id, plan_status_t.EXECUTING, "", plan_type)
+        return plan
+
+    def _start_plan(self, msg: joint_trajectory_t, t: float, q_joints: np.ndarray) -> None:
+        plan = self._accept(int(msg.plan_id), "joint_trajectory", t, lambda: check_joint_trajectory(
+            msg, self._sim, q_joints, self._start_tolerance))
+        if plan is not None:
+            self._plan = plan
 
     def _soles(self) -> dict:
         qp = self.qp
@@ -197,21 +205,18 @@ class WholeBodyController(LeafSystem):
     def _start_walking(self, msg: footstep_plan_t, t: float) -> None:
         qp = self.qp
         settings = self.robot.balance
-        try:
-            if busy := self._busy():
-                raise PlanRefused(f"footstep plan {msg.plan_id}: {busy}")
+        plan_id = int(msg.plan_id)
+
+        def make() -> WalkingPlan:
             steps = decode_footsteps(msg, qp.sides)
             soles = self._soles()
-            check_steps(int(msg.plan_id), steps, soles, settings.steps)
-            walk = plan_walking(int(msg.plan_id), steps, soles, self._X_FS, qp.com(), qp.com_velocity(),
-                                t, settings.settle_duration, settings.zmp_height)
-        except PlanRefused as e:
-            _log.warning("refused footstep plan: %s", e)
-            self._report(int(msg.plan_id), plan_status_t.FAILED, str(e), "footsteps")
-            return
-        self._walk = walk
-        self._plan_start = t
-        self._report(walk.plan_id, plan_status_t.EXECUTING, "", "footsteps")
+            check_steps(plan_id, steps, soles, settings.steps)
+            return plan_walking(plan_id, steps, soles, self._X_FS, qp.com(), qp.com_velocity(), t,
+                                settings.settle_duration, settings.zmp_height)
+
+        walk = self._accept(plan_id, "footsteps", t, make)
+        if walk is not None:
+            self._walk = walk
 
     def _leg_joint_indices(self, foot_link: str) -> list[int]:
         """Robot-file indices of the joints between the base and a foot."""

@@ -51,7 +51,7 @@ class ProxQpSolver:
         import proxsuite
 
         self._qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in, True)
-        self._qp.settings.eps_abs = 1e-6
+        self._qp.settings.eps_abs = 1e-4  # N m and m/s^2: far below what the robot feels
         self._qp.settings.eps_rel = 0.0
         self._qp.settings.max_iter = 200
         self._qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
