@@ -134,6 +134,7 @@ class WholeBodyQp:
         self._ub = np.full(self.n, np.inf)
         self._diag = np.diag_indices(self.n)
         self.limit_lookahead = 0.05
+        self.limit_margin = 0.15
         self.solve_ms: list[float] = []
         """Wall time of each solver call (not the assembly), for benchmarks."""
         margin = 0.01
@@ -275,8 +276,11 @@ class WholeBodyQp:
         vj = v[jr]
         lo = 2.0 * (self._q_lower - qj - vj * hla) / hla**2
         hi = 2.0 * (self._q_upper - qj - vj * hla) / hla**2
-        lb[jr] = np.minimum(lo, hi)
-        ub[jr] = np.maximum(lo, hi)
+        # Only joints near a limit get bounds: finite bounds cost the solver
+        # iterations even when they are far from active.
+        near = np.minimum(qj - self._q_lower, self._q_upper - qj) < self.limit_margin
+        lb[jr] = np.where(near, np.minimum(lo, hi), -np.inf)
+        ub[jr] = np.where(near, np.maximum(lo, hi), np.inf)
         start = time.perf_counter()
         x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         self.solve_ms.append(1e3 * (time.perf_counter() - start))
