@@ -46,10 +46,14 @@ class JointMap:
 
 
 def make_joint_map(
-    plant: MultibodyPlant, instance: ModelInstanceIndex, robot: RobotConfig
+    plant: MultibodyPlant,
+    instance: ModelInstanceIndex,
+    robot: RobotConfig,
+    exclude: set[str] = frozenset(),
 ) -> JointMap:
-    """Builds the map for a finalized plant; the robot file names the joints."""
-    names = tuple(robot.joint_names)
+    """Builds the map for a finalized plant; the robot file names the joints
+    (less ``exclude``, joints the plant was built without)."""
+    names = tuple(n for n in robot.joint_names if n not in exclude)
     q_start = plant.num_positions(instance) and min(
         plant.get_joint(j).position_start() for j in plant.GetJointIndices(instance)
         if plant.get_joint(j).num_positions() > 0

@@ -94,13 +94,19 @@ class WholeBodyController(LeafSystem):
         self._nq = nq
         self._state = self.DeclareVectorInputPort("state", nq + nv)
         nu = len(sim_joints.actuated)
-        # Map controller actuators (model order) onto the sim's actuator order.
+        # Map controller actuators (model order) onto the sim's actuator order;
+        # the gripper actuators, absent from the controller's model, get zero.
         ctrl_index = {n: i for i, n in enumerate(self._ctrl.actuated)}
-        self._to_sim = np.array([ctrl_index[n] for n in sim_joints.actuated])
-        self._same_layout = (np.array_equal(sim_joints.q_index, self._ctrl.q_index)
-                             and np.array_equal(sim_joints.v_index, self._ctrl.v_index))
-        servo = {j for hand in robot.hands.values() for j in hand.gripper_joints}
-        self._servo_mask = np.array([n in servo for n in sim_joints.actuated])
+        self._to_sim = np.array([ctrl_index.get(n, -1) for n in sim_joints.actuated])
+        self._servo_mask = self._to_sim < 0
+        self._to_sim[self._servo_mask] = 0
+        # Robot-file joints the controller models, as indices into the sim's and its own state.
+        sim_index = sim_joints.index
+        shared = [sim_index[n] for n in self._ctrl.names]
+        self._sim_q = sim_joints.q_index[shared]
+        self._sim_v = sim_joints.v_index[shared]
+        self._q = np.zeros(self.qp.plant.num_positions())
+        self._v = np.zeros(self.qp.nv)
         self._tau = self.DeclareDiscreteState(nu)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._tick)
         self.DeclareStateOutputPort("actuation", self._tau)
@@ -128,14 +134,11 @@ class WholeBodyController(LeafSystem):
         """Copies the sim's robot state into the controller's model; returns
         the joint positions in robot-file order."""
         q_sim, v_sim = x[: self._nq], x[self._nq:]
-        if self._same_layout:
-            q, v = q_sim, v_sim
-        else:
-            q = np.zeros(self.qp.plant.num_positions())
-            v = np.zeros(self.qp.nv)
-            q[:7], v[:6] = q_sim[:7], v_sim[:6]
-            q[self._ctrl.q_index] = q_sim[self._sim.q_index]
-            v[self._ctrl.v_index] = v_sim[self._sim.v_index]
+        q = self._q
+        v = self._v
+        q[:7], v[:6] = q_sim[:7], v_sim[:6]
+        q[self._ctrl.q_index] = q_sim[self._sim_q]
+        v[self._ctrl.v_index] = v_sim[self._sim_v]
         self.qp.set_state(q, v)
         return q[self._ctrl.q_index]
 
@@ -193,8 +196,14 @@ class WholeBodyController(LeafSystem):
         return plan
 
     def _start_plan(self, msg: joint_trajectory_t, t: float, q_joints: np.ndarray) -> None:
-        plan = self._accept(int(msg.plan_id), "joint_trajectory", t, lambda: check_joint_trajectory(
-            msg, self._sim, q_joints, self._start_tolerance))
+        def make() -> JointTrajectoryPlan:
+            servo = sorted(set(msg.joint_name) & self.qp.servo_joints)
+            if servo:
+                raise PlanRefused(f"plan {msg.plan_id}: {', '.join(servo)} move with gripper "
+                                  "commands, not plans")
+            return check_joint_trajectory(msg, self._ctrl, q_joints, self._start_tolerance)
+
+        plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
 
