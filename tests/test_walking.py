@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw, RotationMatrix
 
+from conftest import ROOT
 from drake_director.lcmtypes import plan_status_t
 from sim_helpers import InProcessSim
 from walking_helpers import footstep_message, sole_poses, turn_in_place_steps
@@ -82,18 +83,33 @@ def test_turns_ninety_degrees_in_place(robot):
     assert_walked_to(robot, soles, pelvis0, steps, status)
 
 
-def test_steps_up_onto_and_down_from_a_15cm_block():
-    run = InProcessSim(scenario="block", base="floating")
+def block_scenario(tmp_path, height: float) -> str:
+    """The block scenario with the block made ``height`` tall."""
+    if height == 0.15:
+        return "block"
+    sdf = (ROOT / "models" / "world" / "block.sdf").read_text()
+    sdf = sdf.replace("0.4 1.2 0.15", f"0.4 1.2 {height}").replace("0 0 0.075 0 0 0", f"0 0 {height / 2} 0 0 0")
+    (tmp_path / "block.sdf").write_text(sdf)
+    scenario = (ROOT / "diagrams" / "block.scenario.yaml").read_text().replace(
+        "package://drake_director_models/world/block.sdf", f"file://{tmp_path / 'block.sdf'}")
+    path = tmp_path / "block.scenario.yaml"
+    path.write_text(scenario)
+    return str(path)
+
+
+@pytest.mark.parametrize("height", [0.15, 0.20])
+def test_steps_up_onto_and_down_from_a_block(tmp_path, height):
+    run = InProcessSim(scenario=block_scenario(tmp_path, height), base="floating")
     run.advance(0.5)
     soles, (pelvis0, _) = sole_poses(run), pelvis_pose(run)
     yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
-    # Block from x = 0.25 to 0.65, 15 cm tall; feet land fully on and past it.
-    up = [("left", [0.41, yl, 0.15], 0.0), ("right", [0.41, yr, 0.15], 0.0)]
+    # Block from x = 0.25 to 0.65; feet land fully on and past it.
+    up = [("left", [0.41, yl, height], 0.0), ("right", [0.41, yr, height], 0.0)]
     status = walk(run, footstep_message(3, up, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
     assert status.status == plan_status_t.SUCCEEDED, status.reason
     for frame in sole_poses(run).values():
-        assert frame.translation()[2] == pytest.approx(0.15, abs=0.01)
-    assert pelvis_pose(run)[0][2] > 0.95
+        assert frame.translation()[2] == pytest.approx(height, abs=0.01)
+    assert pelvis_pose(run)[0][2] > 0.8 + height
     down = [("left", [0.81, yl, 0.0], 0.0), ("right", [0.81, yr, 0.0], 0.0)]
     status = walk(run, footstep_message(4, down, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
     assert_walked_to(run, soles, pelvis0, up + down, status)
