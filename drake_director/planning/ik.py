@@ -1,0 +1,266 @@
+"""Whole-body inverse kinematics on Drake's InverseKinematics, with a report.
+
+Every solve says, constraint by constraint, whether the answer satisfies it
+and by how much it misses, measured on the returned configuration rather
+than trusted from the solver, so that the operator sees which goal failed
+(Director showed numbered info codes; we name the constraint).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import ComInPolyhedronConstraint, InverseKinematics
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.solvers import SnoptSolver, SolverOptions
+from scipy.spatial import ConvexHull
+
+from drake_director.joint_map import make_joint_map
+from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.robot_config import RobotConfig
+from drake_director.scenario import make_package_map
+
+
+@dataclass
+class ConstraintCheck:
+    name: str
+    violation: float
+    tolerance: float
+    unit: str
+
+    @property
+    def satisfied(self) -> bool:
+        return self.violation <= self.tolerance
+
+    def __str__(self) -> str:
+        state = "ok" if self.satisfied else "VIOLATED"
+        return f"{self.name}: {state} ({self.violation:.4g} {self.unit}, tolerance {self.tolerance:g})"
+
+
+@dataclass
+class IkResult:
+    q: np.ndarray
+    feasible: bool
+    checks: list[ConstraintCheck] = field(default_factory=list)
+    solver_status: str = ""
+    solve_ms: float = 0.0
+
+    @property
+    def violated(self) -> list[ConstraintCheck]:
+        return [c for c in self.checks if not c.satisfied]
+
+    def summary(self) -> str:
+        if self.feasible:
+            return f"feasible ({len(self.checks)} constraints met, {self.solve_ms:.0f} ms)"
+        return "infeasible: " + "; ".join(str(c) for c in self.violated)
+
+
+class IkSolver:
+    """Whole-body IK for one robot; build once, solve many requests."""
+
+    def __init__(self, robot: RobotConfig):
+        self.robot = robot
+        plant = MultibodyPlant(0.0)
+        parser = Parser(plant)
+        parser.package_map().AddMap(make_package_map())
+        (self.instance,) = parser.AddModels(robot.model_path())
+        plant.Finalize()
+        self.plant = plant
+        self.context = plant.CreateDefaultContext()
+        self.joints = make_joint_map(plant, self.instance, robot)
+        self.base = plant.GetBodyByName(robot.base_link).body_frame()
+        self.world = plant.world_frame()
+        self._solver = SnoptSolver()
+        self._options = SolverOptions()
+        self._options.SetOption(SnoptSolver.id(), "Major optimality tolerance", 1e-4)
+        self._options.SetOption(SnoptSolver.id(), "Major feasibility tolerance", 1e-5)
+
+    # --- helpers ---------------------------------------------------------------
+    def frame_pose(self, q: np.ndarray, frame_name: str) -> RigidTransform:
+        self.plant.SetPositions(self.context, q)
+        return self.plant.GetFrameByName(frame_name).CalcPoseInWorld(self.context)
+
+    def _joint_index(self, name: str) -> int:
+        return int(self.plant.GetJointByName(name).position_start())
+
+    def _clean(self, q: np.ndarray) -> np.ndarray:
+        q = np.array(q, dtype=float)
+        if self.joints.floating_base:
+            q[:4] /= np.linalg.norm(q[:4])
+        return np.clip(q, self.plant.GetPositionLowerLimits(), self.plant.GetPositionUpperLimits())
+
+    # --- solve -----------------------------------------------------------------
+    def solve(self, request: IkRequest) -> IkResult:
+        plant = self.plant
+        seed = self._clean(request.q_seed)
+        ik = InverseKinematics(plant, with_joint_limits=True)
+        q = ik.q()
+        prog = ik.get_mutable_prog()
+        checks: list[tuple[str, callable, float, str]] = []
+        plant.SetPositions(self.context, seed)
+
+        # Base.
+        if self.joints.floating_base:
+            X_WB0 = self.base.CalcPoseInWorld(self.context)
+            p0 = X_WB0.translation()
+            if request.base == "fixed":
+                prog.AddBoundingBoxConstraint(seed[:7], seed[:7], q[:7])
+            elif request.base in ("xyz_only", "z_only"):
+                prog.AddBoundingBoxConstraint(seed[:4], seed[:4], q[:4])
+                if request.base == "z_only":
+                    prog.AddBoundingBoxConstraint(seed[4:6], seed[4:6], q[4:6])
+            elif request.base == "limited":
+                lim = request.base_limit
+                prog.AddBoundingBoxConstraint(p0 - lim, p0 + lim, q[4:7])
+                ik.AddOrientationConstraint(self.base, RotationMatrix(), self.world, X_WB0.rotation(), lim)
+
+        # Back.
+        back = self.robot.joint_groups.get("back", [])
+        for name in back:
+            i = self._joint_index(name)
+            if request.back == "fixed":
+                prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
+            elif request.back == "limited":
+                prog.AddBoundingBoxConstraint(seed[i] - request.base_limit, seed[i] + request.base_limit, q[i])
+
+        # Feet.
+        support = []
+        for side, mode in request.feet.items():
+            foot = self.robot.feet[side]
+            frame = plant.GetFrameByName(foot.sole_frame)
+            X0 = frame.CalcPoseInWorld(self.context)
+            if mode == "fixed":
+                p = X0.translation()
+                ik.AddPositionConstraint(frame, np.zeros(3), self.world, p - 1e-4, p + 1e-4)
+                ik.AddOrientationConstraint(frame, RotationMatrix(), self.world, X0.rotation(), 1e-3)
+                checks.append((f"{side} foot fixed", self._pose_error(foot.sole_frame, X0), 2e-3, "m+rad"))
+                X_F = plant.GetBodyByName(foot.link).body_frame().CalcPoseInWorld(self.context)
+                support.extend((X_F @ np.array(pt))[:2] for pt in foot.sole_points)
+            elif mode == "sliding":
+                z = X0.translation()[2]
+                ik.AddPositionConstraint(frame, np.zeros(3), self.world, [-np.inf, -np.inf, z - 1e-4],
+                                         [np.inf, np.inf, z + 1e-4])
+                ik.AddAngleBetweenVectorsConstraint(frame, [0, 0, 1], self.world, [0, 0, 1], 0.0, 1e-3)
+
+        # Hands.
+        for side, goal in request.hands.items():
+            self._add_hand(ik, side, goal, checks)
+
+        # Joint locks and targets.
+        for name in request.joint_locks:
+            i = self._joint_index(name)
+            prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
+        for name, value in request.joint_targets.items():
+            i = self._joint_index(name)
+            prog.AddBoundingBoxConstraint(value, value, q[i])
+            checks.append((f"joint {name} at target", lambda qs, i=i, v=value: abs(qs[i] - v), 1e-4, "rad"))
+
+        # Quasi-static balance.
+        if request.balance and len(support) >= 3:
+            pts = np.array(support)
+            hull = ConvexHull(pts)
+            A2 = hull.equations[:, :2]
+            b2 = -hull.equations[:, 2] - request.com_margin
+            A = np.hstack([A2, np.zeros((len(A2), 1))])
+            com = ComInPolyhedronConstraint(plant, [self.instance], self.world, A,
+                                            np.full(len(b2), -np.inf), b2, self.context)
+            prog.AddConstraint(com, q)
+
+            def com_violation(qs, A2=A2, b2=b2):
+                plant.SetPositions(self.context, qs)
+                c = plant.CalcCenterOfMassPositionInWorld(self.context, [self.instance])
+                return float(max(0.0, np.max(A2 @ c[:2] - b2)))
+
+            checks.append(("CoM over the support polygon", com_violation, 1e-3, "m"))
+
+        # Posture cost toward the seed or a named posture.
+        target = seed.copy()
+        if request.posture is not None:
+            for name, value in request.posture.items():
+                target[self._joint_index(name)] = value
+        W = np.ones(plant.num_positions())
+        if self.joints.floating_base:
+            W[:7] = 0.0
+        prog.AddQuadraticErrorCost(np.diag(W), target, q)
+        prog.SetInitialGuess(q, seed)
+
+        start = time.perf_counter()
+        result = self._solver.Solve(prog, seed, self._options)
+        solve_ms = 1e3 * (time.perf_counter() - start)
+        q_sol = result.GetSolution(q)
+        # Constraints end on their bounds; allow the solver's feasibility slack.
+        done = [ConstraintCheck(name, float(fn(q_sol)), tol * (1 + 1e-3) + 1e-6, unit)
+                for name, fn, tol, unit in checks]
+        lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+        limit = float(max(0.0, np.max(lower - q_sol), np.max(q_sol - upper)))
+        done.append(ConstraintCheck("joint limits", limit, 1e-6, "rad"))
+        feasible = all(c.satisfied for c in done)
+        status = str(result.get_solution_result()).split(".")[-1]
+        return IkResult(q_sol, feasible, done, status, solve_ms)
+
+    def _pose_error(self, frame_name: str, X_target: RigidTransform):
+        def error(qs):
+            X = self.frame_pose(qs, frame_name)
+            dp = np.linalg.norm(X.translation() - X_target.translation())
+            da = (X.rotation().inverse() @ X_target.rotation()).ToAngleAxis().angle()
+            return dp + abs(da)
+        return error
+
+    def _add_hand(self, ik: InverseKinematics, side: str, goal: HandGoal, checks) -> None:
+        plant = self.plant
+        name = self.robot.hands[side].grasp_frame
+        G = plant.GetFrameByName(name)
+        X0 = G.CalcPoseInWorld(self.context)
+        if goal.mode == "free":
+            return
+        if goal.mode == "fixed":
+            goal = HandGoal("pose", X0, 1e-3, 1e-3)
+        X = goal.X_WG
+        if goal.mode in ("pose", "position"):
+            p = X.translation()
+            tol = goal.position_tolerance
+            # Solve to 90 % of the tolerance so the reported check has margin.
+            box = 0.9 * tol / np.sqrt(3)
+            ik.AddPositionConstraint(G, np.zeros(3), self.world, p - box, p + box)
+            checks.append((f"{side} hand position", lambda qs: float(np.linalg.norm(
+                self.frame_pose(qs, name).translation() - p)), tol, "m"))
+            if goal.mode == "pose":
+                ik.AddOrientationConstraint(G, RotationMatrix(), self.world, X.rotation(),
+                                            0.9 * goal.angle_tolerance)
+                checks.append((f"{side} hand orientation", lambda qs: float(
+                    (self.frame_pose(qs, name).rotation().inverse() @ X.rotation()).ToAngleAxis().angle()),
+                    goal.angle_tolerance, "rad"))
+        elif goal.mode == "gaze":
+            target = X.translation()
+            ik.AddGazeTargetConstraint(G, np.zeros(3), np.array([0.0, 1.0, 0.0]), self.world, target,
+                                       0.9 * goal.angle_tolerance)
+            ik.AddPointToPointDistanceConstraint(G, np.zeros(3), self.world, target,
+                                                 goal.distance - goal.position_tolerance,
+                                                 goal.distance + goal.position_tolerance)
+
+            def gaze_error(qs):
+                XG = self.frame_pose(qs, name)
+                d = target - XG.translation()
+                y = XG.rotation().col(1)
+                return float(np.arccos(np.clip(y @ d / np.linalg.norm(d), -1, 1)))
+
+            checks.append((f"{side} hand gaze", gaze_error, goal.angle_tolerance, "rad"))
+        elif goal.mode == "orbit":
+            axis = np.asarray(goal.axis, dtype=float) / np.linalg.norm(goal.axis)
+            c = X.translation()
+            r0 = X0.translation() - c
+            height = r0 @ axis
+            radius = np.linalg.norm(r0 - height * axis)
+            ik.AddPointToLineDistanceConstraint(G, np.zeros(3), self.world, c, axis,
+                                                radius - goal.position_tolerance,
+                                                radius + goal.position_tolerance)
+
+            def orbit_error(qs):
+                r = self.frame_pose(qs, name).translation() - c
+                return float(abs(np.linalg.norm(r - (r @ axis) * axis) - radius))
+
+            checks.append((f"{side} hand on orbit", orbit_error, goal.position_tolerance, "m"))
