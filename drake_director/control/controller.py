@@ -123,6 +123,8 @@ class WholeBodyController(LeafSystem):
                       for side, f in robot.feet.items()}
         self._leg_joints = np.array(sorted({i for side, f in robot.feet.items()
                                             for i in self._leg_joint_indices(f.link)}), dtype=int)
+        torso = robot.torso_link or robot.base_link
+        self._back_joints = set(self._leg_joint_indices(torso))
         self._plan_start = 0.0
         self._failures = 0
         self._t = 0.0
@@ -206,6 +208,7 @@ class WholeBodyController(LeafSystem):
         plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
+            self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
 
     def _soles(self) -> dict:
         qp = self.qp
@@ -250,6 +253,8 @@ class WholeBodyController(LeafSystem):
         refs.posture_weight[:] = 1.0
         running = self._plan or self._walk
         plan_id = running.plan_id if running is not None else -1
+        if self._plan is not None:
+            self._settle_after_plan()
         self._plan = None
         if self._walk is not None:
             # Put a swinging foot straight down, then balance between the feet.
@@ -264,6 +269,19 @@ class WholeBodyController(LeafSystem):
                 refs.com_velocity[:] = 0.0
                 refs.com_acceleration[:] = 0.0
         self._report(plan_id, plan_status_t.STOPPED, msg.reason or "stop command")
+
+    def _settle_after_plan(self) -> None:
+        """After a joint plan the robot balances where the plan left it: the
+        CoM task takes over from the held base at the CoM's place, and after a
+        plan that moved the back the torso stays where the plan put it."""
+        refs = self._refs
+        if refs.pelvis_xy is not None:
+            refs.pelvis_xy = None
+            refs.com = self.qp.com()
+            refs.com_velocity[:] = 0.0
+        if refs.torso_weight == 0.0:
+            refs.R_torso = self.qp.frame_pose(self.qp.torso).rotation()
+            refs.torso_weight = 1.0
 
     def _report(self, plan_id: int, status: int, reason: str, plan_type: str | None = None) -> None:
         st = self.status
@@ -321,11 +339,14 @@ class WholeBodyController(LeafSystem):
         refs.v_posture[plan.joints] = v_ref if elapsed < plan.duration else 0.0
         refs.posture_weight[:] = 1.0
         refs.posture_weight[plan.joints] = self.robot.balance.plan_posture_weight
+        moves_back = bool(self._back_joints & set(plan.joints.tolist()))
+        refs.torso_weight = 0.0 if moves_back else 1.0
         self.status.progress = min(1.0, elapsed / plan.duration)
         if elapsed >= plan.duration:
             error = np.max(np.abs(q_joints[plan.joints] - q_ref))
             if error < 0.05 or elapsed > plan.duration + 2.0:
                 self._plan = None
+                self._settle_after_plan()
                 if error < 0.05:
                     self._report(plan.plan_id, plan_status_t.SUCCEEDED, "")
                 else:
@@ -343,6 +364,8 @@ class WholeBodyController(LeafSystem):
         fallen = height < 0.6 * self._standing_height
         if fallen and not self._fallen:
             running = self._plan or self._walk
+            if self._plan is not None:
+                self._settle_after_plan()
             self._plan = self._walk = None
             self.status.controller_ok = False
             self._report(running.plan_id if running else -1, plan_status_t.FAILED,

@@ -56,6 +56,12 @@ class BalanceReferences:
     posture_weight: np.ndarray
     stance: dict[str, bool]
     swing: dict[str, FootTarget] = field(default_factory=dict)
+    torso_weight: float = 1.0
+    """Scales the torso orientation task (0 while a plan moves the back)."""
+    pelvis_xy: np.ndarray | None = None
+    """Hold the base here (world x, y) while a joint plan runs: plans are made
+    with the base fixed, so the CoM then follows the planned posture (which
+    the planner kept over the feet) instead of the CoM task."""
 
 
 @dataclass
@@ -254,11 +260,21 @@ class WholeBodyQp:
         c = plant.CalcCenterOfMassPositionInWorld(ctx)
         cd = J_com @ v
         a_com = refs.com_acceleration + s.com.kp * (refs.com - c) + s.com.kd * (refs.com_velocity - cd)
-        add_task(J_com, a_com - bias_com, s.com.weight)
+        if refs.pelvis_xy is None:
+            add_task(J_com, a_com - bias_com, s.com.weight)
+        else:
+            add_task(J_com[2:], a_com[2:] - bias_com[2:], s.com.weight)
+            J_base = plant.CalcJacobianTranslationalVelocity(ctx, _kV, self.base, self._zero3,
+                                                             self.world, self.world)[:2]
+            p_base = self.frame_pose(self.base).translation()[:2]
+            g = s.pelvis_orientation  # the same stiffness as the pelvis attitude
+            a_base = g.kp * (refs.pelvis_xy - p_base) - g.kd * (J_base @ v)
+            add_task(J_base, a_base - self._bias("base_xy", J_base, v), s.com.weight)
 
-        for frame, R_des, gains in ((self.base, refs.R_pelvis, s.pelvis_orientation),
-                                    (self.torso, refs.R_torso, s.torso_orientation)):
-            self._orientation_task(add_task, frame, R_des, gains, v)
+        self._orientation_task(add_task, self.base, refs.R_pelvis, s.pelvis_orientation, v, 1.0)
+        if refs.torso_weight > 0.0:
+            self._orientation_task(add_task, self.torso, refs.R_torso, s.torso_orientation, v,
+                                   refs.torso_weight)
 
         Jt = np.vstack(task_J)
         bt = np.concatenate(task_b)
@@ -316,10 +332,11 @@ class WholeBodyQp:
             return np.zeros(J.shape[0])
         return (J - previous) @ v / self.period
 
-    def _orientation_task(self, add_task, frame, R_des: RotationMatrix, gains: TaskGains, v) -> None:
+    def _orientation_task(self, add_task, frame, R_des: RotationMatrix, gains: TaskGains, v,
+                          scale: float) -> None:
         plant, ctx = self.plant, self.context
         J = plant.CalcJacobianSpatialVelocity(ctx, _kV, frame, self._zero3, self.world, self.world)[:3]
         bias = self._bias(frame.name(), J, v)
         R = self.frame_pose(frame).rotation().matrix()
         alpha = gains.kp * _rotation_error(R_des.matrix(), R) - gains.kd * (J @ v)
-        add_task(J, alpha - bias, gains.weight)
+        add_task(J, alpha - bias, gains.weight * scale)

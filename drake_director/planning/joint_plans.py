@@ -1,0 +1,139 @@
+"""Joint-space plans the robot can execute: reaches and posture goals.
+
+A reach interpolates the hand from where it is to the goal (position along
+a line, orientation along the shortest rotation) and solves the IK at each
+knot, seeded with the previous one, so the arm moves smoothly; the knots are
+timed so that no joint exceeds a fraction of its velocity limit. Every plan
+carries the IK reports of its knots, the feasibility the operator approves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.trajectories import PiecewiseQuaternionSlerp
+
+from drake_director.lcmtypes import joint_trajectory_t
+from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.planning.ik import IkResult, IkSolver
+from drake_director.typed_yaml import ConfigError, load_yaml_file
+
+
+@dataclass
+class JointPlan:
+    joint_names: list[str]
+    times: np.ndarray
+    positions: np.ndarray
+    """knots x joints"""
+    reports: list[IkResult] = field(default_factory=list)
+
+    @property
+    def feasible(self) -> bool:
+        return all(r.feasible for r in self.reports)
+
+    def summary(self) -> str:
+        bad = [k for k, r in enumerate(self.reports) if not r.feasible]
+        if not bad:
+            return f"feasible: {len(self.times)} knots over {self.times[-1]:.1f} s"
+        return f"infeasible at knot(s) {bad}: {self.reports[bad[0]].summary()}"
+
+    def to_message(self, plan_id: int) -> joint_trajectory_t:
+        msg = joint_trajectory_t()
+        msg.plan_id = plan_id
+        msg.num_joints = len(self.joint_names)
+        msg.joint_name = list(self.joint_names)
+        msg.num_knots = len(self.times)
+        msg.times = [float(t) for t in self.times]
+        msg.positions = [[float(x) for x in row] for row in self.positions]
+        return msg
+
+
+def _time_knots(qs: np.ndarray, velocity_limit: np.ndarray, speed_fraction: float,
+                min_segment: float) -> np.ndarray:
+    times = [0.0]
+    for a, b in zip(qs[:-1], qs[1:]):
+        dt = np.max(np.abs(b - a) / (speed_fraction * velocity_limit))
+        # A cubic through the knots peaks at ~1.5x the mean segment speed.
+        times.append(times[-1] + max(min_segment, 1.5 * dt))
+    return np.array(times)
+
+
+class JointPlanner:
+    """Plans for the joints above the legs: with the feet fixed and the pelvis
+    held, the legs are the balance controller's to move (it keeps the CoM
+    over the feet), so plans leave them out. ``exclude`` names joints that
+    are not the controller's either (the grippers)."""
+
+    def __init__(self, solver: IkSolver, *, exclude: set[str] | frozenset = frozenset()):
+        self.ik = solver
+        robot = solver.robot
+        legs = {j for side, f in robot.feet.items() for j in _chain(solver.plant, robot.base_link, f.link)}
+        self.joint_names = [n for n in robot.joint_names if n not in exclude and n not in legs]
+        self._q_index = np.array([solver.plant.GetJointByName(n).position_start() for n in self.joint_names])
+        self._velocity = np.array([solver.plant.GetJointByName(n).velocity_upper_limits()[0]
+                                   for n in self.joint_names])
+
+    def _plan(self, q_start: np.ndarray, knots: list[np.ndarray], reports, speed_fraction, min_segment):
+        qs = np.array([q_start[self._q_index]] + [k[self._q_index] for k in knots])
+        times = _time_knots(qs, self._velocity, speed_fraction, min_segment)
+        return JointPlan(self.joint_names, times, qs, reports)
+
+    def reach(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, *, knots: int = 5,
+              base="fixed", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
+              speed_fraction: float = 0.2, min_segment: float = 0.3) -> JointPlan:
+        """The hand's grasp frame from where it is to X_goal."""
+        frame = self.ik.robot.hands[side].grasp_frame
+        X0 = self.ik.frame_pose(q_now, frame)
+        slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_goal.rotation()])
+        seed = np.array(q_now, dtype=float)
+        out, reports = [], []
+        for s in np.linspace(0.0, 1.0, knots + 1)[1:]:
+            p = (1 - s) * X0.translation() + s * X_goal.translation()
+            X = RigidTransform(slerp.orientation(s), p)
+            result = self.ik.solve(IkRequest(q_seed=seed, base=base, hands={
+                side: HandGoal("pose", X, position_tolerance, angle_tolerance)}))
+            out.append(result.q)
+            reports.append(result)
+            seed = result.q
+        return self._plan(q_now, out, reports, speed_fraction, min_segment)
+
+    def posture(self, q_now: np.ndarray, targets: dict[str, float], *, speed_fraction: float = 0.2,
+                min_segment: float = 0.5) -> JointPlan:
+        """To a named posture: the targets as joint goals, balanced, feet fixed."""
+        result = self.ik.solve(IkRequest(q_seed=q_now, base="fixed", joint_targets=targets))
+        return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
+
+
+def _chain(plant, base_link: str, link: str) -> list[str]:
+    """Names of the joints from base_link out to link."""
+    inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j) for j in plant.GetJointIndices()}
+    body = plant.GetBodyByName(link)
+    base = plant.GetBodyByName(base_link).index()
+    names = []
+    while body.index() != base and body.index() in inboard:
+        joint = inboard[body.index()]
+        names.append(joint.name())
+        body = joint.parent_body()
+    return names
+
+
+def load_postures(path: str | Path, joint_names: list[str]) -> dict[str, dict[str, float]]:
+    """A robot's posture library: name -> joint positions (robot-file names)."""
+    data = load_yaml_file(path)
+    if not isinstance(data, dict) or not isinstance(data.get("postures"), dict):
+        raise ConfigError(path, "postures", "expected a mapping of posture names to joint positions")
+    out = {}
+    known = set(joint_names)
+    for name, joints in data["postures"].items():
+        if not isinstance(joints, dict):
+            raise ConfigError(path, f"postures.{name}", "expected a mapping of joint names to positions")
+        for joint, value in joints.items():
+            if joint not in known:
+                raise ConfigError(path, f"postures.{name}.{joint}", "is not a joint of the robot")
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+                raise ConfigError(path, f"postures.{name}.{joint}", f"expected a finite number, got {value!r}")
+        out[name] = {j: float(v) for j, v in joints.items()}
+    return out

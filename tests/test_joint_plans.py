@@ -1,0 +1,88 @@
+"""Reach and posture plans from the planner, executed by the balance controller."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RollPitchYaw
+
+from conftest import ROOT
+from drake_director.lcmtypes import plan_status_t
+from drake_director.planning.ik import IkSolver
+from drake_director.planning.joint_plans import JointPlanner, load_postures
+from drake_director.typed_yaml import ConfigError
+from sim_helpers import InProcessSim
+
+POSTURES = ROOT / "models" / "atlas" / "postures.yaml"
+
+
+@pytest.fixture
+def robot():
+    run = InProcessSim(scenario="empty", base="floating")
+    run.advance(0.5)
+    return run
+
+
+def planner_for(run):
+    servo = {j for hand in run.sim.robot.hands.values() for j in hand.gripper_joints}
+    return JointPlanner(IkSolver(run.sim.robot), exclude=servo)
+
+
+def execute(run, plan, plan_id, margin=2.0):
+    run.lcm.publish("COMMITTED_ROBOT_PLAN", plan.to_message(plan_id).encode())
+    for _ in range(int((plan.times[-1] + margin) / 0.1)):
+        run.advance(0.1)
+        status = run.plan_status.last
+        if status.plan_id == plan_id and status.status != plan_status_t.EXECUTING:
+            return status
+    return run.plan_status.last
+
+
+def test_a_planned_reach_is_feasible_within_limits_and_the_robot_gets_there(robot):
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "r_grasp")
+    goal = RigidTransform(X0.rotation() @ RollPitchYaw(0.3, 0.0, 0.0).ToRotationMatrix(),
+                          X0.translation() + [0.25, -0.05, 0.25])
+    plan = planner.reach(q, "right", goal)
+    assert plan.feasible, plan.summary()
+    assert np.all(np.diff(plan.times) > 0)
+    speed = np.abs(np.diff(plan.positions, axis=0)) / np.diff(plan.times)[:, None]
+    assert np.all(speed <= planner._velocity * 0.2 + 1e-9)
+    status = execute(robot, plan, 5)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    X = robot.sim.plant.GetFrameByName("r_grasp").CalcPoseInWorld(robot.plant_context())
+    assert np.linalg.norm(X.translation() - goal.translation()) < 0.03
+    assert robot.pelvis_height() > 0.8
+
+
+def test_a_posture_from_the_library_is_planned_and_reached(robot):
+    planner = planner_for(robot)
+    postures = load_postures(POSTURES, robot.sim.robot.joint_names)
+    assert {"nominal", "hands_ready", "look_down"} <= set(postures)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    plan = planner.posture(q, postures["hands_ready"])
+    assert plan.feasible, plan.summary()
+    status = execute(robot, plan, 6)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    for name, value in postures["hands_ready"].items():
+        assert robot.joints_now([name])[0] == pytest.approx(value, abs=0.05)
+
+
+def test_an_unreachable_reach_plan_says_where_it_fails(robot):
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "l_grasp")
+    plan = planner.reach(q, "left", RigidTransform(X0.rotation(), X0.translation() + [1.5, 0, 0]), knots=3)
+    assert not plan.feasible
+    assert "infeasible at knot(s)" in plan.summary() and "left hand position" in plan.summary()
+
+
+def test_a_bad_posture_library_names_the_field(tmp_path):
+    bad = tmp_path / "postures.yaml"
+    bad.write_text("postures:\n  wave:\n    l_arm_elbow: 1.0\n")
+    with pytest.raises(ConfigError, match=r"field 'postures.wave.l_arm_elbow': is not a joint"):
+        load_postures(bad, ["l_arm_elx"])
+    bad.write_text("postures:\n  wave:\n    l_arm_elx: high\n")
+    with pytest.raises(ConfigError, match=r"expected a finite number, got 'high'"):
+        load_postures(bad, ["l_arm_elx"])
