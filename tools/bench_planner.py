@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Benchmark: the planner's solves, medians and p95 over a fixed set of goals.
+
+- whole-body reach IK: 50 random reachable hand poses (from forward
+  kinematics of random arm postures), feet fixed, balance on, from the
+  nominal posture; reports the success rate too;
+- reach trajectory: 10 reach plans (5 knots of IK each);
+- a 10-step footstep plan (2.7 m forward).
+Keys the planning issue names but this planner does not provide yet are
+printed as null. Prints one JSON object as its last line.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from drake_director.planning.constraints import HandGoal, IkRequest  # noqa: E402
+from drake_director.planning.footsteps import plan_footsteps  # noqa: E402
+from drake_director.planning.ik import IkSolver  # noqa: E402
+from drake_director.planning.joint_plans import JointPlanner  # noqa: E402
+from drake_director.robot_config import load_robot_config  # noqa: E402
+from drake_director.scenario import load_scenario  # noqa: E402
+from drake_director.sim.builder import build_sim  # noqa: E402
+
+
+def random_target(ik, q0, side, rng):
+    q = q0.copy()
+    for name in ik.robot.joint_groups[f"{side}_arm"]:
+        j = ik.plant.GetJointByName(name)
+        i = j.position_start()
+        q[i] = np.clip(q0[i] + rng.uniform(-0.6, 0.6), j.position_lower_limits()[0], j.position_upper_limits()[0])
+    return ik.frame_pose(q, ik.robot.hands[side].grasp_frame)
+
+
+def main() -> int:
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    ik = IkSolver(robot)
+    sim = build_sim(load_scenario("empty"), None, control="limp")
+    q0 = sim.plant.GetDefaultPositions(sim.robot_instance)
+    rng = np.random.default_rng(2026)
+    ik_ms, ok = [], 0
+    for k in range(50):
+        side = ("left", "right")[k % 2]
+        X = random_target(ik, q0, side, rng)
+        start = time.perf_counter()
+        result = ik.solve(IkRequest(q_seed=q0, hands={side: HandGoal("pose", X, 0.005, 0.02)}))
+        ik_ms.append(1e3 * (time.perf_counter() - start))
+        ok += result.feasible
+    servo = {j for hand in robot.hands.values() for j in hand.gripper_joints}
+    planner = JointPlanner(ik, exclude=servo)
+    reach_s = []
+    for k in range(10):
+        side = ("left", "right")[k % 2]
+        X = random_target(ik, q0, side, rng)
+        start = time.perf_counter()
+        planner.reach(q0, side, X)
+        reach_s.append(time.perf_counter() - start)
+    # A 10-step plan: 2.7 m forward at 0.3 m a step, then squaring up.
+    plant, ctx = sim.plant, sim.plant.CreateDefaultContext()
+    soles = {side: plant.GetFrameByName(f.sole_frame).CalcPoseInWorld(ctx) for side, f in robot.feet.items()}
+    mid = (soles["left"].translation() + soles["right"].translation())[:2] / 2
+    foot_ms = []
+    for _ in range(20):
+        start = time.perf_counter()
+        steps = plan_footsteps(soles, mid + [2.7, 0.0], 0.0, robot.balance.steps)
+        foot_ms.append(1e3 * (time.perf_counter() - start))
+    assert len(steps) == 10, len(steps)
+    out = {
+        "ik_median_ms": round(float(np.median(ik_ms)), 2),
+        "ik_p95_ms": round(float(np.percentile(ik_ms, 95)), 2),
+        "ik_success_rate": ok / 50,
+        "reach_plan_median_s": round(float(np.median(reach_s)), 3),
+        "reach_plan_p95_s": round(float(np.percentile(reach_s, 95)), 3),
+        "drag_update_median_ms": None,
+        "collision_reach_median_s": None,
+        "footstep_plan_median_ms": round(float(np.median(foot_ms)), 3),
+    }
+    print(f"IK median {out['ik_median_ms']} ms (p95 {out['ik_p95_ms']}), success {out['ik_success_rate']:.0%}; "
+          f"reach plan median {out['reach_plan_median_s']} s")
+    print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
