@@ -5,7 +5,7 @@
   kinematics of random arm postures), feet fixed, balance on, from the
   nominal posture; reports the success rate too;
 - reach trajectory: 10 reach plans (5 knots of IK each);
-- a 10-step footstep plan (2.7 m forward).
+- a 10-step footstep plan (2.6 m forward).
 Keys the planning issue names but this planner does not provide yet are
 printed as null. Prints one JSON object as its last line.
 """
@@ -63,14 +63,14 @@ def main() -> int:
         start = time.perf_counter()
         planner.reach(q0, side, X)
         reach_s.append(time.perf_counter() - start)
-    # A 10-step plan: 2.7 m forward at 0.3 m a step, then squaring up.
+    # A 10-step plan: 2.6 m forward in 9 steps of at most 0.3 m, then squaring up.
     plant, ctx = sim.plant, sim.plant.CreateDefaultContext()
     soles = {side: plant.GetFrameByName(f.sole_frame).CalcPoseInWorld(ctx) for side, f in robot.feet.items()}
     mid = (soles["left"].translation() + soles["right"].translation())[:2] / 2
     foot_ms = []
     for _ in range(20):
         start = time.perf_counter()
-        steps = plan_footsteps(soles, mid + [2.7, 0.0], 0.0, robot.balance.steps)
+        steps = plan_footsteps(soles, mid + [2.6, 0.0], 0.0, robot.balance.steps)
         foot_ms.append(1e3 * (time.perf_counter() - start))
     assert len(steps) == 10, len(steps)
     out = {
