@@ -50,6 +50,44 @@ def _run_sim(args) -> int:
     )
 
 
+def _add_planner(sub) -> None:
+    p = sub.add_parser(
+        "planner",
+        help="run the planning service: IK, reach, posture and footstep plans on LCM",
+        description="Answer planner_request_t messages (reach, posture, footsteps) with "
+        "planner_response_t until stopped; requests queue and are solved in turn.",
+    )
+    p.add_argument("--robot", default="models/atlas/robot.yaml", help="robot file (default: Atlas)")
+    p.add_argument("--lcm-url", help="LCM URL (default: $LCM_DEFAULT_URL)")
+    p.set_defaults(run=_run_planner)
+
+
+def _run_planner(args) -> int:
+    import signal
+    import threading
+    from pathlib import Path
+
+    from drake_director.lcm_handle import make_lcm
+    from drake_director.paths import MODELS_DIR
+    from drake_director.planning.service import PlannerService
+    from drake_director.robot_config import load_robot_config
+
+    path = Path(args.robot)
+    if not path.exists() and args.robot.startswith("models/"):
+        path = MODELS_DIR / Path(args.robot).relative_to("models")
+    robot = load_robot_config(path)
+    service = PlannerService(robot, make_lcm(args.lcm_url))
+    stop = threading.Event()
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, lambda *_: stop.set())
+    print(f"drake-director planner: {robot.name}; requests on {robot.channels.planner_request}, "
+          f"responses on {robot.channels.planner_response}", flush=True)
+    service.serve(stop)
+    print(f"drake-director planner: stopped after {service.answered} responses "
+          f"({service.undecodable} undecodable requests ignored)", flush=True)
+    return 0
+
+
 def _add_demo(sub) -> None:
     p = sub.add_parser(
         "demo",
@@ -80,6 +118,7 @@ def make_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _add_sim(sub)
+    _add_planner(sub)
     _add_demo(sub)
     return parser
 

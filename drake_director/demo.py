@@ -1,7 +1,7 @@
 """``drake-director demo``: every process of a scenario on one machine.
 
-The demo is a small supervisor: it starts each process (today the simulated
-robot; the planner and operator UI join it as they land), relays their output
+The demo is a small supervisor: it starts each process (the simulated robot
+and the planner; the operator UI joins them when it lands), relays their output
 with a prefix, prints the Meshcat URL, and stops all of them together, by PID,
 on Ctrl-C, on SIGTERM, after ``duration``, or as soon as one of them exits.
 """
@@ -72,7 +72,8 @@ def demo_processes(scenario: str, *, base: str, meshcat_port: int | None) -> lis
     sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", scenario, "--base", base, "--meshcat"]
     if meshcat_port is not None:
         sim += ["--meshcat-port", str(meshcat_port)]
-    return [ProcessSpec("sim", sim)]
+    planner = [sys.executable, "-m", "drake_director", "planner"]
+    return [ProcessSpec("sim", sim), ProcessSpec("planner", planner)]
 
 
 def run_demo(scenario: str, *, base: str = "floating", meshcat_port: int | None = None,

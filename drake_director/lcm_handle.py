@@ -39,7 +39,12 @@ def subscribe(handle: lcm.LCM, channel: str, handler: Callable[[bytes], None]) -
 def handle_pending(handle: lcm.LCM, limit: int = QUEUE_CAPACITY) -> int:
     """Dispatches every message already received (at most ``limit``)."""
     count = 0
-    while count < limit and handle.handle_timeout(0) > 0:
+    while count < limit:
+        try:
+            if handle.handle_timeout(0) <= 0:
+                break
+        except OSError:  # a signal interrupted the poll (EINTR): try again next time
+            break
         count += 1
     return count
 

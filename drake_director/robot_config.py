@@ -73,6 +73,8 @@ class Channels:
     gripper: str = "GRIPPER_COMMAND"
     stop: str = "STOP_COMMAND"
     footsteps: str = "COMMITTED_FOOTSTEP_PLAN"
+    planner_request: str = "PLANNER_REQUEST"
+    planner_response: str = "PLANNER_RESPONSE"
 
 
 @dataclass
@@ -146,6 +148,8 @@ class RobotConfig:
     feet: dict[Side, Foot] = field(default_factory=dict)
     sensors: dict[str, Sensor] = field(default_factory=dict)
     channels: Channels = field(default_factory=Channels)
+    postures: str | None = None
+    """Posture library file, relative to the robot file."""
     torso_link: str | None = None
     """Link whose orientation the balance controller keeps upright."""
     balance: BalanceSettings = field(default_factory=BalanceSettings)
@@ -179,6 +183,9 @@ class RobotConfig:
         if "://" in self.model:
             return self.model
         return str((Path(self.source).parent / self.model).resolve())
+
+    def postures_path(self) -> Path | None:
+        return None if self.postures is None else (Path(self.source).parent / self.postures).resolve()
 
     def gains_for(self, joint: str) -> Gains:
         for group, joints in self.joint_groups.items():

@@ -16,7 +16,7 @@ import pytest
 from drake_director.cli import make_parser, main
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["demo", "--help"]])
+@pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["planner", "--help"], ["demo", "--help"]])
 def test_every_subcommand_has_help(argv, capsys):
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -30,7 +30,7 @@ def test_every_subcommand_has_help(argv, capsys):
 def test_subcommands_are_listed():
     parser = make_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
-    assert {"sim", "demo"} <= set(sub.choices)
+    assert {"sim", "planner", "demo"} <= set(sub.choices)
 
 
 def test_a_bad_scenario_exits_2_with_one_clear_line(tmp_path, capsys):

@@ -9,6 +9,8 @@ from .gripper_command_t import gripper_command_t as gripper_command_t
 from .joint_command_t import joint_command_t as joint_command_t
 from .joint_trajectory_t import joint_trajectory_t as joint_trajectory_t
 from .plan_status_t import plan_status_t as plan_status_t
+from .planner_request_t import planner_request_t as planner_request_t
+from .planner_response_t import planner_response_t as planner_response_t
 from .robot_state_t import robot_state_t as robot_state_t
 from .robot_stop_t import robot_stop_t as robot_stop_t
 from .sim_status_t import sim_status_t as sim_status_t

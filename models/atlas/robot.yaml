@@ -4,6 +4,7 @@ name: atlas
 model: atlas.urdf
 base_link: pelvis
 torso_link: utorso
+postures: postures.yaml
 floating_base: true
 
 joint_groups:
@@ -94,3 +95,5 @@ channels:
   gripper: GRIPPER_COMMAND
   stop: STOP_COMMAND
   footsteps: COMMITTED_FOOTSTEP_PLAN
+  planner_request: PLANNER_REQUEST
+  planner_response: PLANNER_RESPONSE

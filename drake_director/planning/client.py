@@ -1,0 +1,92 @@
+"""A client of the planning service: each request returns a Future.
+
+The UI and tasks call it without blocking: a background thread handles the
+responses and resolves the futures; ``result(timeout)`` waits when a caller
+wants the plan now.
+"""
+
+from __future__ import annotations
+
+import itertools
+import threading
+from concurrent.futures import Future
+
+import lcm
+from pydrake.math import RigidTransform
+
+from drake_director.lcm_handle import subscribe
+from drake_director.lcmtypes import planner_request_t, planner_response_t, robot_state_t
+from drake_director.robot_config import Channels
+
+
+class PlannerClient:
+    def __init__(self, handle: lcm.LCM, channels: Channels, *, pump: bool = True):
+        self._handle = handle
+        self._channels = channels
+        self._pending: dict[int, Future] = {}
+        self._lock = threading.Lock()
+        self._ids = itertools.count(1)
+        subscribe(handle, channels.planner_response, self._on_response)
+        self._stop = threading.Event()
+        self._thread = None
+        if pump:
+            self._thread = threading.Thread(target=self._pump, daemon=True)
+            self._thread.start()
+
+    def _pump(self) -> None:
+        while not self._stop.is_set():
+            self._handle.handle_timeout(20)
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5)
+
+    def _on_response(self, data: bytes) -> None:
+        msg = planner_response_t.decode(data)
+        with self._lock:
+            future = self._pending.pop(msg.request_id, None)
+        if future is not None:
+            future.set_result(msg)
+
+    def request(self, msg: planner_request_t) -> Future:
+        future: Future = Future()
+        with self._lock:
+            msg.request_id = next(self._ids)
+            self._pending[msg.request_id] = future
+        self._handle.publish(self._channels.planner_request, msg.encode())
+        return future
+
+    @staticmethod
+    def _from_state(state: robot_state_t, kind: str) -> planner_request_t:
+        msg = planner_request_t()
+        msg.kind = kind
+        msg.base_position = list(state.base_position)
+        msg.base_quaternion = list(state.base_quaternion)
+        msg.num_joints = state.num_joints
+        msg.joint_name = list(state.joint_name)
+        msg.joint_position = list(state.joint_position)
+        msg.goal_quaternion = [1.0, 0.0, 0.0, 0.0]
+        return msg
+
+    def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed") -> Future:
+        msg = self._from_state(state, "reach")
+        msg.side = side
+        msg.goal_position = list(X_WG.translation())
+        msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
+        msg.base_mode = base
+        return self.request(msg)
+
+    def posture(self, state: robot_state_t, name: str) -> Future:
+        msg = self._from_state(state, "posture")
+        msg.posture = name
+        return self.request(msg)
+
+    def footsteps(self, state: robot_state_t, goal_xy, goal_yaw: float) -> Future:
+        msg = self._from_state(state, "footsteps")
+        msg.goal_position = [float(goal_xy[0]), float(goal_xy[1]), 0.0]
+        msg.goal_yaw = float(goal_yaw)
+        return self.request(msg)
+
+
+__all__ = ["PlannerClient"]

@@ -1,0 +1,171 @@
+"""The planning service: answers planner_request_t messages over LCM.
+
+Requests are queued as they arrive and solved one at a time on a worker
+thread, so the LCM loop never blocks and several requests can wait; every
+decodable request gets a response, a bad one an error response, and an
+undecodable one is logged and counted. Nothing here raises out of the loop.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import struct
+import threading
+import time
+
+import lcm
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.common.eigen_geometry import Quaternion
+
+from drake_director.control.plans import PlanRefused
+from drake_director.lcm_handle import subscribe
+from drake_director.lcmtypes import planner_request_t, planner_response_t
+from drake_director.planning.footsteps import footstep_message, plan_footsteps
+from drake_director.planning.ik import IkSolver
+from drake_director.planning.joint_plans import JointPlan, JointPlanner, load_postures
+from drake_director.robot_config import RobotConfig
+
+_log = logging.getLogger(__name__)
+
+
+class BadRequest(ValueError):
+    """A request the planner cannot plan; the message goes back to the sender."""
+
+
+class PlannerService:
+    def __init__(self, robot: RobotConfig, handle: lcm.LCM):
+        self.robot = robot
+        self.handle = handle
+        self.ik = IkSolver(robot)
+        servo = {j for hand in robot.hands.values() for j in hand.gripper_joints}
+        self.planner = JointPlanner(self.ik, exclude=servo)
+        path = robot.postures_path()
+        self.postures = load_postures(path, robot.joint_names) if path is not None else {}
+        self.undecodable = 0
+        self.answered = 0
+        self._queue: queue.Queue[bytes] = queue.Queue()
+        subscribe(handle, robot.channels.planner_request, self._queue.put)
+
+    # --- one request -----------------------------------------------------------
+    def _q_from(self, msg: planner_request_t) -> np.ndarray:
+        plant = self.ik.plant
+        q = plant.GetDefaultPositions()
+        values = np.concatenate([msg.base_position, msg.base_quaternion, msg.joint_position])
+        if not np.all(np.isfinite(values)):
+            raise BadRequest("the robot state holds NaN or infinite values")
+        if self.ik.joints.floating_base:
+            quat = np.asarray(msg.base_quaternion, dtype=float)
+            if abs(np.linalg.norm(quat) - 1.0) > 1e-3:
+                raise BadRequest("base_quaternion is not a unit quaternion")
+            q[:4] = quat
+            q[4:7] = msg.base_position
+        names = list(msg.joint_name)
+        missing = sorted(set(self.robot.joint_names) - set(names))
+        if missing:
+            raise BadRequest(f"the robot state lacks joint(s) {', '.join(missing)}")
+        for name, value in zip(names, msg.joint_position):
+            if not plant.HasJointNamed(name):
+                raise BadRequest(f"unknown joint {name} in the robot state")
+            q[plant.GetJointByName(name).position_start()] = value
+        return q
+
+    def plan(self, msg: planner_request_t) -> planner_response_t:
+        """The response to one request (never raises for a bad request)."""
+        response = planner_response_t()
+        response.request_id = msg.request_id
+        response.kind = msg.kind
+        start = time.perf_counter()
+        try:
+            q = self._q_from(msg)
+            if msg.kind in ("reach", "posture"):
+                plan = self._joint_plan(msg, q)
+                response.trajectory = plan.to_message(msg.request_id)
+                response.feasible = plan.feasible
+                response.summary = plan.summary()
+                checks = [c for r in plan.reports for c in r.checks]
+                worst = {}
+                for c in checks:  # the worst violation of each constraint over the knots
+                    if c.name not in worst or c.violation > worst[c.name].violation:
+                        worst[c.name] = c
+                response.num_checks = len(worst)
+                response.check_name = list(worst)
+                response.check_violation = [float(c.violation) for c in worst.values()]
+                response.check_tolerance = [float(c.tolerance) for c in worst.values()]
+            elif msg.kind == "footsteps":
+                steps = self._footsteps(msg, q)
+                response.footsteps = footstep_message(msg.request_id, steps)
+                response.feasible = True
+                response.summary = f"{len(steps)} footsteps"
+            else:
+                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, footsteps")
+            response.ok = True
+        except (BadRequest, PlanRefused) as e:
+            response.ok = False
+            response.error = str(e)
+        response.solve_time = time.perf_counter() - start
+        return response
+
+    def _joint_plan(self, msg: planner_request_t, q: np.ndarray) -> JointPlan:
+        if msg.kind == "posture":
+            if msg.posture not in self.postures:
+                raise BadRequest(f"no posture '{msg.posture}'; postures are {', '.join(self.postures)}")
+            return self.planner.posture(q, self.postures[msg.posture])
+        if msg.side not in self.robot.hands:
+            raise BadRequest(f"no hand '{msg.side}'; hands are {', '.join(self.robot.hands)}")
+        goal = np.concatenate([msg.goal_position, msg.goal_quaternion])
+        if not np.all(np.isfinite(goal)) or np.linalg.norm(msg.goal_quaternion) < 1e-9:
+            raise BadRequest("the goal pose is not finite or its quaternion is zero")
+        w, x, y, z = np.asarray(msg.goal_quaternion, dtype=float) / np.linalg.norm(msg.goal_quaternion)
+        X = RigidTransform(Quaternion(w, x, y, z), np.asarray(msg.goal_position, dtype=float))
+        base = msg.base_mode or "fixed"
+        if base not in ("fixed", "free", "xyz_only", "z_only", "limited"):
+            raise BadRequest(f"unknown base mode '{base}'")
+        return self.planner.reach(q, msg.side, X, base=base)
+
+    def _footsteps(self, msg: planner_request_t, q: np.ndarray):
+        if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
+            raise BadRequest("the walking goal is not finite")
+        plant, ctx = self.ik.plant, self.ik.context
+        plant.SetPositions(ctx, q)
+        soles = {side: plant.GetFrameByName(f.sole_frame).CalcPoseInWorld(ctx)
+                 for side, f in self.robot.feet.items()}
+        return plan_footsteps(soles, np.asarray(msg.goal_position[:2]), msg.goal_yaw, self.robot.balance.steps)
+
+    # --- the loop --------------------------------------------------------------
+    def process_one(self, timeout: float) -> bool:
+        """Answers one queued request; False when none came within timeout."""
+        try:
+            data = self._queue.get(timeout=timeout)
+        except queue.Empty:
+            return False
+        try:
+            msg = planner_request_t.decode(data)
+        except (ValueError, struct.error) as e:
+            self.undecodable += 1
+            _log.warning("ignored an undecodable planner request (%s)", e)
+            return True
+        response = self.plan(msg)
+        response.utime = int(time.time() * 1e6)
+        self.handle.publish(self.robot.channels.planner_response, response.encode())
+        self.answered += 1
+        return True
+
+    def serve(self, stop: threading.Event) -> None:
+        """Runs until stop is set: LCM on this thread, planning on a worker."""
+        worker = threading.Thread(target=self._work, args=(stop,), daemon=True)
+        worker.start()
+        while not stop.is_set():
+            try:
+                self.handle.handle_timeout(50)
+            except OSError:  # a signal interrupted the wait (EINTR); the loop checks stop
+                continue
+        worker.join(timeout=10)
+
+    def _work(self, stop: threading.Event) -> None:
+        while not stop.is_set():
+            self.process_one(0.1)
+
+
+__all__ = ["BadRequest", "PlannerService"]

@@ -1,0 +1,130 @@
+"""The planning service over LCM: in one process (memq) and as its own process."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from conftest import ROOT
+from drake_director.lcm_handle import make_lcm
+from drake_director.lcmtypes import planner_request_t, robot_state_t
+from drake_director.planning.client import PlannerClient
+from drake_director.planning.service import PlannerService
+from drake_director.robot_config import load_robot_config
+from drake_director.scenario import load_scenario
+from drake_director.sim.builder import build_sim
+
+ROBOT = ROOT / "models" / "atlas" / "robot.yaml"
+
+
+def standing_state() -> tuple[robot_state_t, RigidTransform]:
+    """A robot_state_t of the nominal stance, and the left grasp frame's pose."""
+    sim = build_sim(load_scenario("empty"), None, control="limp")
+    plant = sim.plant
+    context = plant.CreateDefaultContext()
+    encoder_msg = robot_state_t()
+    q = plant.GetPositions(context, sim.robot_instance)
+    encoder_msg.base_quaternion = list(q[:4])
+    encoder_msg.base_position = list(q[4:7])
+    encoder_msg.num_joints = len(sim.joints.names)
+    encoder_msg.joint_name = list(sim.joints.names)
+    encoder_msg.joint_position = list(q[sim.joints.q_index])
+    encoder_msg.joint_velocity = [0.0] * encoder_msg.num_joints
+    encoder_msg.joint_effort = [0.0] * encoder_msg.num_joints
+    return encoder_msg, plant.GetFrameByName("l_grasp").CalcPoseInWorld(context)
+
+
+@pytest.fixture
+def in_process():
+    handle = make_lcm("memq://")
+    service = PlannerService(load_robot_config(ROBOT), handle)
+    stop = threading.Event()
+    worker = threading.Thread(target=service._work, args=(stop,), daemon=True)
+    worker.start()
+    client = PlannerClient(handle, service.robot.channels)
+    yield service, client, handle
+    stop.set()
+    client.close()
+    worker.join(timeout=5)
+
+
+def test_reach_posture_and_footsteps_are_answered(in_process):
+    service, client, _ = in_process
+    state, X = standing_state()
+    goal = RigidTransform(X.rotation(), X.translation() + [0.2, 0.0, 0.2])
+    reach = client.reach(state, "left", goal)
+    posture = client.posture(state, "hands_ready")
+    walk = client.footsteps(state, [1.0, 0.0], 0.0)
+    r, p, w = (f.result(timeout=60) for f in (reach, posture, walk))
+    assert r.ok and r.feasible, r.summary
+    assert r.trajectory.num_knots >= 2 and "l_arm_elx" in r.trajectory.joint_name
+    assert all(v <= t for v, t in zip(r.check_violation, r.check_tolerance))
+    assert p.ok and p.feasible, p.summary
+    assert w.ok and w.footsteps.num_steps >= 4
+    assert service.answered == 3
+
+
+def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process):
+    _, client, _ = in_process
+    state, X = standing_state()
+    far = RigidTransform(X.rotation(), X.translation() + [2.0, 0.0, 0.0])
+    response = client.reach(state, "left", far).result(timeout=60)
+    assert response.ok and not response.feasible
+    i = response.check_name.index("left hand position")
+    assert response.check_violation[i] > response.check_tolerance[i]
+    assert "left hand position: VIOLATED" in response.summary
+
+
+@pytest.mark.parametrize("edit, error", [
+    (lambda m: setattr(m, "kind", "dance"), "unknown request kind 'dance'"),
+    (lambda m: setattr(m, "posture", "moonwalk"), "no posture 'moonwalk'"),
+    (lambda m: setattr(m, "side", "third"), "no hand 'third'"),
+    (lambda m: m.joint_position.__setitem__(0, float("nan")), "NaN or infinite"),
+    (lambda m: setattr(m, "base_quaternion", [2.0, 0.0, 0.0, 0.0]), "not a unit quaternion"),
+])
+def test_bad_requests_get_error_responses(in_process, edit, error):
+    _, client, _ = in_process
+    state, X = standing_state()
+    msg = PlannerClient._from_state(state, "posture" if "posture" in error else "reach")
+    msg.posture = "hands_ready"
+    msg.side = "left"
+    msg.goal_position = list(X.translation())
+    edit(msg)
+    response = client.request(msg).result(timeout=60)
+    assert not response.ok
+    assert error in response.error
+
+
+def test_garbage_is_ignored_and_the_service_keeps_answering(in_process):
+    service, client, handle = in_process
+    handle.publish(service.robot.channels.planner_request, b"not a request")
+    state, _ = standing_state()
+    response = client.posture(state, "nominal").result(timeout=60)
+    assert response.ok
+    assert service.undecodable == 1
+
+
+def test_the_planner_process_answers_a_second_request_while_one_is_in_flight(lcm_sandbox):
+    proc = subprocess.Popen([sys.executable, "-m", "drake_director", "planner"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert "requests on PLANNER_REQUEST" in proc.stdout.readline()
+        handle = make_lcm()
+        client = PlannerClient(handle, load_robot_config(ROBOT).channels)
+        state, X = standing_state()
+        handle.publish("PLANNER_REQUEST", b"\x00garbage")
+        first = client.reach(state, "left", RigidTransform(X.rotation(), X.translation() + [0.2, 0, 0.2]))
+        second = client.posture(state, "look_down")
+        a, b = first.result(timeout=120), second.result(timeout=120)
+        assert a.ok and a.feasible and b.ok and b.feasible
+        assert a.request_id != b.request_id
+        client.close()
+    finally:
+        proc.terminate()
+        out = proc.communicate(timeout=30)[0]
+    assert "2 responses (1 undecodable requests ignored)" in out
