@@ -5,7 +5,8 @@
   kinematics of random arm postures), feet fixed, balance on, from the
   nominal posture; reports the success rate too;
 - reach trajectory: 10 reach plans (5 knots of IK each);
-- a 10-step footstep plan (2.6 m forward).
+- a 10-step footstep plan (2.6 m forward);
+- interactive drag: 200 ghost updates while a hand goal moves 30 cm.
 Keys the planning issue names but this planner does not provide yet are
 printed as null. Prints one JSON object as its last line.
 """
@@ -22,7 +23,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from pydrake.math import RigidTransform  # noqa: E402
+
 from drake_director.planning.constraints import HandGoal, IkRequest  # noqa: E402
+from drake_director.planning.drag import ArmDrag  # noqa: E402
 from drake_director.planning.footsteps import plan_footsteps  # noqa: E402
 from drake_director.planning.ik import IkSolver  # noqa: E402
 from drake_director.planning.joint_plans import JointPlanner  # noqa: E402
@@ -73,13 +77,23 @@ def main() -> int:
         steps = plan_footsteps(soles, mid + [2.6, 0.0], 0.0, robot.balance.steps)
         foot_ms.append(1e3 * (time.perf_counter() - start))
     assert len(steps) == 10, len(steps)
+    # Interactive drag: 200 updates of a goal moving 30 cm.
+    drag = ArmDrag(ik, "left")
+    q = q0.copy()
+    X0 = ik.frame_pose(q0, "l_grasp")
+    drag_ms = []
+    for k in range(1, 201):
+        goal = RigidTransform(X0.rotation(), X0.translation() + (k / 200) * np.array([0.3, 0.0, 0.2]))
+        start = time.perf_counter()
+        q, _ = drag.update(q, goal)
+        drag_ms.append(1e3 * (time.perf_counter() - start))
     out = {
         "ik_median_ms": round(float(np.median(ik_ms)), 2),
         "ik_p95_ms": round(float(np.percentile(ik_ms, 95)), 2),
         "ik_success_rate": ok / 50,
         "reach_plan_median_s": round(float(np.median(reach_s)), 3),
         "reach_plan_p95_s": round(float(np.percentile(reach_s, 95)), 3),
-        "drag_update_median_ms": None,
+        "drag_update_median_ms": round(float(np.median(drag_ms)), 3),
         "collision_reach_median_s": None,
         "footstep_plan_median_ms": round(float(np.median(foot_ms)), 3),
     }
