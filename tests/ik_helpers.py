@@ -61,3 +61,16 @@ class ArmIk:
 
     def joint_values(self, q: np.ndarray, names: list[str]) -> np.ndarray:
         return np.array([q[self.plant.GetJointByName(n).position_start()] for n in names])
+
+
+def random_reachable_pose(ik, q0: np.ndarray, side: str, rng: np.random.Generator,
+                          spread: float = 0.6) -> RigidTransform:
+    """A hand pose the robot can reach: forward kinematics of a random arm
+    posture near q0 (used by IK tests and the planner benchmark)."""
+    q = np.array(q0, dtype=float)
+    for name in ik.robot.joint_groups[f"{side}_arm"]:
+        j = ik.plant.GetJointByName(name)
+        i = j.position_start()
+        q[i] = np.clip(q0[i] + rng.uniform(-spread, spread), j.position_lower_limits()[0],
+                       j.position_upper_limits()[0])
+    return ik.frame_pose(q, ik.robot.hands[side].grasp_frame)

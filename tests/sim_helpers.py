@@ -62,6 +62,15 @@ class InProcessSim:
         msg.positions = [list(map(float, row)) for row in positions]
         self.lcm.publish("COMMITTED_ROBOT_PLAN", msg.encode())
 
+    def wait_for_plan(self, plan_id: int, timeout: float) -> plan_status_t:
+        """Advances until plan ``plan_id`` leaves EXECUTING, or ``timeout`` s."""
+        for _ in range(int(timeout / 0.1)):
+            self.advance(0.1)
+            status = self.plan_status.last
+            if status is not None and status.plan_id == plan_id and status.status != plan_status_t.EXECUTING:
+                return status
+        return self.plan_status.last
+
     def stop(self, reason: str = "operator stop") -> None:
         msg = robot_stop_t()
         msg.reason = reason

@@ -7,6 +7,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from conftest import ROOT
+from ik_helpers import random_reachable_pose
 from drake_director.planning.constraints import HandGoal, IkRequest
 from drake_director.planning.ik import IkSolver
 from drake_director.robot_config import load_robot_config
@@ -41,21 +42,12 @@ def com_margin(ik, q, sides=("left", "right")):
     return float(-np.max(hull.equations[:, :2] @ c + hull.equations[:, 2]))
 
 
-def reachable_target(ik, q0, side, rng):
-    q = q0.copy()
-    for name in ik.robot.joint_groups[f"{side}_arm"]:
-        j = ik.plant.GetJointByName(name)
-        i = j.position_start()
-        q[i] = np.clip(q0[i] + rng.uniform(-0.6, 0.6), j.position_lower_limits()[0], j.position_upper_limits()[0])
-    return ik.frame_pose(q, ik.robot.hands[side].grasp_frame)
-
-
 def test_twenty_random_reachable_hand_targets_are_solved_and_verified(ik, q0):
     rng = np.random.default_rng(11)
     soles0 = {s: ik.frame_pose(q0, f.sole_frame) for s, f in ik.robot.feet.items()}
     for k in range(20):
         side = ("left", "right")[k % 2]
-        X = reachable_target(ik, q0, side, rng)
+        X = random_reachable_pose(ik, q0, side, rng)
         result = ik.solve(IkRequest(q_seed=q0, hands={side: HandGoal("pose", X, 0.005, 0.02)}))
         assert result.feasible, result.summary()
         # Check the answer independently of the report.

@@ -30,12 +30,7 @@ def planner_for(run):
 
 def execute(run, plan, plan_id, margin=2.0):
     run.lcm.publish("COMMITTED_ROBOT_PLAN", plan.to_message(plan_id).encode())
-    for _ in range(int((plan.times[-1] + margin) / 0.1)):
-        run.advance(0.1)
-        status = run.plan_status.last
-        if status.plan_id == plan_id and status.status != plan_status_t.EXECUTING:
-            return status
-    return run.plan_status.last
+    return run.wait_for_plan(plan_id, plan.times[-1] + margin)
 
 
 def test_a_planned_reach_is_feasible_within_limits_and_the_robot_gets_there(robot):

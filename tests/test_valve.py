@@ -35,12 +35,7 @@ def run_plan(run: InProcessSim, plan_id: int, arm, targets, duration: float) -> 
     start = run.joints_now(arm)
     positions = [start, *targets]
     run.send_plan(plan_id, arm, np.linspace(0.0, duration, len(positions)), positions)
-    for _ in range(int((duration + 3.0) / 0.1)):
-        run.advance(0.1)
-        status = run.plan_status.last
-        if status.plan_id == plan_id and status.status != plan_status_t.EXECUTING:
-            return status
-    return run.plan_status.last
+    return run.wait_for_plan(plan_id, duration + 3.0)
 
 
 def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):

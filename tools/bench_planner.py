@@ -22,6 +22,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from pydrake.math import RigidTransform  # noqa: E402
 
@@ -33,15 +34,7 @@ from drake_director.planning.joint_plans import JointPlanner  # noqa: E402
 from drake_director.robot_config import load_robot_config  # noqa: E402
 from drake_director.scenario import load_scenario  # noqa: E402
 from drake_director.sim.builder import build_sim  # noqa: E402
-
-
-def random_target(ik, q0, side, rng):
-    q = q0.copy()
-    for name in ik.robot.joint_groups[f"{side}_arm"]:
-        j = ik.plant.GetJointByName(name)
-        i = j.position_start()
-        q[i] = np.clip(q0[i] + rng.uniform(-0.6, 0.6), j.position_lower_limits()[0], j.position_upper_limits()[0])
-    return ik.frame_pose(q, ik.robot.hands[side].grasp_frame)
+from ik_helpers import random_reachable_pose  # noqa: E402
 
 
 def main() -> int:
@@ -53,7 +46,7 @@ def main() -> int:
     ik_ms, ok = [], 0
     for k in range(50):
         side = ("left", "right")[k % 2]
-        X = random_target(ik, q0, side, rng)
+        X = random_reachable_pose(ik, q0, side, rng)
         start = time.perf_counter()
         result = ik.solve(IkRequest(q_seed=q0, hands={side: HandGoal("pose", X, 0.005, 0.02)}))
         ik_ms.append(1e3 * (time.perf_counter() - start))
@@ -63,7 +56,7 @@ def main() -> int:
     reach_s = []
     for k in range(10):
         side = ("left", "right")[k % 2]
-        X = random_target(ik, q0, side, rng)
+        X = random_reachable_pose(ik, q0, side, rng)
         start = time.perf_counter()
         planner.reach(q0, side, X)
         reach_s.append(time.perf_counter() - start)
