@@ -45,9 +45,11 @@ class LcmSettings:
     viewer_period: float = 1.0 / 30.0
     """Period of Drake's viewer messages (for meldis)."""
     sim_status_period: float = 0.1
+    command_poll_period: float = 0.005
+    """How often [s of sim time] received commands and plans are taken in."""
 
     def validate(self) -> None:
-        for name in ("robot_state_period", "viewer_period", "sim_status_period"):
+        for name in ("robot_state_period", "viewer_period", "sim_status_period", "command_poll_period"):
             if getattr(self, name) <= 0.0:
                 raise field_problem(name, "must be a positive period in seconds")
 

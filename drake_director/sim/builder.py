@@ -212,7 +212,7 @@ def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
 
 def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
                        X_WB_fixed, q_nominal, servo_joints) -> JointCommandReceiver:
-    builder.AddSystem(LcmPump(lcm, scenario.plant.time_step)).set_name("lcm_pump")
+    builder.AddSystem(LcmPump(lcm, scenario.lcm.command_poll_period)).set_name("lcm_pump")
     encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
     encoder.set_name("robot_state_encoder")
     builder.Connect(plant.get_state_output_port(instance), encoder.GetInputPort("state"))
@@ -224,7 +224,7 @@ def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
     builder.Connect(encoder.get_output_port(), publisher.get_input_port())
 
     receiver = builder.AddSystem(
-        JointCommandReceiver(lcm, robot, joints, q_nominal, scenario.plant.time_step, servo_joints)
+        JointCommandReceiver(lcm, robot, joints, q_nominal, scenario.lcm.command_poll_period, servo_joints)
     )
     receiver.set_name("joint_command_receiver")
     builder.Connect(receiver.GetOutputPort("desired_state"), plant.get_desired_state_input_port(instance))
