@@ -20,21 +20,24 @@ if ((${#missing[@]})); then
   fi
 fi
 
+# Prefer Python 3.12 (what the project is tested with): $PYTHON, python3.12 on
+# PATH, pyenv's 3.12, then any newer Python 3.
 find_python() {
-  local candidate
-  for candidate in "${PYTHON:-}" python3.12 python3.13 python3; do
-    [[ -n "$candidate" ]] || continue
-    if command -v "$candidate" >/dev/null 2>&1 &&
-       "$candidate" -c 'import sys; sys.exit(sys.version_info < (3, 12))' 2>/dev/null; then
-      command -v "$candidate"; return 0
-    fi
+  local candidate version
+  is_ok() { "$1" -c 'import sys; sys.exit(sys.version_info < (3, 12))' 2>/dev/null; }
+  for candidate in "${PYTHON:-}" python3.12; do
+    [[ -n "$candidate" ]] && command -v "$candidate" >/dev/null 2>&1 && is_ok "$candidate" &&
+      { command -v "$candidate"; return 0; }
   done
   if command -v pyenv >/dev/null 2>&1; then
-    for version in $(pyenv versions --bare 2>/dev/null | grep -E '^3\.1[2-9]' | sort -V -r); do
+    for version in $(pyenv versions --bare 2>/dev/null | grep -E '^3\.12' | sort -V -r); do
       candidate="$(pyenv root)/versions/$version/bin/python3"
       [[ -x "$candidate" ]] && { echo "$candidate"; return 0; }
     done
   fi
+  for candidate in python3.13 python3.14 python3; do
+    command -v "$candidate" >/dev/null 2>&1 && is_ok "$candidate" && { command -v "$candidate"; return 0; }
+  done
   return 1
 }
 
