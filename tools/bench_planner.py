@@ -6,9 +6,9 @@
   nominal posture; reports the success rate too;
 - reach trajectory: 10 reach plans (5 knots of IK each);
 - a 10-step footstep plan (2.6 m forward);
-- interactive drag: 200 ghost updates while a hand goal moves 30 cm.
-Keys the planning issue names but this planner does not provide yet are
-printed as null. Prints one JSON object as its last line.
+- interactive drag: 200 ghost updates while a hand goal moves 30 cm;
+- a collision-aware reach around a box that blocks the straight path.
+Prints one JSON object as its last line.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 from pydrake.math import RigidTransform  # noqa: E402
 
 from drake_director.planning.constraints import HandGoal, IkRequest  # noqa: E402
+from drake_director.planning.collision import BoxObstacle, CollisionReach  # noqa: E402
 from drake_director.planning.drag import ArmDrag  # noqa: E402
 from drake_director.planning.footsteps import plan_footsteps  # noqa: E402
 from drake_director.planning.ik import IkSolver  # noqa: E402
@@ -80,6 +81,17 @@ def main() -> int:
         start = time.perf_counter()
         q, _ = drag.update(q, goal)
         drag_ms.append(1e3 * (time.perf_counter() - start))
+    # Collision-aware reach around a box in the way (3 runs).
+    X0 = ik.frame_pose(q0, "l_grasp")
+    box = BoxObstacle("box", RigidTransform(X0.translation() + [0.22, 0.0, 0.1]), (0.1, 0.3, 0.1))
+    goal = RigidTransform(X0.rotation(), X0.translation() + [0.3, 0.0, 0.35])
+    collision = CollisionReach(robot, [box])
+    collision_s = []
+    for _ in range(3):
+        start = time.perf_counter()
+        plan, _ = collision.reach(q0, "left", goal)
+        collision_s.append(time.perf_counter() - start)
+        assert plan.collision_free
     out = {
         "ik_median_ms": round(float(np.median(ik_ms)), 2),
         "ik_p95_ms": round(float(np.percentile(ik_ms, 95)), 2),
@@ -87,7 +99,7 @@ def main() -> int:
         "reach_plan_median_s": round(float(np.median(reach_s)), 3),
         "reach_plan_p95_s": round(float(np.percentile(reach_s, 95)), 3),
         "drag_update_median_ms": round(float(np.median(drag_ms)), 3),
-        "collision_reach_median_s": None,
+        "collision_reach_median_s": round(float(np.median(collision_s)), 3),
         "footstep_plan_median_ms": round(float(np.median(foot_ms)), 3),
     }
     print(f"IK median {out['ik_median_ms']} ms (p95 {out['ik_p95_ms']}), success {out['ik_success_rate']:.0%}; "
