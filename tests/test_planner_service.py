@@ -69,6 +69,17 @@ def test_reach_posture_and_footsteps_are_answered(in_process):
     assert service.answered == 3
 
 
+def test_a_collision_aware_reach_keeps_its_distance_from_a_box(in_process):
+    _, client, _ = in_process
+    state, X = standing_state()
+    goal = RigidTransform(X.rotation(), X.translation() + [0.3, 0.0, 0.35])
+    box = (RigidTransform(X.translation() + [0.22, 0.0, 0.1]), (0.1, 0.3, 0.1))
+    response = client.reach(state, "left", goal, boxes=[box], min_distance=0.03).result(timeout=120)
+    assert response.ok and response.feasible, response.summary
+    assert response.check_name == ["minimum distance", "left hand position"]
+    assert response.trajectory.num_knots > 10
+
+
 def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process):
     _, client, _ = in_process
     state, X = standing_state()

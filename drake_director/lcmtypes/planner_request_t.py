@@ -20,11 +20,11 @@ class planner_request_t(object):
     goal_position[0..1] facing goal_yaw (rad).
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "boolean", "double", "int32_t", "double", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -45,9 +45,24 @@ class planner_request_t(object):
         """ LCM Type: double """
         self.base_mode = ""
         """ LCM Type: string """
-        self.base_position = [ 0.0 for dim0 in range(3) ]
+        self.avoid_collisions = False
         """
         IK base mode: "fixed" (default when empty), "free", ...
+        Collision avoidance for "reach": keep min_distance (m) from these boxes
+        (pose x y z qw qx qy qz, size x y z) and from the robot itself.
+        LCM Type: boolean
+        """
+
+        self.min_distance = 0.0
+        """ LCM Type: double """
+        self.num_boxes = 0
+        """ LCM Type: int32_t """
+        self.box_pose = []
+        """ LCM Type: double[num_boxes][7] """
+        self.box_size = []
+        """ LCM Type: double[num_boxes][3] """
+        self.base_position = [ 0.0 for dim0 in range(3) ]
+        """
         The robot state to plan from (as in robot_state_t).
         LCM Type: double[3]
         """
@@ -88,6 +103,11 @@ class planner_request_t(object):
         buf.write(struct.pack('>I', len(__base_mode_encoded)+1))
         buf.write(__base_mode_encoded)
         buf.write(b"\0")
+        buf.write(struct.pack(">bdi", self.avoid_collisions, self.min_distance, self.num_boxes))
+        for i0 in range(self.num_boxes):
+            buf.write(struct.pack('>7d', *self.box_pose[i0][:7]))
+        for i0 in range(self.num_boxes):
+            buf.write(struct.pack('>3d', *self.box_size[i0][:3]))
         buf.write(struct.pack('>3d', *self.base_position[:3]))
         buf.write(struct.pack('>4d', *self.base_quaternion[:4]))
         buf.write(struct.pack(">i", self.num_joints))
@@ -123,6 +143,14 @@ class planner_request_t(object):
         self.goal_yaw = struct.unpack(">d", buf.read(8))[0]
         __base_mode_len = struct.unpack('>I', buf.read(4))[0]
         self.base_mode = buf.read(__base_mode_len)[:-1].decode('utf-8', 'replace')
+        self.avoid_collisions = bool(struct.unpack('b', buf.read(1))[0])
+        self.min_distance, self.num_boxes = struct.unpack(">di", buf.read(12))
+        self.box_pose = []
+        for i0 in range(self.num_boxes):
+            self.box_pose.append(struct.unpack('>7d', buf.read(56)))
+        self.box_size = []
+        for i0 in range(self.num_boxes):
+            self.box_size.append(struct.unpack('>3d', buf.read(24)))
         self.base_position = struct.unpack('>3d', buf.read(24))
         self.base_quaternion = struct.unpack('>4d', buf.read(32))
         self.num_joints = struct.unpack(">i", buf.read(4))[0]
@@ -136,7 +164,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0xda270feb6748552a) & 0xffffffffffffffff
+        tmphash = (0x35f893299cbcbd71) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

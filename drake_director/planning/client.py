@@ -69,12 +69,21 @@ class PlannerClient:
         msg.goal_quaternion = [1.0, 0.0, 0.0, 0.0]
         return msg
 
-    def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed") -> Future:
+    def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed",
+              boxes=None, min_distance: float = 0.03) -> Future:
+        """``boxes``: (RigidTransform, size) pairs to keep min_distance from;
+        given, the reach is collision-aware (the robot avoids itself too)."""
         msg = self._from_state(state, "reach")
         msg.side = side
         msg.goal_position = list(X_WG.translation())
         msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
         msg.base_mode = base
+        if boxes is not None:
+            msg.avoid_collisions = True
+            msg.min_distance = min_distance
+            msg.num_boxes = len(boxes)
+            msg.box_pose = [[*X.translation(), *X.rotation().ToQuaternion().wxyz()] for X, _ in boxes]
+            msg.box_size = [list(map(float, size)) for _, size in boxes]
         return self.request(msg)
 
     def posture(self, state: robot_state_t, name: str) -> Future:

@@ -80,7 +80,7 @@ class CollisionReach:
         # Knots keep a margin more, so the trajectory between them has slack.
         ik.AddMinimumDistanceLowerBoundConstraint(self.min_distance + 0.01, 0.05)
         if exact:
-            ik.AddPositionConstraint(G, np.zeros(3), plant.world_frame(), target - 0.003, target + 0.003)
+            ik.AddPositionConstraint(G, np.zeros(3), plant.world_frame(), target - 0.0025, target + 0.0025)
             ik.AddOrientationConstraint(G, RotationMatrix(), plant.world_frame(), goal_rotation, 0.05)
         else:
             ik.AddPositionCost(G, np.zeros(3), plant.world_frame(), target, 10.0 * np.eye(3))

@@ -22,12 +22,25 @@ from pydrake.common.eigen_geometry import Quaternion
 from drake_director.control.plans import PlanRefused
 from drake_director.lcm_handle import subscribe
 from drake_director.lcmtypes import planner_request_t, planner_response_t
+from drake_director.planning.collision import BoxObstacle, CollisionReach
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
-from drake_director.planning.ik import IkSolver
+from drake_director.planning.ik import ConstraintCheck, IkSolver
 from drake_director.planning.joint_plans import JointPlan, JointPlanner, load_postures
 from drake_director.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
+
+
+class _Report:
+    """The checks of a plan made without a per-knot IkResult."""
+
+    def __init__(self, checks):
+        self.checks = checks
+        self.feasible = all(c.satisfied for c in checks)
+
+    def summary(self) -> str:
+        bad = [str(c) for c in self.checks if not c.satisfied]
+        return "infeasible: " + "; ".join(bad) if bad else "feasible"
 
 
 class BadRequest(ValueError):
@@ -122,7 +135,35 @@ class PlannerService:
         base = msg.base_mode or "fixed"
         if base not in ("fixed", "free", "xyz_only", "z_only", "limited"):
             raise BadRequest(f"unknown base mode '{base}'")
+        if msg.avoid_collisions:
+            return self._collision_reach(msg, q, X)
         return self.planner.reach(q, msg.side, X, base=base)
+
+    def _collision_reach(self, msg: planner_request_t, q: np.ndarray, X: RigidTransform) -> JointPlan:
+        boxes = []
+        for k in range(msg.num_boxes):
+            pose, size = np.asarray(msg.box_pose[k], dtype=float), np.asarray(msg.box_size[k], dtype=float)
+            if not (np.all(np.isfinite(pose)) and np.all(np.isfinite(size)) and np.all(size > 0)):
+                raise BadRequest(f"box {k} has a non-finite pose or a non-positive size")
+            w, x, y, z = pose[3:] / np.linalg.norm(pose[3:])
+            boxes.append(BoxObstacle(f"box_{k}", RigidTransform(Quaternion(w, x, y, z), pose[:3]), tuple(size)))
+        if not msg.min_distance > 0.0:
+            raise BadRequest("min_distance must be positive for a collision-aware reach")
+        reach = CollisionReach(self.robot, boxes, min_distance=msg.min_distance)
+        arm_plan, worst = reach.reach(q, msg.side, X)
+        # Report it like the other plans: one check for the clearance, one for the goal.
+        plant = reach.plant
+        q_end = q.copy()
+        for name, value in zip(arm_plan.joint_names, arm_plan.positions[-1]):
+            q_end[plant.GetJointByName(name).position_start()] = value
+        reach.plant.SetPositions(reach.plant_context, q_end)
+        frame = self.robot.hands[msg.side].grasp_frame
+        miss = float(np.linalg.norm(plant.GetFrameByName(frame).CalcPoseInWorld(reach.plant_context).translation()
+                                    - X.translation()))
+        arm_plan.reports = [_Report([ConstraintCheck("minimum distance", max(0.0, msg.min_distance - worst),
+                                                     1e-3, "m"),
+                                     ConstraintCheck(f"{msg.side} hand position", miss, 0.005, "m")])]
+        return arm_plan
 
     def _footsteps(self, msg: planner_request_t, q: np.ndarray):
         if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
