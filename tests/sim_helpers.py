@@ -71,6 +71,13 @@ class InProcessSim:
                 return status
         return self.plan_status.last
 
+    def assert_status(self, plan_id: int, status: int, reason: str = "") -> None:
+        """The last plan status is about plan_id, in state status, saying reason."""
+        last = self.plan_status.last
+        assert last.plan_id == plan_id, (last.plan_id, last.reason)
+        assert last.status == status, last.reason
+        assert reason in last.reason
+
     def stop(self, reason: str = "operator stop") -> None:
         msg = robot_stop_t()
         msg.reason = reason

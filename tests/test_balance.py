@@ -196,10 +196,7 @@ def test_a_second_plan_is_refused_while_one_runs_and_the_first_finishes(robot):
     robot.advance(0.5)
     robot.send_plan(41, names, [0.0, 1.0], [robot.joints_now(names), q0])
     robot.advance(0.1)
-    assert robot.plan_status.last.plan_id == 41
-    assert robot.plan_status.last.status == plan_status_t.FAILED
-    assert "executing plan 40" in robot.plan_status.last.reason
+    robot.assert_status(41, plan_status_t.FAILED, "executing plan 40")
     robot.advance(3.0)
-    assert robot.plan_status.last.plan_id == 40
-    assert robot.plan_status.last.status == plan_status_t.SUCCEEDED
+    robot.assert_status(40, plan_status_t.SUCCEEDED)
     np.testing.assert_allclose(robot.joints_now(names), q_goal, atol=0.05)

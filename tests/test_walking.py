@@ -161,13 +161,10 @@ def test_a_plan_is_refused_while_another_runs(robot):
     robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN",
                       footstep_message(21, [("left", [x + 0.1, yl, 0.0], 0.0)]).encode())
     robot.advance(0.1)
-    assert robot.plan_status.last.plan_id == 21
-    assert robot.plan_status.last.status == plan_status_t.FAILED
-    assert "executing plan 20" in robot.plan_status.last.reason
+    robot.assert_status(21, plan_status_t.FAILED, "executing plan 20")
     # The running plan goes on to the end.
     robot.advance(3.0)
-    assert robot.plan_status.last.plan_id == 20
-    assert robot.plan_status.last.status == plan_status_t.SUCCEEDED
+    robot.assert_status(20, plan_status_t.SUCCEEDED)
     assert sole_poses(robot)["left"].translation()[0] == pytest.approx(x + 0.2, abs=0.02)
 
 
