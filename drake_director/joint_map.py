@@ -86,3 +86,17 @@ def make_joint_map(
         effort_limit=effort,
         floating_base=floating,
     )
+
+
+def joints_between(plant: MultibodyPlant, base_link: str, link: str) -> list[str]:
+    """Names of the joints on the path from base_link out to link (e.g. a
+    leg from the pelvis to a foot, the back from the pelvis to the torso)."""
+    inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j) for j in plant.GetJointIndices()}
+    body = plant.GetBodyByName(link)
+    base = plant.GetBodyByName(base_link).index()
+    names = []
+    while body.index() != base and body.index() in inboard:
+        joint = inboard[body.index()]
+        names.append(joint.name())
+        body = joint.parent_body()
+    return names

@@ -19,6 +19,7 @@ import lcm
 import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
+from scipy.spatial import ConvexHull
 
 from drake_director.control.plans import JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
@@ -30,7 +31,7 @@ from drake_director.control.walking import (
     plan_walking,
 )
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
-from drake_director.joint_map import JointMap
+from drake_director.joint_map import JointMap, joints_between
 from drake_director.lcm_handle import subscribe
 from drake_director.lcmtypes import footstep_plan_t, joint_trajectory_t, plan_status_t, robot_stop_t
 from drake_director.robot_config import RobotConfig
@@ -44,8 +45,6 @@ HOLD_TICKS = 25
 def inside_polygon(p: np.ndarray, points: np.ndarray, margin: float = 0.0) -> bool:
     """Whether 2D point p lies inside the convex hull of points (2 x N),
     at least ``margin`` from every edge."""
-    from scipy.spatial import ConvexHull
-
     hull = ConvexHull(points.T)
     # Hull facets: n . x + d <= 0 inside, with unit normals n.
     return bool(np.all(hull.equations[:, :2] @ p + hull.equations[:, 2] <= -margin))
@@ -85,7 +84,6 @@ class WholeBodyController(LeafSystem):
         self.robot = robot
         self.qp = WholeBodyQp(robot, solver)
         self.status = ControllerStatus()
-        self._sim = sim_joints
         self._ctrl = self.qp.joints
         self._handle = handle
         self._start_tolerance = start_tolerance
@@ -122,9 +120,9 @@ class WholeBodyController(LeafSystem):
         self._X_FS = {side: self.qp.plant.GetFrameByName(f.sole_frame).GetFixedPoseInBodyFrame()
                       for side, f in robot.feet.items()}
         self._leg_joints = np.array(sorted({i for side, f in robot.feet.items()
-                                            for i in self._leg_joint_indices(f.link)}), dtype=int)
+                                            for i in self._joint_indices_to(f.link)}), dtype=int)
         torso = robot.torso_link or robot.base_link
-        self._back_joints = set(self._leg_joint_indices(torso))
+        self._back_joints = set(self._joint_indices_to(torso))
         self._plan_start = 0.0
         self._failures = 0
         self._t = 0.0
@@ -230,21 +228,10 @@ class WholeBodyController(LeafSystem):
         if walk is not None:
             self._walk = walk
 
-    def _leg_joint_indices(self, foot_link: str) -> list[int]:
-        """Robot-file indices of the joints between the base and a foot."""
-        plant = self.qp.plant
-        inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j)
-                   for j in plant.GetJointIndices()}
-        body = plant.GetBodyByName(foot_link)
-        base = plant.GetBodyByName(self.robot.base_link).index()
+    def _joint_indices_to(self, link: str) -> list[int]:
+        """Robot-file indices of the joints between the base and ``link``."""
         index = self._ctrl.index
-        out = []
-        while body.index() != base and body.index() in inboard:
-            joint = inboard[body.index()]
-            if joint.name() in index:
-                out.append(index[joint.name()])
-            body = joint.parent_body()
-        return out
+        return [index[n] for n in joints_between(self.qp.plant, self.robot.base_link, link) if n in index]
 
     def _stop(self, msg: robot_stop_t, q_joints: np.ndarray) -> None:
         refs = self._refs

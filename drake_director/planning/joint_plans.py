@@ -16,6 +16,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewiseQuaternionSlerp
 
+from drake_director.joint_map import joints_between
 from drake_director.lcmtypes import joint_trajectory_t
 from drake_director.planning.constraints import HandGoal, IkRequest
 from drake_director.planning.ik import IkResult, IkSolver
@@ -70,7 +71,7 @@ class JointPlanner:
     def __init__(self, solver: IkSolver, *, exclude: set[str] | frozenset = frozenset()):
         self.ik = solver
         robot = solver.robot
-        legs = {j for side, f in robot.feet.items() for j in _chain(solver.plant, robot.base_link, f.link)}
+        legs = {j for f in robot.feet.values() for j in joints_between(solver.plant, robot.base_link, f.link)}
         self.joint_names = [n for n in robot.joint_names if n not in exclude and n not in legs]
         self._q_index = np.array([solver.plant.GetJointByName(n).position_start() for n in self.joint_names])
         self._velocity = np.array([solver.plant.GetJointByName(n).velocity_upper_limits()[0]
@@ -105,19 +106,6 @@ class JointPlanner:
         """To a named posture: the targets as joint goals, balanced, feet fixed."""
         result = self.ik.solve(IkRequest(q_seed=q_now, base="fixed", joint_targets=targets))
         return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
-
-
-def _chain(plant, base_link: str, link: str) -> list[str]:
-    """Names of the joints from base_link out to link."""
-    inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j) for j in plant.GetJointIndices()}
-    body = plant.GetBodyByName(link)
-    base = plant.GetBodyByName(base_link).index()
-    names = []
-    while body.index() != base and body.index() in inboard:
-        joint = inboard[body.index()]
-        names.append(joint.name())
-        body = joint.parent_body()
-    return names
 
 
 def load_postures(path: str | Path, joint_names: list[str]) -> dict[str, dict[str, float]]:
