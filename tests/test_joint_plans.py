@@ -81,3 +81,27 @@ def test_a_bad_posture_library_names_the_field(tmp_path):
     bad.write_text("postures:\n  wave:\n    l_arm_elx: high\n")
     with pytest.raises(ConfigError, match=r"expected a finite number, got 'high'"):
         load_postures(bad, ["l_arm_elx"])
+
+
+def test_a_reach_via_pregrasp_comes_in_straight_along_the_approach_axis(robot):
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "l_grasp")
+    X_grasp = RigidTransform(X0.rotation(), X0.translation() + [0.25, 0.0, 0.3])
+    plan = planner.reach_via_pregrasp(q, "left", X_grasp, standoff=0.1, approach_knots=4)
+    assert plan.feasible, plan.summary()
+    approach = X_grasp.rotation().col(1)
+    pre = X_grasp.translation() - 0.1 * approach
+    full = q.copy()
+    hand = []
+    idx = [planner.ik.plant.GetJointByName(n).position_start() for n in plan.joint_names]
+    for row in plan.positions:
+        full[idx] = row
+        hand.append(planner.ik.frame_pose(full, "l_grasp").translation())
+    hand = np.array(hand)
+    k_pre = len(plan.positions) - 5  # the approach has 4 knots after the pregrasp
+    assert np.linalg.norm(hand[k_pre] - pre) < 0.006
+    assert np.linalg.norm(hand[-1] - X_grasp.translation()) < 0.006
+    for p in hand[k_pre:]:  # on the approach line
+        off = (p - pre) - ((p - pre) @ approach) * approach
+        assert np.linalg.norm(off) < 0.008

@@ -65,6 +65,9 @@ def test_reach_posture_and_footsteps_are_answered(in_process):
     assert r.trajectory.num_knots >= 2 and "l_arm_elx" in r.trajectory.joint_name
     assert all(v <= t for v, t in zip(r.check_violation, r.check_tolerance))
     assert p.ok and p.feasible, p.summary
+    via = client.reach(state, "left", goal, standoff=0.1).result(timeout=60)
+    assert via.ok and via.feasible, via.summary
+    assert via.trajectory.num_knots > r.trajectory.num_knots
     assert w.ok and w.footsteps.num_steps >= 4
     assert service.answered == 3
 
@@ -97,6 +100,7 @@ def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process)
     (lambda m: setattr(m, "side", "third"), "no hand 'third'"),
     (lambda m: m.joint_position.__setitem__(0, float("nan")), "NaN or infinite"),
     (lambda m: setattr(m, "base_quaternion", [2.0, 0.0, 0.0, 0.0]), "not a unit quaternion"),
+    (lambda m: setattr(m, "standoff", -0.1), "standoff must be >= 0"),
 ])
 def test_bad_requests_get_error_responses(in_process, edit, error):
     _, client, _ = in_process

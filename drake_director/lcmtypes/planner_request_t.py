@@ -14,17 +14,17 @@ class planner_request_t(object):
     planner needs nothing else and can run on another host.
     
     kind "reach": move hand `side`'s grasp frame to goal_position (world, m)
-    with goal_quaternion (w, x, y, z).
+    with goal_quaternion (w, x, y, z), optionally via a pregrasp (standoff).
     kind "posture": go to the posture `posture` of the robot's posture library.
     kind "footsteps": walk so that the point between the soles ends at
     goal_position[0..1] facing goal_yaw (rad).
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "boolean", "double", "int32_t", "double", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "double", "int32_t", "double", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -45,9 +45,16 @@ class planner_request_t(object):
         """ LCM Type: double """
         self.base_mode = ""
         """ LCM Type: string """
-        self.avoid_collisions = False
+        self.standoff = 0.0
         """
         IK base mode: "fixed" (default when empty), "free", ...
+        LCM Type: double
+        """
+
+        self.avoid_collisions = False
+        """
+        > 0: "reach" goes via a pregrasp this far back along the
+        grasp frame's +y (the approach axis), then straight in
         Collision avoidance for "reach": keep min_distance (m) from these boxes
         (pose x y z qw qx qy qz, size x y z) and from the robot itself.
         LCM Type: boolean
@@ -103,7 +110,7 @@ class planner_request_t(object):
         buf.write(struct.pack('>I', len(__base_mode_encoded)+1))
         buf.write(__base_mode_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">bdi", self.avoid_collisions, self.min_distance, self.num_boxes))
+        buf.write(struct.pack(">dbdi", self.standoff, self.avoid_collisions, self.min_distance, self.num_boxes))
         for i0 in range(self.num_boxes):
             buf.write(struct.pack('>7d', *self.box_pose[i0][:7]))
         for i0 in range(self.num_boxes):
@@ -143,6 +150,7 @@ class planner_request_t(object):
         self.goal_yaw = struct.unpack(">d", buf.read(8))[0]
         __base_mode_len = struct.unpack('>I', buf.read(4))[0]
         self.base_mode = buf.read(__base_mode_len)[:-1].decode('utf-8', 'replace')
+        self.standoff = struct.unpack(">d", buf.read(8))[0]
         self.avoid_collisions = bool(struct.unpack('b', buf.read(1))[0])
         self.min_distance, self.num_boxes = struct.unpack(">di", buf.read(12))
         self.box_pose = []
@@ -164,7 +172,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x35f893299cbcbd71) & 0xffffffffffffffff
+        tmphash = (0x4a1002e4eba32185) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

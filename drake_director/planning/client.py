@@ -70,11 +70,13 @@ class PlannerClient:
         return msg
 
     def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed",
-              boxes=None, min_distance: float = 0.03) -> Future:
+              boxes=None, min_distance: float = 0.03, standoff: float = 0.0) -> Future:
         """``boxes``: (RigidTransform, size) pairs to keep min_distance from;
-        given, the reach is collision-aware (the robot avoids itself too)."""
+        given, the reach is collision-aware (the robot avoids itself too).
+        ``standoff`` > 0 reaches via a pregrasp that far back along the approach."""
         msg = self._from_state(state, "reach")
         msg.side = side
+        msg.standoff = standoff
         msg.goal_position = list(X_WG.translation())
         msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
         msg.base_mode = base

@@ -101,6 +101,20 @@ class JointPlanner:
             seed = result.q
         return self._plan(q_now, out, reports, speed_fraction, min_segment)
 
+    def reach_via_pregrasp(self, q_now: np.ndarray, side: str, X_grasp: RigidTransform, *,
+                           standoff: float = 0.1, approach_knots: int = 4, **kwargs) -> JointPlan:
+        """To a pregrasp ``standoff`` back from X_grasp along the approach axis
+        (the grasp frame's +y, out of the palm), then straight in to X_grasp."""
+        approach = X_grasp.rotation().col(1)
+        X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() - standoff * approach)
+        first = self.reach(q_now, side, X_pre, **kwargs)
+        q_pre = np.array(q_now, dtype=float)
+        q_pre[self._q_index] = first.positions[-1]
+        second = self.reach(q_pre, side, X_grasp, knots=approach_knots, **kwargs)
+        times = np.concatenate([first.times, first.times[-1] + second.times[1:]])
+        positions = np.vstack([first.positions, second.positions[1:]])
+        return JointPlan(self.joint_names, times, positions, first.reports + second.reports)
+
     def posture(self, q_now: np.ndarray, targets: dict[str, float], *, speed_fraction: float = 0.2,
                 min_segment: float = 0.5) -> JointPlan:
         """To a named posture: the targets as joint goals, balanced, feet fixed."""

@@ -137,6 +137,10 @@ class PlannerService:
             raise BadRequest(f"unknown base mode '{base}'")
         if msg.avoid_collisions:
             return self._collision_reach(msg, q, X)
+        if not np.isfinite(msg.standoff) or msg.standoff < 0.0:
+            raise BadRequest(f"standoff must be >= 0, got {msg.standoff}")
+        if msg.standoff > 0.0:
+            return self.planner.reach_via_pregrasp(q, msg.side, X, standoff=msg.standoff, base=base)
         return self.planner.reach(q, msg.side, X, base=base)
 
     def _collision_reach(self, msg: planner_request_t, q: np.ndarray, X: RigidTransform) -> JointPlan:
@@ -189,8 +193,8 @@ class PlannerService:
             return True
         response = self.plan(msg)
         response.utime = int(time.time() * 1e6)
+        self.answered += 1  # counted before it can arrive, so a reader never sees fewer
         self.handle.publish(self.robot.channels.planner_response, response.encode())
-        self.answered += 1
         return True
 
     def serve(self, stop: threading.Event) -> None:
