@@ -69,7 +69,7 @@ def test_reach_posture_and_footsteps_are_answered(in_process):
     assert via.ok and via.feasible, via.summary
     assert via.trajectory.num_knots > r.trajectory.num_knots
     assert w.ok and w.footsteps.num_steps >= 4
-    assert service.answered == 3
+    assert service.answered == 4
 
 
 def test_a_collision_aware_reach_keeps_its_distance_from_a_box(in_process):
