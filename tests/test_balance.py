@@ -44,7 +44,8 @@ def test_stands_ten_seconds_with_the_com_still(robot):
 
 
 @pytest.mark.parametrize("direction", [(1, 0, 0), (-1, 0, 0), (0, 1, 0)])
-def test_survives_a_40_newton_second_push(robot, direction):
+def test_survives_a_40_newton_second_push(direction):
+    robot = InProcessSim(scenario="empty", base="floating", pushes=True)
     robot.advance(0.5)
     pelvis = robot.sim.plant.GetBodyByName("pelvis")
     start_xy = pelvis.EvalPoseInWorld(robot.plant_context()).translation()[:2]

@@ -56,7 +56,8 @@ class Sim:
     joints: JointMap
     receiver: JointCommandReceiver | None
     controller: WholeBodyController | None
-    pusher: PushDisturbance
+    pusher: PushDisturbance | None
+    """Present when built with pushes=True."""
     X_WB_nominal: RigidTransform
     q_nominal: np.ndarray
     """Nominal joint positions, in robot-file order."""
@@ -113,6 +114,7 @@ def build_sim(
     builder: DiagramBuilder | None = None,
     control: ControlMode = "auto",
     qp_solver: str = "proxqp",
+    pushes: bool = False,
 ) -> Sim:
     """Builds the sim Diagram of ``scenario``.
 
@@ -122,6 +124,7 @@ def build_sim(
     servos holding their targets; ``limp``, nothing (the plant alone);
     ``auto``, balance for a floating base and servos otherwise.
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
+    ``pushes`` adds a PushDisturbance to shove the robot with.
     """
     builder = builder or DiagramBuilder()
     config = MultibodyPlantConfig(
@@ -183,9 +186,11 @@ def build_sim(
             ConstantVectorSource(np.concatenate([q_nominal[act], np.zeros(len(act))]))
         )
         builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
-    pusher = builder.AddSystem(PushDisturbance())
-    pusher.set_name("push_disturbance")
-    builder.Connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
+    pusher = None
+    if pushes:  # a Python system the plant evaluates every step: only when wanted
+        pusher = builder.AddSystem(PushDisturbance())
+        pusher.set_name("push_disturbance")
+        builder.Connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
     if viewer_lcm is not None:
         DrakeVisualizer.AddToBuilder(
             builder, scene_graph, lcm=viewer_lcm,
