@@ -160,11 +160,10 @@ def test_balance_keeps_the_com_over_the_feet_when_reaching_far(ik, q0):
     X = ik.frame_pose(q0, "l_grasp")
     far = RigidTransform(X.rotation(), X.translation() + [0.55, 0.0, 0.2])
     balanced = ik.solve(IkRequest(q_seed=q0, hands={"left": HandGoal("position", far)}, com_margin=0.03))
-    if balanced.feasible:
-        assert com_margin(ik, balanced.q) >= 0.03 - 1e-3
-    else:
-        assert "CoM over the support polygon" in [c.name for c in balanced.violated] or \
-            "left hand position" in [c.name for c in balanced.violated]
+    assert balanced.feasible, balanced.summary()
+    assert com_margin(ik, balanced.q) >= 0.03 - 1e-3
+    # Without the balance constraint the same reach tips the CoM off the feet.
     unbalanced = ik.solve(IkRequest(q_seed=q0, hands={"left": HandGoal("position", far)}, balance=False))
     assert unbalanced.feasible, unbalanced.summary()
     assert not any(c.name.startswith("CoM") for c in unbalanced.checks)
+    assert com_margin(ik, unbalanced.q) < 0.0

@@ -10,7 +10,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from conftest import ROOT
 from drake_director.lcmtypes import plan_status_t
-from ik_helpers import ArmIk
+from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.planning.ik import IkSolver
 from sim_helpers import InProcessSim
 
 # Palm toward the wall (+x), fingers closing vertically across the rim's top.
@@ -54,17 +55,28 @@ def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):
     robot = run.sim.robot
     arm = robot.joint_groups["left_arm"]
     grasp = robot.hands["left"].grasp_frame
-    ik = ArmIk(robot)
+    ik = IkSolver(robot)
     q_now = plant.GetPositions(context, run.sim.robot_instance)
-    q_pre = ik.solve(q_now, arm, grasp, rim(0.0, 0.12))
-    q_grasp = ik.solve(q_now, arm, grasp, rim(0.0), q_pre)
+    others = [n for n in robot.joint_names if n not in arm]
+    arm_index = [ik.plant.GetJointByName(n).position_start() for n in arm]
+
+    def arm_ik(X: RigidTransform, seed) -> np.ndarray:
+        # The arm alone: base and every other joint held, so the feet stay put.
+        request = IkRequest(q_seed=seed, base="fixed", feet={}, joint_locks=others, balance=False,
+                            hands={"left": HandGoal("pose", X, 0.002, 0.03)})
+        result = ik.solve(request)
+        assert result.feasible, result.summary()
+        return result.q
+
+    q_pre = arm_ik(rim(0.0, 0.12), q_now)
+    q_grasp = arm_ik(rim(0.0), q_pre)
     turn, seed = [], q_grasp
     for theta in np.radians(np.linspace(-11, -110, 10)):  # clockwise seen from the robot
-        seed = ik.solve(q_now, arm, grasp, rim(theta), seed)
-        turn.append(ik.joint_values(seed, arm))
+        seed = arm_ik(rim(theta), seed)
+        turn.append(seed[arm_index])
 
-    assert run_plan(run, 1, arm, [ik.joint_values(q_pre, arm)], 2.5).status == plan_status_t.SUCCEEDED
-    assert run_plan(run, 2, arm, [ik.joint_values(q_grasp, arm)], 1.5).status == plan_status_t.SUCCEEDED
+    assert run_plan(run, 1, arm, [q_pre[arm_index]], 2.5).status == plan_status_t.SUCCEEDED
+    assert run_plan(run, 2, arm, [q_grasp[arm_index]], 1.5).status == plan_status_t.SUCCEEDED
     before = valve.get_angle(context)
     run.gripper("left", True)
     run.advance(1.0)

@@ -56,5 +56,7 @@ class IkRequest:
     com_margin: float = 0.02
     posture: dict[str, float] | None = None
     """Joint positions the posture cost pulls toward (None: the seed)."""
+    restarts: int = 3
+    """Further tries from random postures when the first solve is infeasible."""
     base_limit: float = 0.1
     """How far (m, rad) the base may move in 'limited' mode; also the back in 'limited'."""

@@ -74,6 +74,7 @@ class IkSolver:
         self.joints = make_joint_map(plant, self.instance, robot)
         self.base = plant.GetBodyByName(robot.base_link).body_frame()
         self.world = plant.world_frame()
+        self._q_index_of_joints = [plant.GetJointByName(n).position_start() for n in self.joints.names]
         self._solver = SnoptSolver()
         self._options = SolverOptions()
         self._options.SetOption(SnoptSolver.id(), "Major optimality tolerance", 1e-4)
@@ -186,19 +187,27 @@ class IkSolver:
         if self.joints.floating_base:
             W[:7] = 0.0
         prog.AddQuadraticErrorCost(np.diag(W), target, q)
-        prog.SetInitialGuess(q, seed)
-
-        start = time.perf_counter()
-        result = self._solver.Solve(prog, seed, self._options)
-        solve_ms = 1e3 * (time.perf_counter() - start)
-        q_sol = result.GetSolution(q)
-        # Constraints end on their bounds; allow the solver's feasibility slack.
-        done = [ConstraintCheck(name, float(fn(q_sol)), tol * (1 + 1e-3) + 1e-6, unit)
-                for name, fn, tol, unit in checks]
         lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-        limit = float(max(0.0, np.max(lower - q_sol), np.max(q_sol - upper)))
-        done.append(ConstraintCheck("joint limits", limit, 1e-6, "rad"))
-        feasible = all(c.satisfied for c in done)
+        locked = {self._joint_index(n) for n in request.joint_locks}
+        free = [i for i in self._q_index_of_joints if i not in locked]
+        rng = np.random.default_rng(0)
+        start = time.perf_counter()
+        guess = seed
+        for attempt in range(1 + request.restarts):
+            result = self._solver.Solve(prog, guess, self._options)
+            q_sol = result.GetSolution(q)
+            # Constraints end on their bounds; allow the solver's feasibility slack.
+            done = [ConstraintCheck(name, float(fn(q_sol)), tol * (1 + 1e-3) + 1e-6, unit)
+                    for name, fn, tol, unit in checks]
+            limit = float(max(0.0, np.max(lower - q_sol), np.max(q_sol - upper)))
+            done.append(ConstraintCheck("joint limits", limit, 1e-6, "rad"))
+            feasible = all(c.satisfied for c in done)
+            if feasible:
+                break
+            # A local solver: try again from a random posture of the free joints.
+            guess = seed.copy()
+            guess[free] = rng.uniform(lower[free], upper[free])
+        solve_ms = 1e3 * (time.perf_counter() - start)
         status = str(result.get_solution_result()).split(".")[-1]
         return IkResult(q_sol, feasible, done, status, solve_ms)
 
