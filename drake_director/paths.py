@@ -1,4 +1,4 @@
-"""Where the project's data lives (models/, diagrams/).
+"""Where the project's data lives (models/, diagrams/, task_sequences/).
 
 In a checkout (or an editable install) these are the repository's top-level
 folders; an installed wheel carries the same files in drake_director/_data/.
@@ -12,4 +12,5 @@ _DATA = _CHECKOUT if (_CHECKOUT / "models" / "package.xml").exists() else _PACKA
 
 MODELS_DIR = _DATA / "models"
 DIAGRAMS_DIR = _DATA / "diagrams"
+TASK_SEQUENCES_DIR = _DATA / "task_sequences"
 MODELS_PACKAGE = "drake_director_models"

@@ -75,6 +75,8 @@ class Channels:
     footsteps: str = "COMMITTED_FOOTSTEP_PLAN"
     planner_request: str = "PLANNER_REQUEST"
     planner_response: str = "PLANNER_RESPONSE"
+    affordances: str = "AFFORDANCE_UPDATE"
+    affordance_request: str = "AFFORDANCE_REQUEST"
 
 
 @dataclass

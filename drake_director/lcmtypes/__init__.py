@@ -4,6 +4,9 @@ DO NOT MODIFY BY HAND!!!!
 lcm-gen 1.5.3
 """
 
+from .affordance_request_t import affordance_request_t as affordance_request_t
+from .affordance_set_t import affordance_set_t as affordance_set_t
+from .affordance_t import affordance_t as affordance_t
 from .footstep_plan_t import footstep_plan_t as footstep_plan_t
 from .gripper_command_t import gripper_command_t as gripper_command_t
 from .joint_command_t import joint_command_t as joint_command_t

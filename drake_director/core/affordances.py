@@ -1,0 +1,518 @@
+"""Affordances: objects the robot acts on, as posed shapes with named frames.
+
+An affordance is an object-model item whose properties are its pose and
+dimensions. Its frames (grasp, pregrasp, stance...) are child items posed
+relative to it, so they move with it; the ones a type derives from its
+dimensions are recomputed when the dimensions change, and an operator can add
+more. Every type converts to and from plain data (``to_data``/``from_data``)
+so that the scene file and the LCM sync share one representation.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+from pydrake.geometry import Box, Capsule, Convex, Cylinder, Mesh, Shape, Sphere
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+
+from drake_director.core.object_model import Item, ObjectModelError
+from drake_director.core.properties import PropertyError
+
+Pose = RigidTransform
+
+
+def _pose(position, rpy_deg) -> RigidTransform:
+    return RigidTransform(RollPitchYaw(np.radians(rpy_deg)), np.asarray(position, float))
+
+
+def _pose_values(X: RigidTransform) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    rpy = np.degrees(RollPitchYaw(X.rotation()).vector())
+    return tuple(map(float, X.translation())), tuple(map(float, rpy))
+
+
+def _add_pose(item: Item, position, rpy) -> None:
+    item.properties.add("position", tuple(position), kind="vector", step=0.01, decimals=3, unit="m")
+    item.properties.add("rpy", tuple(rpy), kind="vector", minimum=-180.0, maximum=180.0, step=1.0,
+                        decimals=2, unit="deg", doc="roll, pitch, yaw (fixed axes x, y, z)")
+
+
+class FrameItem(Item):
+    """A named frame. Under an affordance its pose is relative to the
+    affordance's body and it moves with it; elsewhere it is in the world."""
+
+    item_type = "frame"
+
+    def __init__(self, name: str, X: RigidTransform | None = None, *, derived: bool = False,
+                 item_id: str | None = None):
+        super().__init__(name, item_id=item_id)
+        position, rpy = _pose_values(X if X is not None else RigidTransform())
+        _add_pose(self, position, rpy)
+        self.properties.add("derived", derived, read_only=True,
+                            doc="computed from the affordance's dimensions")
+
+    @property
+    def derived(self) -> bool:
+        return self.properties.get("derived")
+
+    def local_pose(self) -> RigidTransform:
+        return _pose(self.properties.get("position"), self.properties.get("rpy"))
+
+    def set_local_pose(self, X: RigidTransform, *, force: bool = False) -> None:
+        position, rpy = _pose_values(X)
+        self.properties.update({"position": position, "rpy": rpy}, force=force)
+
+    def world_pose(self) -> RigidTransform:
+        if isinstance(self.parent, Affordance):
+            return self.parent.pose() @ self.local_pose()
+        return self.local_pose()
+
+
+class Affordance(Item):
+    """Base of every affordance type: pose, colour, dimensions, frames.
+
+    Subclasses declare ``dimensions`` as (name, default, attributes) and
+    implement ``shape`` (for drawing and collision) and, optionally,
+    ``derived_frames`` (name -> pose in the body frame).
+    """
+
+    item_type = "affordance"
+    type_name: ClassVar[str] = ""
+    dimensions: ClassVar[tuple[tuple[str, Any, dict], ...]] = ()
+    default_color: ClassVar[tuple[float, float, float]] = (0.9, 0.7, 0.2)
+
+    def __init__(self, name: str, X_WB: RigidTransform | None = None, *, item_id: str | None = None,
+                 **dims: Any):
+        super().__init__(name, item_id=item_id)
+        props = self.properties
+        props.add("type", self.type_name, read_only=True)
+        props.add("color", self.default_color, kind="color")
+        props.add("alpha", 0.6, minimum=0.0, maximum=1.0, step=0.05, decimals=2)
+        position, rpy = _pose_values(X_WB if X_WB is not None else RigidTransform())
+        _add_pose(self, position, rpy)
+        unknown = set(dims) - {d[0] for d in self.dimensions}
+        if unknown:
+            raise PropertyError(f"'{name}': a {self.type_name} has no dimension "
+                                f"{', '.join(sorted(unknown))}; it has: "
+                                f"{', '.join(d[0] for d in self.dimensions)}")
+        for dim_name, default, attributes in self.dimensions:
+            props.add(dim_name, dims.get(dim_name, default), **attributes)
+        self._refresh_derived_frames()
+
+    # -- pose --------------------------------------------------------------------
+    def pose(self) -> RigidTransform:
+        """X_WB: the body frame in the world."""
+        return _pose(self.properties.get("position"), self.properties.get("rpy"))
+
+    def set_pose(self, X_WB: RigidTransform) -> None:
+        position, rpy = _pose_values(X_WB)
+        self.properties.update({"position": position, "rpy": rpy})
+
+    def dim(self, name: str) -> Any:
+        return self.properties.get(name)
+
+    # -- frames ------------------------------------------------------------------
+    def frames(self) -> dict[str, FrameItem]:
+        return {c.name: c for c in self.children if isinstance(c, FrameItem)}
+
+    def frame(self, name: str) -> FrameItem:
+        frames = self.frames()
+        if name not in frames:
+            raise ObjectModelError(f"affordance '{self.name}' has no frame '{name}'; it has: "
+                                   f"{', '.join(frames) or 'none'}")
+        return frames[name]
+
+    def frame_pose(self, name: str) -> RigidTransform:
+        """The named frame in the world."""
+        return self.frame(name).world_pose()
+
+    def add_frame(self, name: str, X_BF: RigidTransform) -> FrameItem:
+        """An operator's frame, posed in the body frame."""
+        if name in self.frames():
+            raise ObjectModelError(f"affordance '{self.name}' already has a frame '{name}'")
+        return self._attach(FrameItem(name, X_BF))
+
+    def _attach(self, frame: FrameItem) -> FrameItem:
+        if self.model is not None:
+            self.model.add(frame, self)
+        else:
+            frame.parent = self
+            self.children.append(frame)
+        return frame
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        return {}
+
+    def _refresh_derived_frames(self) -> None:
+        existing = self.frames()
+        for name, X_BF in self.derived_frames().items():
+            if name in existing:
+                existing[name].set_local_pose(X_BF, force=True)
+            else:
+                self._attach(FrameItem(name, X_BF, derived=True, item_id=f"{self.id}/{name}"))
+
+    def on_property_changed(self, name: str, old: Any, new: Any) -> None:
+        if name in {d[0] for d in self.dimensions}:
+            self._refresh_derived_frames()
+
+    # -- geometry ----------------------------------------------------------------
+    def shape(self) -> Shape:
+        raise NotImplementedError
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        """(pose in the body frame, shape) pairs that draw the affordance."""
+        return [(RigidTransform(), self.shape())]
+
+    def bounding_box(self) -> tuple[RigidTransform, np.ndarray]:
+        """(X_WB, size): an oriented box around the affordance in the world,
+        which collision-aware planning keeps away from."""
+        corners = []
+        for X_BG, shape in self.geometries():
+            half = _half_extents(shape)
+            for signs in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).T.reshape(-1, 3):
+                corners.append(X_BG @ (signs * half))
+        corners = np.array(corners)
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        return self.pose() @ RigidTransform((low + high) / 2), high - low
+
+
+def _half_extents(shape: Shape) -> np.ndarray:
+    if isinstance(shape, Box):
+        return np.array([shape.width(), shape.depth(), shape.height()]) / 2
+    if isinstance(shape, Sphere):
+        return np.full(3, shape.radius())
+    if isinstance(shape, Cylinder):
+        return np.array([shape.radius(), shape.radius(), shape.length() / 2])
+    if isinstance(shape, Capsule):
+        return np.array([shape.radius(), shape.radius(), shape.length() / 2 + shape.radius()])
+    if isinstance(shape, (Convex, Mesh)):
+        hull = shape.GetConvexHull()
+        v = np.array([hull.vertex(i) for i in range(hull.num_vertices())])
+        return np.abs(v).max(axis=0)
+    raise TypeError(f"no extents for {type(shape).__name__}")
+
+
+_LENGTH = dict(minimum=0.001, maximum=20.0, step=0.01, decimals=3, unit="m")
+_OFFSET = dict(minimum=-5.0, maximum=5.0, step=0.01, decimals=3, unit="m")
+
+
+class BoxAffordance(Affordance):
+    type_name = "box"
+    dimensions = (("size", (0.3, 0.3, 0.3), dict(kind="vector", **_LENGTH)),)
+
+    def shape(self) -> Shape:
+        return Box(*self.dim("size"))
+
+
+class SphereAffordance(Affordance):
+    type_name = "sphere"
+    dimensions = (("radius", 0.1, _LENGTH),)
+
+    def shape(self) -> Shape:
+        return Sphere(self.dim("radius"))
+
+
+class CylinderAffordance(Affordance):
+    """Axis along body z, centred on the origin."""
+
+    type_name = "cylinder"
+    dimensions = (("radius", 0.05, _LENGTH), ("length", 0.3, _LENGTH))
+
+    def shape(self) -> Shape:
+        return Cylinder(self.dim("radius"), self.dim("length"))
+
+
+class CapsuleAffordance(Affordance):
+    type_name = "capsule"
+    dimensions = (("radius", 0.05, _LENGTH), ("length", 0.3, _LENGTH))
+
+    def shape(self) -> Shape:
+        return Capsule(self.dim("radius"), self.dim("length"))
+
+
+def _grasp_on_ring(radius: float, angle: float) -> RigidTransform:
+    """A grasp on the rim at ``angle`` from body +x: palm toward the ring
+    (approach, the grasp frame's +y, along body -z), fingers across the rim."""
+    radial = np.array([math.cos(angle), math.sin(angle), 0.0])
+    approach = np.array([0.0, 0.0, -1.0])
+    R = RotationMatrix(np.column_stack([radial, approach, np.cross(radial, approach)]))
+    return RigidTransform(R, radius * radial)
+
+
+class RingAffordance(Affordance):
+    """A valve wheel. Body origin at the wheel's centre, z along the valve
+    axis toward the robot, x "up" (the fitted ring's reference direction).
+
+    Frames: ``grasp``/``pregrasp`` on the rim at ``grasp_angle``;
+    ``stance_left``/``stance_right``: where the robot stands on the floor
+    (x toward the valve, z up) to reach the grasp with that hand.
+    """
+
+    type_name = "ring"
+    default_color = (0.85, 0.15, 0.1)
+    dimensions = (
+        ("radius", 0.18, _LENGTH),
+        ("tube_radius", 0.015, _LENGTH),
+        ("grasp_angle", 0.0, dict(minimum=-180.0, maximum=180.0, step=5.0, decimals=1, unit="deg")),
+        ("pregrasp_distance", 0.12, _LENGTH),
+        ("stance_distance", 0.75, _LENGTH),
+        ("stance_offset", 0.3, _OFFSET),
+        ("stance_height", 0.9, _OFFSET),
+    )
+
+    def shape(self) -> Shape:
+        r, t = self.dim("radius"), self.dim("tube_radius")
+        return Cylinder(r + t, 2 * t)
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        r, t = self.dim("radius"), self.dim("tube_radius")
+        count = 16
+        segment = 2 * r * math.sin(math.pi / count)
+        parts = []
+        for k in range(count):
+            a = 2 * math.pi * (k + 0.5) / count
+            R = RotationMatrix.MakeZRotation(a) @ RotationMatrix.MakeXRotation(math.pi / 2)
+            parts.append((RigidTransform(R, [r * math.cos(a), r * math.sin(a), 0.0]), Capsule(t, segment)))
+        return parts
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        grasp = _grasp_on_ring(self.dim("radius"), math.radians(self.dim("grasp_angle")))
+        back = grasp.rotation().col(1) * -self.dim("pregrasp_distance")
+        frames = {"grasp": grasp, "pregrasp": RigidTransform(grasp.rotation(), grasp.translation() + back)}
+        # Stance axes in the body: x toward the valve (-z), y = body y, z up (body x).
+        R_BS = RotationMatrix(np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]]))
+        for side, sign in (("left", -1.0), ("right", 1.0)):
+            p = [-self.dim("stance_height"), sign * self.dim("stance_offset"), self.dim("stance_distance")]
+            frames[f"stance_{side}"] = RigidTransform(R_BS, p)
+        return frames
+
+
+class DoorAffordance(Affordance):
+    """A door with a lever handle. Body origin at the middle of the door's
+    bottom edge on the handle side's face; x out of that face, y along the
+    width toward the hinge when ``hinge`` is left (seen from the handle
+    side), z up."""
+
+    type_name = "door"
+    default_color = (0.6, 0.45, 0.3)
+    dimensions = (
+        ("width", 0.9, _LENGTH), ("height", 2.0, _LENGTH), ("thickness", 0.04, _LENGTH),
+        ("hinge", "left", dict(choices=("left", "right"))),
+        ("handle_height", 1.0, _LENGTH), ("handle_inset", 0.08, _LENGTH),
+        ("handle_length", 0.12, _LENGTH), ("handle_standoff", 0.06, _LENGTH),
+        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.6, _LENGTH),
+    )
+
+    def _handle_point(self) -> np.ndarray:
+        side = 1.0 if self.dim("hinge") == "left" else -1.0
+        y = -side * (self.dim("width") / 2 - self.dim("handle_inset"))
+        return np.array([self.dim("handle_standoff"), y, self.dim("handle_height")])
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        w, h, t = self.dim("width"), self.dim("height"), self.dim("thickness")
+        handle = self._handle_point()
+        side = 1.0 if self.dim("hinge") == "left" else -1.0
+        lever = RigidTransform(handle + [0.0, side * self.dim("handle_length") / 2, 0.0])
+        return [(RigidTransform([-t / 2, 0.0, h / 2]), Box(t, w, h)),
+                (lever, Box(0.02, self.dim("handle_length"), 0.02))]
+
+    def shape(self) -> Shape:
+        return Box(self.dim("thickness"), self.dim("width"), self.dim("height"))
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        # Palm toward the door (approach +y of the grasp along body -x).
+        R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]))
+        handle = self._handle_point()
+        grasp = RigidTransform(R, handle)
+        pre = RigidTransform(R, handle + [self.dim("pregrasp_distance"), 0.0, 0.0])
+        stance = RigidTransform(RotationMatrix.MakeZRotation(math.pi),
+                                [self.dim("stance_distance"), handle[1], 0.0])
+        return {"handle": RigidTransform(handle), "grasp": grasp, "pregrasp": pre, "stance": stance}
+
+
+class DrillAffordance(Affordance):
+    """A hand drill standing on its base: body origin at the bottom centre,
+    z up along the grip."""
+
+    type_name = "drill"
+    default_color = (0.9, 0.8, 0.1)
+    dimensions = (
+        ("grip_radius", 0.025, _LENGTH), ("grip_length", 0.16, _LENGTH),
+        ("head_length", 0.2, _LENGTH), ("head_radius", 0.035, _LENGTH),
+        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.55, _LENGTH),
+    )
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        gl = self.dim("grip_length")
+        head = RigidTransform(RotationMatrix.MakeYRotation(math.pi / 2),
+                              [self.dim("head_length") / 2 - self.dim("grip_radius"), 0.0,
+                               gl + self.dim("head_radius")])
+        return [(RigidTransform([0.0, 0.0, gl / 2]), Cylinder(self.dim("grip_radius"), gl)),
+                (head, Cylinder(self.dim("head_radius"), self.dim("head_length")))]
+
+    def shape(self) -> Shape:
+        return Cylinder(self.dim("grip_radius"), self.dim("grip_length"))
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        # Side grasp from body -x, fingers closing across the grip.
+        R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+        p = np.array([0.0, 0.0, self.dim("grip_length") / 2])
+        return {"grasp": RigidTransform(R, p),
+                "pregrasp": RigidTransform(R, p - [self.dim("pregrasp_distance"), 0.0, 0.0]),
+                "stance": RigidTransform([-self.dim("stance_distance"), 0.0, 0.0])}
+
+
+class PlatformAffordance(Affordance):
+    """A platform or step. Body origin at the middle of its top front edge,
+    x into the platform, z up. Frames: ``edge``; ``stance`` on the floor in
+    front of the edge; ``step_on`` on top behind the edge."""
+
+    type_name = "platform"
+    default_color = (0.5, 0.5, 0.55)
+    dimensions = (
+        ("size", (1.0, 1.2, 0.2), dict(kind="vector", **_LENGTH)),
+        ("stance_distance", 0.25, _LENGTH), ("step_in", 0.2, _LENGTH),
+    )
+
+    def shape(self) -> Shape:
+        return Box(*self.dim("size"))
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        sx, _, sz = self.dim("size")
+        return [(RigidTransform([sx / 2, 0.0, -sz / 2]), self.shape())]
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        height = self.dim("size")[2]
+        return {"edge": RigidTransform(),
+                "stance": RigidTransform([-self.dim("stance_distance"), 0.0, -height]),
+                "step_on": RigidTransform([self.dim("step_in"), 0.0, 0.0])}
+
+
+class ConvexHullAffordance(Affordance):
+    """The convex hull of points given in the body frame (a fitted object)."""
+
+    type_name = "convex_hull"
+    dimensions = (("points", ((0.1, 0.1, 0.1), (-0.1, 0.1, 0.1), (0.1, -0.1, 0.1), (0.1, 0.1, -0.1)),
+                   dict(kind="points", doc="vertices in the body frame [m]")),)
+
+    def shape(self) -> Shape:
+        points = np.array(self.dim("points"))
+        if len(points) < 4:
+            raise PropertyError(f"'{self.name}': a convex hull needs at least 4 points")
+        return Convex(_obj_source(points))
+
+    def bounding_box(self) -> tuple[RigidTransform, np.ndarray]:
+        points = np.array(self.dim("points"))
+        low, high = points.min(axis=0), points.max(axis=0)
+        return self.pose() @ RigidTransform((low + high) / 2), high - low
+
+
+def _obj_source(points: np.ndarray):
+    """An in-memory OBJ of the points' convex hull, for Drake's Convex."""
+    from pydrake.common import MemoryFile
+    from pydrake.geometry import InMemoryMesh, MeshSource
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(points)
+    lines = [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in points]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in hull.simplices]
+    mesh = InMemoryMesh(mesh_file=MemoryFile("\n".join(lines) + "\n", ".obj", "hull.obj"))
+    return MeshSource(mesh)
+
+
+class MeshAffordance(Affordance):
+    """A mesh file (OBJ/glTF/VTK), scaled; collision uses its convex hull."""
+
+    type_name = "mesh"
+    dimensions = (("filename", "", dict(kind="str", doc="path or package:// URL")),
+                  ("scale", 1.0, dict(minimum=1e-4, maximum=1e3, step=0.1, decimals=4)))
+
+    def shape(self) -> Shape:
+        if not self.dim("filename"):
+            raise PropertyError(f"'{self.name}': set the mesh's filename first")
+        return Mesh(self.dim("filename"), self.dim("scale"))
+
+
+AFFORDANCE_TYPES: dict[str, type[Affordance]] = {
+    cls.type_name: cls for cls in (BoxAffordance, SphereAffordance, CylinderAffordance, CapsuleAffordance,
+                                   RingAffordance, DoorAffordance, DrillAffordance, PlatformAffordance,
+                                   ConvexHullAffordance, MeshAffordance)
+}
+
+
+def make_affordance(type_name: str, name: str, X_WB: RigidTransform | None = None, *,
+                    item_id: str | None = None, **dims: Any) -> Affordance:
+    try:
+        cls = AFFORDANCE_TYPES[type_name]
+    except KeyError:
+        raise PropertyError(f"unknown affordance type '{type_name}'; choose one of "
+                            f"{', '.join(AFFORDANCE_TYPES)}") from None
+    return cls(name, X_WB, item_id=item_id, **dims)
+
+
+# -- plain data (scene files and LCM sync share it) ------------------------------------
+def to_data(item: Item) -> dict[str, Any]:
+    """An affordance or frame as plain data: id, type, properties, frames."""
+    data: dict[str, Any] = {"id": item.id, "item_type": item.item_type,
+                            "properties": _plain(item.properties.values())}
+    if isinstance(item, Affordance):
+        data["frames"] = [to_data(f) for f in item.frames().values()]
+    return data
+
+
+def _plain(values: dict[str, Any]) -> dict[str, Any]:
+    def convert(v: Any) -> Any:
+        if isinstance(v, tuple):
+            return [convert(x) for x in v]
+        return v
+    return {k: convert(v) for k, v in values.items()}
+
+
+def from_data(data: dict[str, Any]) -> Item:
+    """Builds the item ``to_data`` described (not yet in a model)."""
+    try:
+        props = dict(data["properties"])
+        item_id = data["id"]
+        if data["item_type"] == "frame":
+            frame = FrameItem(props["name"], item_id=item_id, derived=bool(props.get("derived", False)))
+            apply_data(frame, data)
+            return frame
+        type_name = props["type"]
+    except (KeyError, TypeError) as error:
+        raise PropertyError(f"malformed item data (missing {error}); expected id, item_type and "
+                            f"properties with name and type") from None
+    dims = {d[0]: props[d[0]] for d in AFFORDANCE_TYPES.get(type_name, Affordance).dimensions
+            if d[0] in props}
+    aff = make_affordance(type_name, props["name"], item_id=item_id, **dims)
+    apply_data(aff, data)
+    return aff
+
+
+def apply_data(item: Item, data: dict[str, Any]) -> None:
+    """Makes ``item`` equal to ``data`` (validated first: bad data changes nothing)."""
+    props = {k: v for k, v in data["properties"].items() if k not in ("type", "derived")}
+    unknown = [k for k in props if k not in item.properties]
+    if unknown:
+        raise PropertyError(f"'{item.name}' has no property {', '.join(unknown)}")
+    item.properties.update(props, force=True)
+    if isinstance(item, Affordance):
+        frames = item.frames()
+        wanted = {f["properties"]["name"]: f for f in data.get("frames", [])}
+        for name, frame in frames.items():
+            if name not in wanted and not frame.derived:
+                if item.model is not None:
+                    item.model.remove(frame)
+                else:
+                    item.children.remove(frame)
+        for name, fdata in wanted.items():
+            frame = item.frames().get(name)
+            if frame is None:
+                frame = item._attach(FrameItem(name, item_id=fdata["id"]))
+            apply_data(frame, fdata)
+
+
+__all__ = ["AFFORDANCE_TYPES", "Affordance", "BoxAffordance", "CapsuleAffordance", "ConvexHullAffordance",
+           "CylinderAffordance", "DoorAffordance", "DrillAffordance", "FrameItem", "MeshAffordance",
+           "PlatformAffordance", "RingAffordance", "SphereAffordance", "apply_data", "from_data",
+           "make_affordance", "to_data"]

@@ -1,0 +1,128 @@
+"""The App: one object that builds and wires the core for a robot.
+
+It is the scripting API: the Python console, scripts, tests and the Qt UI
+all hold an App and reach everything through it. Nothing here is global;
+two Apps in one process (or in two) are two Director instances.
+
+One thread pumps LCM for all the clients (robot link, planner client, plan
+manager, affordance sync) and flushes the sync; task queues run on the
+App's TaskLoop thread. Neither is the UI thread.
+"""
+
+from __future__ import annotations
+
+import select
+import threading
+import uuid
+from pathlib import Path
+from typing import Iterable
+
+import lcm
+
+from drake_director.core.affordance_manager import AffordanceManager
+from drake_director.core.affordance_sync import AffordanceSync
+from drake_director.core.fitting import FitterRegistry
+from drake_director.core.object_model import ObjectModel
+from drake_director.core.plan_lifecycle import PlanManager
+from drake_director.core.robot_link import RobotLink
+from drake_director.core.scene_file import load_scene, save_scene
+from drake_director.core.task_loop import TaskLoop
+from drake_director.core.task_queue import QueueSet, TaskQueue
+from drake_director.core.task_sequence import TaskSequence, load_sequence
+from drake_director.lcm_handle import handle_pending, make_lcm
+from drake_director.planning.client import PlannerClient
+from drake_director.robot_config import RobotConfig, load_robot_config
+
+
+class App:
+    """``App(robot_config)``; ``App.for_robot_file(path)``. Use as a context
+    manager, or call ``close()``: it stops the LCM and task threads."""
+
+    def __init__(self, robot: RobotConfig, handle: lcm.LCM | None = None, *, instance_id: str | None = None,
+                 sequence_paths: Iterable[Path] | None = None, pump: bool = True, request_affordances: bool = True,
+                 sync_period: float = 1.0 / 30.0):
+        from drake_director.paths import TASK_SEQUENCES_DIR
+        self.robot = robot
+        self.instance_id = instance_id or uuid.uuid4().hex[:8]
+        self.lcm = handle if handle is not None else make_lcm()
+        self.model = ObjectModel()
+        self.affordances = AffordanceManager(self.model)
+        self.sync = AffordanceSync(self.affordances, self.lcm, robot.channels.affordances,
+                                   robot.channels.affordance_request, origin=self.instance_id, period=sync_period)
+        self.robot_link = RobotLink(self.lcm, robot)
+        self.planner = PlannerClient(self.lcm, robot.channels, pump=False)
+        self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state)
+        self.fitters: FitterRegistry = {}
+        self.sequence_paths = list(sequence_paths or [TASK_SEQUENCES_DIR])
+        self.sequences: dict[str, TaskSequence] = {}
+        self.task_loop = TaskLoop()
+        self.panel = QueueSet()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        if pump:
+            self._thread = threading.Thread(target=self._pump, name=f"lcm {self.instance_id}", daemon=True)
+            self._thread.start()
+        if request_affordances:
+            self.sync.request_all()
+
+    @classmethod
+    def for_robot_file(cls, path: str | Path, **kwargs) -> "App":
+        return cls(load_robot_config(path), **kwargs)
+
+    # -- LCM -----------------------------------------------------------------------
+    def _pump(self) -> None:
+        fileno = self.lcm.fileno()
+        while not self._stop.is_set():
+            ready, _, _ = select.select([fileno], [], [], 0.002)
+            if ready:
+                handle_pending(self.lcm)
+            self.sync.process_pending()
+
+    def process_pending(self) -> None:
+        """Dispatches received messages and flushes the sync (for an App built
+        with pump=False, stepped by a test or a host loop)."""
+        handle_pending(self.lcm)
+        self.sync.process_pending()
+
+    # -- task sequences -----------------------------------------------------------------
+    def load_task_sequence(self, name: str) -> TaskQueue:
+        """Loads a sequence into the panel as a queue of its own; its
+        parameters join the object model (and the saved scene)."""
+        sequence = load_sequence(name, self.sequence_paths)
+        self.sequences[sequence.name] = sequence
+        self.model.add(sequence.parameters, self.model.container("parameters"))
+        queue = TaskQueue(sequence.name, sequence.tasks, self.task_loop, app=self, params=sequence.params)
+        return self.panel.add(queue)
+
+    def macro_queue(self, sequence: str, macro: str) -> TaskQueue:
+        """A queue that runs one of a sequence's button macros."""
+        seq = self.sequences[sequence]
+        found = next((m for m in seq.macros if m.name == macro), None)
+        if found is None:
+            raise KeyError(f"sequence '{sequence}' has no macro '{macro}'; it has: "
+                           f"{', '.join(m.name for m in seq.macros) or 'none'}")
+        return TaskQueue(f"{sequence}: {macro}", found.task_list(), self.task_loop, app=self, params=seq.params)
+
+    # -- scenes ----------------------------------------------------------------------
+    def save_scene(self, path: str | Path) -> Path:
+        return save_scene(self.model, path)
+
+    def load_scene(self, path: str | Path) -> None:
+        load_scene(self.model, path)
+
+    # -- lifetime --------------------------------------------------------------------
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5)
+        self.task_loop.close()
+        self.sync.close()
+
+    def __enter__(self) -> "App":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+__all__ = ["App"]

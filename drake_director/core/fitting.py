@@ -1,0 +1,36 @@
+"""What an affordance fitter returns, and how fitters are registered.
+
+A fitter turns operator hints (image clicks, a search box) and sensor data
+into an affordance plus a quality figure the operator can judge; the
+perception algorithms register themselves with the app under a name that
+task sequences use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Protocol
+
+from drake_director.core.affordances import Affordance
+
+
+@dataclass
+class FitResult:
+    affordance: Affordance | None     # None when nothing was found
+    quality: float                    # higher is better; the fitter's own scale
+    threshold: float                  # below it the fit is reported as failed
+    message: str = ""
+    details: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.affordance is not None and self.quality >= self.threshold
+
+
+class Fitter(Protocol):
+    def __call__(self, app: Any, hints: dict[str, Any]) -> FitResult: ...
+
+
+FitterRegistry = dict[str, Callable[[Any, dict[str, Any]], FitResult]]
+
+__all__ = ["FitResult", "Fitter", "FitterRegistry"]

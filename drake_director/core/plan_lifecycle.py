@@ -1,0 +1,295 @@
+"""The life of a plan on the operator side: candidate -> approved ->
+committed -> executing -> succeeded / failed / stopped.
+
+All checks before a plan reaches the robot are here, in one place: an
+infeasible plan needs an explicit override, a plan made from a state the
+robot has since left is refused (replan), and no plan is committed twice.
+Approvals and overrides record who and when. The robot's plan-status
+messages move committed plans on.
+"""
+
+from __future__ import annotations
+
+import enum
+import itertools
+import random
+import threading
+import time
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from typing import Callable
+
+import lcm
+import numpy as np
+
+from drake_director.lcm_handle import subscribe
+from drake_director.lcmtypes import (footstep_plan_t, joint_trajectory_t, plan_status_t, planner_response_t,
+                                     robot_state_t)
+from drake_director.robot_config import Channels
+
+
+class PlanState(enum.Enum):
+    CANDIDATE = "candidate"
+    APPROVED = "approved"
+    COMMITTED = "committed"
+    EXECUTING = "executing"
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"
+    STOPPED = "stopped"
+
+    @property
+    def terminal(self) -> bool:
+        return self in (PlanState.SUCCEEDED, PlanState.FAILED, PlanState.STOPPED)
+
+
+class PlanCommitRefused(RuntimeError):
+    """Why a plan was not sent to the robot, and what to do instead."""
+
+
+@dataclass(frozen=True)
+class Check:
+    name: str
+    violation: float
+    tolerance: float
+
+    @property
+    def ok(self) -> bool:
+        return self.violation <= self.tolerance
+
+
+@dataclass(frozen=True)
+class Approval:
+    by: str
+    at: float
+    override: bool = False
+
+
+@dataclass
+class StartState:
+    """The robot state a plan was made from."""
+
+    base_position: np.ndarray
+    base_yaw: float
+    joints: dict[str, float]
+
+    @classmethod
+    def of(cls, msg: robot_state_t) -> "StartState":
+        w, x, y, z = msg.base_quaternion
+        yaw = float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+        return cls(np.array(msg.base_position, float), yaw, dict(zip(msg.joint_name, map(float, msg.joint_position))))
+
+
+@dataclass
+class Plan:
+    plan_id: int
+    kind: str                              # "joint_trajectory" or "footsteps"
+    summary: str
+    feasible: bool
+    checks: list[Check]
+    start: StartState | None
+    trajectory: joint_trajectory_t | None = None
+    footsteps: footstep_plan_t | None = None
+    description: str = ""
+    state: PlanState = PlanState.CANDIDATE
+    approvals: list[Approval] = field(default_factory=list)
+    history: list[tuple[PlanState, float, str]] = field(default_factory=list)
+    progress: float = 0.0
+    reason: str = ""
+    done: Future = field(default_factory=Future, repr=False)
+
+    @property
+    def violated(self) -> list[Check]:
+        return [c for c in self.checks if not c.ok]
+
+    def feasibility_text(self) -> str:
+        if not self.checks:
+            return "feasible" if self.feasible else "infeasible"
+        lines = [f"{'ok ' if c.ok else 'VIOLATED'} {c.name}: {c.violation:.4g} (tolerance {c.tolerance:.4g})"
+                 for c in self.checks]
+        return ("feasible" if self.feasible else "INFEASIBLE") + "\n" + "\n".join(lines)
+
+    def duration(self) -> float:
+        if self.trajectory is not None and self.trajectory.num_knots:
+            return float(self.trajectory.times[-1])
+        if self.footsteps is not None:
+            return float(sum(self.footsteps.step_duration) + sum(self.footsteps.transfer_duration))
+        return 0.0
+
+
+_STATUS = {plan_status_t.EXECUTING: PlanState.EXECUTING, plan_status_t.SUCCEEDED: PlanState.SUCCEEDED,
+           plan_status_t.FAILED: PlanState.FAILED, plan_status_t.STOPPED: PlanState.STOPPED}
+
+
+class PlanManager:
+    """Keeps the plans of one operator instance and sends committed ones.
+
+    ``current_state`` returns the latest robot_state_t (or None before the
+    first); it is what commit compares a plan's start with.
+    """
+
+    def __init__(self, handle: lcm.LCM, channels: Channels, current_state: Callable[[], robot_state_t | None],
+                 *, joint_tolerance: float = 0.05, base_tolerance: float = 0.05, yaw_tolerance: float = 0.05,
+                 clock: Callable[[], float] = time.time):
+        self._handle, self._channels = handle, channels
+        self._current_state = current_state
+        self.joint_tolerance, self.base_tolerance, self.yaw_tolerance = joint_tolerance, base_tolerance, yaw_tolerance
+        self._clock = clock
+        # Ids unique across operator instances sharing one robot.
+        self._ids = itertools.count(random.SystemRandom().randrange(1, 2**31) << 20)
+        self.plans: dict[int, Plan] = {}
+        self._lock = threading.RLock()
+        self._listeners: list[Callable[[Plan], None]] = []
+        subscribe(handle, channels.plan_status, self._on_status)
+
+    def connect(self, listener: Callable[[Plan], None]) -> Callable[[], None]:
+        self._listeners.append(listener)
+        return lambda: self._listeners.remove(listener) if listener in self._listeners else None
+
+    def _move(self, plan: Plan, state: PlanState, note: str = "") -> None:
+        plan.state = state
+        plan.history.append((state, self._clock(), note))
+        if state.terminal and not plan.done.done():
+            plan.done.set_result(plan)
+        for listener in list(self._listeners):
+            listener(plan)
+
+    # -- candidates ----------------------------------------------------------------
+    def add_response(self, response: planner_response_t, start: robot_state_t | None,
+                     description: str = "") -> Plan:
+        """A planner's answer becomes a candidate plan (``start``: the state
+        it was planned from). A response without a plan is an error."""
+        if not response.ok:
+            raise PlanCommitRefused(f"the planner could not plan {description or response.kind}: {response.error}")
+        checks = [Check(n, float(v), float(t)) for n, v, t in
+                  zip(response.check_name, response.check_violation, response.check_tolerance)]
+        is_steps = response.kind == "footsteps"
+        plan = Plan(next(self._ids), "footsteps" if is_steps else "joint_trajectory", response.summary,
+                    bool(response.feasible), checks, StartState.of(start) if start is not None else None,
+                    trajectory=None if is_steps else response.trajectory,
+                    footsteps=response.footsteps if is_steps else None, description=description or response.kind)
+        return self.add(plan)
+
+    def add(self, plan: Plan) -> Plan:
+        with self._lock:
+            if plan.plan_id in self.plans:
+                raise PlanCommitRefused(f"plan {plan.plan_id} is already known")
+            self.plans[plan.plan_id] = plan
+        self._move(plan, PlanState.CANDIDATE)
+        return plan
+
+    def get(self, plan_id: int) -> Plan:
+        try:
+            return self.plans[plan_id]
+        except KeyError:
+            raise PlanCommitRefused(f"no plan {plan_id}; known plans: {', '.join(map(str, self.plans)) or 'none'}") from None
+
+    # -- approval and commit ---------------------------------------------------------
+    def approve(self, plan: Plan, by: str) -> Plan:
+        with self._lock:
+            if plan.state is not PlanState.CANDIDATE:
+                raise PlanCommitRefused(f"plan {plan.plan_id} is {plan.state.value}; only a candidate can be approved")
+            plan.approvals.append(Approval(by, self._clock()))
+            self._move(plan, PlanState.APPROVED, f"approved by {by}")
+        return plan
+
+    def reject(self, plan: Plan, by: str, reason: str = "rejected") -> Plan:
+        with self._lock:
+            if plan.state not in (PlanState.CANDIDATE, PlanState.APPROVED):
+                raise PlanCommitRefused(f"plan {plan.plan_id} is {plan.state.value}; it can no longer be rejected")
+            plan.reason = f"{reason} by {by}"
+            self._move(plan, PlanState.FAILED, plan.reason)
+        return plan
+
+    def commit(self, plan: Plan, by: str, *, override_infeasible: bool = False) -> Plan:
+        """Sends an approved plan to the robot, after the checks above."""
+        with self._lock:
+            if plan.state is PlanState.CANDIDATE:
+                raise PlanCommitRefused(f"plan {plan.plan_id} ({plan.description}) is not approved; approve it first")
+            if plan.state is not PlanState.APPROVED:
+                raise PlanCommitRefused(f"plan {plan.plan_id} ({plan.description}) was already {plan.state.value}; "
+                                        f"a plan is committed once: plan again")
+            if not plan.feasible and not override_infeasible:
+                violated = ", ".join(f"{c.name} by {c.violation:.3g}" for c in plan.violated) or plan.summary
+                raise PlanCommitRefused(f"plan {plan.plan_id} ({plan.description}) is infeasible ({violated}); "
+                                        f"replan, or commit with the override")
+            self._check_start(plan)
+            if override_infeasible and not plan.feasible:
+                plan.approvals.append(Approval(by, self._clock(), override=True))
+            if plan.kind == "footsteps":
+                msg = plan.footsteps
+                msg.plan_id, msg.utime = plan.plan_id, int(self._clock() * 1e6)
+                self._handle.publish(self._channels.footsteps, msg.encode())
+            else:
+                msg = plan.trajectory
+                msg.plan_id, msg.utime = plan.plan_id, int(self._clock() * 1e6)
+                self._handle.publish(self._channels.plan, msg.encode())
+            self._move(plan, PlanState.COMMITTED, f"committed by {by}")
+        return plan
+
+    def recommit(self, plan: Plan, by: str) -> Plan:
+        """Sends a committed plan again, when the robot never reported on it
+        (a lost message): as a new plan with a new id, so that nothing is
+        ever committed twice. The old plan ends as failed (superseded)."""
+        with self._lock:
+            if plan.state not in (PlanState.COMMITTED, PlanState.EXECUTING):
+                raise PlanCommitRefused(f"plan {plan.plan_id} is {plan.state.value}; only a committed plan that "
+                                        f"has not finished can be recommitted")
+            copy = Plan(next(self._ids), plan.kind, plan.summary, plan.feasible, list(plan.checks), plan.start,
+                        trajectory=plan.trajectory, footsteps=plan.footsteps,
+                        description=f"{plan.description} (recommitted)")
+            self.add(copy)
+            copy.approvals = [*plan.approvals, Approval(by, self._clock())]
+            self._move(copy, PlanState.APPROVED, f"recommit approved by {by}")
+            plan.reason = f"superseded by plan {copy.plan_id}"
+            self._move(plan, PlanState.FAILED, plan.reason)
+        return self.commit(copy, by, override_infeasible=not copy.feasible)
+
+    def _check_start(self, plan: Plan) -> None:
+        state = self._current_state()
+        if state is None:
+            raise PlanCommitRefused("no robot state received yet: is the robot (or sim) running?")
+        now = StartState.of(state)
+        where = f"plan {plan.plan_id} ({plan.description})"
+        if plan.start is not None:
+            moved = float(np.linalg.norm(now.base_position[:2] - plan.start.base_position[:2]))
+            turned = abs((now.base_yaw - plan.start.base_yaw + np.pi) % (2 * np.pi) - np.pi)
+            if moved > self.base_tolerance or turned > self.yaw_tolerance:
+                raise PlanCommitRefused(f"{where} was made with the robot {moved:.3f} m and {turned:.3f} rad from "
+                                        f"where it is now; replan from the current state")
+        if plan.trajectory is not None and plan.trajectory.num_knots:
+            worst, name = 0.0, ""
+            for j, joint in enumerate(plan.trajectory.joint_name):
+                if joint in now.joints:
+                    error = abs(plan.trajectory.positions[0][j] - now.joints[joint])
+                    if error > worst:
+                        worst, name = error, joint
+            if worst > self.joint_tolerance:
+                raise PlanCommitRefused(f"{where} starts {worst:.3f} rad from the current {name} (tolerance "
+                                        f"{self.joint_tolerance:g}); replan from the current state")
+
+    # -- the robot's reports -----------------------------------------------------------
+    def _on_status(self, data: bytes) -> None:
+        try:
+            msg = plan_status_t.decode(data)
+        except (ValueError, IndexError):
+            return
+        plan = self.plans.get(msg.plan_id)
+        if plan is None or plan.state.terminal or plan.state in (PlanState.CANDIDATE, PlanState.APPROVED):
+            return
+        state = _STATUS.get(msg.status)
+        if state is None:
+            return
+        with self._lock:
+            plan.progress = float(msg.progress)
+            if state is PlanState.SUCCEEDED:
+                plan.progress = 1.0
+            if state is not plan.state or state is PlanState.EXECUTING:
+                plan.reason = msg.reason if state in (PlanState.FAILED, PlanState.STOPPED) else plan.reason
+                if state is not plan.state:
+                    self._move(plan, state, msg.reason)
+                else:
+                    for listener in list(self._listeners):
+                        listener(plan)
+
+
+__all__ = ["Approval", "Check", "Plan", "PlanCommitRefused", "PlanManager", "PlanState", "StartState"]

@@ -1,0 +1,459 @@
+"""The asynchronous task queue (the paper's section 3.3).
+
+Only the head task is active. A failure (False, TaskFailed or any
+exception) pauses the queue with a message; continuing re-runs the failed
+task from its start, unless the operator selected another task first.
+Pausing during a task interrupts it (it re-runs from its start too). Step
+runs one task; skip passes over the head; a breakpoint pauses before its
+task. Events go to listeners for the UI, and every run of a task leaves a
+record (start, end, outcome, the prompts it asked and who answered when):
+the raw data of task-time analytics.
+
+Control calls are thread-safe: from another thread they are handed to the
+queue's TaskLoop. Listeners run on the loop's thread.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import itertools
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any, Callable, Literal
+
+from drake_director.core.properties import PropertySet
+from drake_director.core.task_loop import TaskLoop
+from drake_director.core.tasks import Task, TaskFailed, TaskGroup, execute
+
+QueueState = Literal["idle", "running", "paused", "finished"]
+TaskStatus = Literal["pending", "running", "succeeded", "failed", "skipped"]
+
+
+class QueueError(RuntimeError):
+    """A control the queue cannot take now; the message says what to do."""
+
+
+@dataclass
+class PromptRecord:
+    message: str
+    choices: tuple[str, ...]
+    asked_at: float
+    answer: str | None = None
+    resolved_by: str = ""      # "operator", a script's name, "timeout" or "cancelled"
+    resolved_at: float | None = None
+
+
+@dataclass
+class TaskRecord:
+    """One run of one task."""
+
+    index: int
+    path: str
+    started: float
+    ended: float | None = None
+    outcome: str = "running"   # succeeded, failed, interrupted, skipped
+    message: str = ""
+    prompts: list[PromptRecord] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class QueueEvent:
+    """kind: state, task_started, task_ended, prompt, prompt_resolved, log,
+    selected, breakpoint."""
+
+    kind: str
+    queue: str
+    index: int = -1
+    path: str = ""
+    message: str = ""
+    state: str = ""
+    time: float = 0.0
+
+
+@dataclass
+class Entry:
+    path: str
+    task: Task
+    status: TaskStatus = "pending"
+    breakpoint: bool = False
+    message: str = ""
+
+
+class Prompt:
+    """A question to the operator; the task waits until it is answered."""
+
+    _ids = itertools.count(1)
+
+    def __init__(self, record: PromptRecord, future: asyncio.Future, default: str | None):
+        self.id = next(self._ids)
+        self.record = record
+        self.future = future
+        self.default = default
+
+    @property
+    def message(self) -> str:
+        return self.record.message
+
+    @property
+    def choices(self) -> tuple[str, ...]:
+        return self.record.choices
+
+
+class TaskContext:
+    """What a running task sees: the app, the sequence parameters, a store
+    shared by the tasks of its queue, prompts, waiting and logging."""
+
+    def __init__(self, queue: "TaskQueue", app: Any = None, params: PropertySet | None = None):
+        self.queue = queue
+        self.app = app
+        self.params = params
+        self.store: dict[str, Any] = {}
+
+    async def prompt(self, message: str, choices: tuple[str, ...] = ("accept", "reject"), *,
+                     timeout: float | None = None, default: str | None = None) -> str:
+        """Asks the operator; returns the chosen answer. With a timeout, the
+        default answers when no one does (no default: the task fails)."""
+        return await self.queue._ask(message, tuple(choices), timeout, default)
+
+    async def sleep(self, seconds: float) -> None:
+        await asyncio.sleep(seconds)
+
+    async def wait_for(self, condition: Callable[[], bool], timeout: float, *, poll: float = 0.01,
+                       what: str = "the condition") -> None:
+        deadline = time.monotonic() + timeout
+        while not condition():
+            if time.monotonic() > deadline:
+                raise TaskFailed(f"timed out after {timeout:g} s waiting for {what}")
+            await asyncio.sleep(poll)
+
+    async def result(self, future: concurrent.futures.Future | asyncio.Future, timeout: float | None = None,
+                     *, what: str = "the answer") -> Any:
+        wrapped = asyncio.wrap_future(future) if isinstance(future, concurrent.futures.Future) else future
+        try:
+            return await asyncio.wait_for(asyncio.shield(wrapped), timeout)
+        except TimeoutError:
+            raise TaskFailed(f"no {what} within {timeout:g} s") from None
+
+    async def run(self, task: Task) -> Any:
+        """Runs a sub-task inline."""
+        return await execute(task, self)
+
+    def child(self, params: PropertySet | None) -> "TaskContext":
+        """A context for a nested sequence: its own parameters, the same
+        queue, app and store."""
+        ctx = TaskContext(self.queue, self.app, params)
+        ctx.store = self.store
+        return ctx
+
+    @property
+    def answered_by(self) -> str:
+        """Who resolved the last prompt (for approvals)."""
+        last = self.queue.last_prompt
+        return last.resolved_by if last is not None else ""
+
+
+    def log(self, message: str) -> None:
+        self.queue._emit("log", message=message)
+
+
+class TaskQueue:
+    """A queue of tasks from a list or a TaskGroup tree."""
+
+    def __init__(self, name: str, tasks: TaskGroup | list, loop: TaskLoop, *, app: Any = None,
+                 params: PropertySet | None = None, clock: Callable[[], float] = time.time):
+        self.name = name
+        root = tasks if isinstance(tasks, TaskGroup) else TaskGroup("", list(tasks))
+        self.entries = [Entry(path, task) for path, task in root.leaves()]
+        self.loop = loop
+        self.clock = clock
+        self.context = TaskContext(self, app, params)
+        self.state: QueueState = "idle"
+        self.head = 0
+        self.message = ""
+        self.records: list[TaskRecord] = []
+        self.prompt: Prompt | None = None
+        self.last_prompt: PromptRecord | None = None
+        self._listeners: list[Callable[[QueueEvent], None]] = []
+        self._runner: asyncio.Task | None = None
+        self._current: asyncio.Task | None = None
+        self._past_breakpoint = -1
+        self._step_only = False
+        self._skip_running = False
+        self._record: TaskRecord | None = None
+
+    # -- observation -----------------------------------------------------------
+    def connect(self, listener: Callable[[QueueEvent], None]) -> Callable[[], None]:
+        self._listeners.append(listener)
+        return lambda: self._listeners.remove(listener) if listener in self._listeners else None
+
+    def _emit(self, kind: str, index: int = -1, message: str = "") -> None:
+        path = self.entries[index].path if 0 <= index < len(self.entries) else ""
+        event = QueueEvent(kind, self.name, index, path, message, self.state, self.clock())
+        for listener in list(self._listeners):
+            listener(event)
+
+    def statuses(self) -> list[TaskStatus]:
+        return [e.status for e in self.entries]
+
+    def index_of(self, path_or_name: str) -> int:
+        for k, e in enumerate(self.entries):
+            if e.path == path_or_name or e.task.name == path_or_name:
+                return k
+        raise QueueError(f"queue '{self.name}' has no task '{path_or_name}'; it has: "
+                         f"{', '.join(e.path for e in self.entries)}")
+
+    @property
+    def running(self) -> bool:
+        return self.state == "running"
+
+    # -- control (thread-safe) ---------------------------------------------------
+    def start(self) -> None:
+        """Runs from the head (``continue``): after a failure the failed task
+        again, after a selection the selected task."""
+        self.loop.call(self._start, False)
+
+    resume = start
+
+    def step(self) -> None:
+        """Runs the head task only, then pauses."""
+        self.loop.call(self._start, True)
+
+    def pause(self, message: str = "paused by the operator") -> None:
+        self.loop.call(self._pause, message)
+
+    def skip(self) -> None:
+        """Passes over the head task (interrupting it when it runs)."""
+        self.loop.call(self._skip)
+
+    def select(self, index_or_path: int | str) -> None:
+        """Makes a task the head; the next start runs from there."""
+        self.loop.call(self._select, index_or_path)
+
+    def set_breakpoint(self, index_or_path: int | str, on: bool = True) -> None:
+        self.loop.call(self._set_breakpoint, index_or_path, on)
+
+    def answer(self, choice: str, by: str = "operator", prompt_id: int | None = None) -> None:
+        """Answers the active prompt (``prompt_id`` guards against answering
+        a newer prompt than the one the operator saw)."""
+        self.loop.call(self._answer, choice, by, prompt_id)
+
+    def reset(self) -> None:
+        """Back to the first task, everything pending."""
+        self.loop.call(self._reset)
+
+    def wait(self, timeout: float | None = None) -> QueueState:
+        """Blocks (off the loop) until the queue is not running."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.state == "running":
+            if deadline is not None and time.monotonic() > deadline:
+                raise TimeoutError(f"queue '{self.name}' still running after {timeout} s")
+            time.sleep(0.002)
+        return self.state
+
+    # -- control (on the loop) ---------------------------------------------------
+    def _index(self, index_or_path: int | str) -> int:
+        if isinstance(index_or_path, str):
+            return self.index_of(index_or_path)
+        if not 0 <= index_or_path < len(self.entries):
+            raise QueueError(f"queue '{self.name}' has tasks 0..{len(self.entries) - 1}, not {index_or_path}")
+        return index_or_path
+
+    def _set_state(self, state: QueueState, message: str = "") -> None:
+        self.state = state
+        self.message = message
+        self._emit("state", self.head, message)
+
+    def _start(self, step_only: bool) -> None:
+        if self.state == "running":
+            raise QueueError(f"queue '{self.name}' is already running")
+        if self.head >= len(self.entries):
+            raise QueueError(f"queue '{self.name}' has no task left; select one or reset it")
+        self._step_only = step_only
+        self._set_state("running")
+        self._runner = self.loop.loop.create_task(self._drive())
+
+    def _pause(self, message: str) -> None:
+        if self.state != "running":
+            return
+        self._set_state("paused", message)
+        if self._current is not None:
+            self._current.cancel()
+
+    def _skip(self) -> None:
+        if self.head >= len(self.entries):
+            raise QueueError(f"queue '{self.name}' has no task left to skip")
+        if self._current is not None:
+            self._skip_running = True
+            self._current.cancel()
+            return
+        self._mark_skipped(self.head)
+
+    def _mark_skipped(self, index: int) -> None:
+        entry = self.entries[index]
+        entry.status, entry.message = "skipped", ""
+        now = self.clock()
+        self.records.append(TaskRecord(index, entry.path, now, now, "skipped"))
+        self._emit("task_ended", index, "skipped")
+        self.head = index + 1
+        if self.head >= len(self.entries) and self.state != "running":
+            self._set_state("finished")
+
+    def _select(self, index_or_path: int | str) -> None:
+        if self.state == "running":
+            raise QueueError(f"pause queue '{self.name}' before selecting a task")
+        self.head = self._index(index_or_path)
+        self._past_breakpoint = -1
+        self._emit("selected", self.head)
+        if self.state == "finished":
+            self._set_state("paused", "")
+
+    def _set_breakpoint(self, index_or_path: int | str, on: bool) -> None:
+        self.entries[self._index(index_or_path)].breakpoint = on
+
+    def _reset(self) -> None:
+        if self.state == "running":
+            raise QueueError(f"pause queue '{self.name}' before resetting it")
+        for e in self.entries:
+            e.status, e.message = "pending", ""
+        self.head = 0
+        self._set_state("idle")
+
+    def _answer(self, choice: str, by: str, prompt_id: int | None) -> None:
+        prompt = self.prompt
+        if prompt is None:
+            raise QueueError(f"queue '{self.name}' is not asking anything now")
+        if prompt_id is not None and prompt_id != prompt.id:
+            raise QueueError(f"that prompt was already answered; the question now is: {prompt.message}")
+        if choice not in prompt.choices:
+            raise QueueError(f"answer one of {', '.join(prompt.choices)}, not '{choice}'")
+        self._resolve(prompt, choice, by)
+
+    def _resolve(self, prompt: Prompt, choice: str | None, by: str) -> None:
+        prompt.record.answer = choice
+        prompt.record.resolved_by = by
+        prompt.record.resolved_at = self.clock()
+        if self.prompt is prompt:
+            self.prompt = None
+        if not prompt.future.done():
+            prompt.future.set_result(choice)
+        self._emit("prompt_resolved", self.head, f"{choice} ({by})")
+
+    async def _ask(self, message: str, choices: tuple[str, ...], timeout: float | None,
+                   default: str | None) -> str:
+        if default is not None and default not in choices:
+            raise TaskFailed(f"the prompt's default '{default}' is not one of {', '.join(choices)}")
+        record = PromptRecord(message, choices, self.clock())
+        self.last_prompt = record
+        if self._record is not None:
+            self._record.prompts.append(record)
+        prompt = Prompt(record, self.loop.loop.create_future(), default)
+        self.prompt = prompt
+        self._emit("prompt", self.head, message)
+        try:
+            return await asyncio.wait_for(asyncio.shield(prompt.future), timeout)
+        except TimeoutError:
+            if default is None:
+                self._resolve(prompt, None, "timeout")
+                raise TaskFailed(f"no answer to '{message}' within {timeout:g} s") from None
+            self._resolve(prompt, default, "timeout")
+            return default
+        except asyncio.CancelledError:
+            if not prompt.future.done():
+                self._resolve(prompt, None, "cancelled")
+            raise
+
+    async def _drive(self) -> None:
+        self._skip_running = False
+        while self.state == "running":
+            if self.head >= len(self.entries):
+                self._set_state("finished")
+                return
+            index, entry = self.head, self.entries[self.head]
+            if entry.breakpoint and self._past_breakpoint != index:
+                self._past_breakpoint = index
+                self._emit("breakpoint", index)
+                self._set_state("paused", f"breakpoint before {entry.path}")
+                return
+            outcome, message = await self._run_entry(index, entry)
+            if outcome == "succeeded":
+                self.head = index + 1
+                self._past_breakpoint = -1
+                if self._step_only and self.state == "running":
+                    if self.head >= len(self.entries):
+                        self._set_state("finished")
+                    else:
+                        self._set_state("paused", f"stepped over {entry.path}")
+                    return
+            elif outcome == "skipped":
+                self._mark_skipped(index)
+            elif outcome == "failed":
+                self._set_state("paused", message)
+                return
+            else:  # interrupted by pause: the head stays and re-runs
+                return
+
+    async def _run_entry(self, index: int, entry: Entry) -> tuple[str, str]:
+        entry.status, entry.message = "running", ""
+        record = TaskRecord(index, entry.path, self.clock())
+        self.records.append(record)
+        self._record = record
+        self._emit("task_started", index)
+        self._current = asyncio.current_task().get_loop().create_task(execute(entry.task, self.context))
+        outcome, message = "succeeded", ""
+        try:
+            await self._current
+        except asyncio.CancelledError:
+            if self._skip_running:
+                self._skip_running = False
+                outcome = "skipped"
+            else:
+                outcome, message = "interrupted", self.message
+            if asyncio.current_task().cancelling():  # the loop itself is closing
+                raise
+        except TaskFailed as error:
+            outcome, message = "failed", str(error) or f"{entry.path} failed"
+        except Exception as error:  # a bug in a task pauses the queue; it never kills it
+            lines = traceback.format_exception(error)
+            outcome = "failed"
+            message = f"{entry.path} raised {type(error).__name__}: {error}\n{''.join(lines[-3:])}"
+        finally:
+            self._current = None
+            self._record = None
+        record.ended, record.outcome, record.message = self.clock(), outcome, message
+        if outcome == "skipped":
+            self.records.remove(record)
+            return outcome, message
+        entry.status = {"succeeded": "succeeded", "failed": "failed"}.get(outcome, "pending")
+        entry.message = message
+        self._emit("task_ended", index, outcome if not message else f"{outcome}: {message}")
+        return outcome, message
+
+
+class QueueSet:
+    """The queues of one task panel: several may be loaded, one runs."""
+
+    def __init__(self):
+        self.queues: dict[str, TaskQueue] = {}
+
+    def add(self, queue: TaskQueue) -> TaskQueue:
+        if queue.name in self.queues:
+            raise QueueError(f"a queue named '{queue.name}' is already loaded")
+        self.queues[queue.name] = queue
+        return queue
+
+    def running(self) -> TaskQueue | None:
+        return next((q for q in self.queues.values() if q.running), None)
+
+    def start(self, name: str, *, step: bool = False) -> TaskQueue:
+        queue = self.queues[name]
+        other = self.running()
+        if other is not None and other is not queue:
+            raise QueueError(f"queue '{other.name}' is running; pause it before starting '{name}'")
+        queue.step() if step else queue.start()
+        return queue
+
+
+__all__ = ["Entry", "Prompt", "PromptRecord", "QueueError", "QueueEvent", "QueueSet", "TaskContext",
+           "TaskQueue", "TaskRecord"]

@@ -1,0 +1,188 @@
+"""Tasks: the steps of a task queue, and how one is run.
+
+A task is a ``Task`` subclass (a dataclass whose fields are its parameters
+and whose ``run(ctx)`` does the work), or any callable, generator function
+or coroutine function wrapped by ``as_task``. It succeeds by returning
+(anything but False) and fails by returning False or raising; ``TaskFailed``
+carries the message the operator reads. A generator gives the loop a turn at
+each ``yield``; what it yields is awaited: None (one turn), a number of
+seconds, another task (run as a sub-task), a future or an awaitable.
+Parameters may be literals or ``Param("side")``, read from the task
+sequence's parameters when the task runs, so the panel can change them.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import dataclasses
+import inspect
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Callable, ClassVar
+
+from drake_director.core.properties import PropertyError, PropertySet
+
+if TYPE_CHECKING:
+    from drake_director.core.task_queue import TaskContext
+
+
+class TaskFailed(Exception):
+    """A task's failure; its message is shown to the operator in red."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """A reference to a task-sequence parameter, resolved at run time."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return f"= {self.name}"
+
+
+@dataclass(kw_only=True)
+class Task:
+    """Base of the task library. ``commits_motion`` marks tasks that move the
+    robot; the sequence checker wants an approval before each, unless the
+    task is flagged ``autonomous``."""
+
+    name: str = ""
+    autonomous: bool = False
+    commits_motion: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        if not self.name:
+            self.name = self.default_name()
+
+    def default_name(self) -> str:
+        return type(self).__name__
+
+    def run(self, ctx: "TaskContext") -> Any:
+        raise NotImplementedError(f"{type(self).__name__} does not implement run(ctx)")
+
+    def value(self, ctx: "TaskContext", field_name: str) -> Any:
+        """A parameter's value, with ``Param`` references resolved."""
+        value = getattr(self, field_name)
+        if isinstance(value, Param):
+            if ctx.params is None or value.name not in ctx.params:
+                raise TaskFailed(f"{self.name}: the sequence has no parameter '{value.name}'")
+            return ctx.params.get(value.name)
+        return value
+
+    def parameters(self) -> PropertySet:
+        """The task's parameters as properties (for the panel). Literal
+        values are editable and write back; references show as read-only."""
+        props = PropertySet(owner=self.name)
+        for f in dataclasses.fields(self):
+            if f.name in ("name",) or not f.init:
+                continue
+            value = getattr(self, f.name)
+            if isinstance(value, Param):
+                props.add(f.name, str(value), kind="str", read_only=True)
+            elif isinstance(value, (bool, int, float, str)):
+                props.add(f.name, value, **f.metadata.get("property", {}))
+        props.connect(lambda _p, name, _old, new: setattr(self, name, new))
+        return props
+
+
+def choice(default: str, choices: tuple[str, ...]) -> Any:
+    """A dataclass field edited as a choice in the panel."""
+    return field(default=default, metadata={"property": {"choices": choices}})
+
+
+def number(default: float, **attributes: Any) -> Any:
+    return field(default=default, metadata={"property": attributes})
+
+
+class FunctionTask(Task):
+    """A plain callable, generator function or coroutine function as a task;
+    it is given the context when it takes an argument."""
+
+    def __init__(self, fn: Callable[..., Any], name: str = "", *, autonomous: bool = False):
+        self.fn = fn
+        super().__init__(name=name or getattr(fn, "__name__", "task"), autonomous=autonomous)
+
+    def run(self, ctx: "TaskContext") -> Any:
+        try:
+            takes_context = len(inspect.signature(self.fn).parameters) > 0
+        except (TypeError, ValueError):
+            takes_context = False
+        return self.fn(ctx) if takes_context else self.fn()
+
+    def __repr__(self) -> str:
+        return f"FunctionTask({self.name!r})"
+
+
+def as_task(work: Task | Callable[..., Any], name: str = "") -> Task:
+    if isinstance(work, Task):
+        return work
+    if callable(work):
+        return FunctionTask(work, name)
+    raise PropertyError(f"{work!r} is not a task: give a Task, a function, a generator function "
+                        f"or a coroutine function")
+
+
+@dataclass
+class TaskGroup:
+    """A folder of the task tree; the queue runs its leaves in order."""
+
+    name: str
+    children: list[Any] = field(default_factory=list)
+
+    def leaves(self, prefix: str = "") -> list[tuple[str, Task]]:
+        """(path, task) for every task below, in order."""
+        path = f"{prefix}{self.name}/" if self.name else prefix
+        out: list[tuple[str, Task]] = []
+        for child in self.children:
+            if isinstance(child, TaskGroup):
+                out += child.leaves(path)
+            else:
+                task = as_task(child)
+                out.append((f"{path}{task.name}", task))
+        return out
+
+
+async def execute(task: Task, ctx: "TaskContext") -> Any:
+    """Runs one task to its end; raises TaskFailed when it fails."""
+    result = await _drive(task.run(ctx), ctx)
+    if result is False:
+        raise TaskFailed(f"{task.name} failed")
+    return result
+
+
+async def _drive(result: Any, ctx: "TaskContext") -> Any:
+    if inspect.isawaitable(result):
+        return await _drive(await result, ctx)
+    if inspect.isgenerator(result):
+        sent: Any = None
+        try:
+            while True:
+                try:
+                    yielded = result.send(sent)
+                except StopIteration as stop:
+                    return stop.value
+                sent = await _await(yielded, ctx)
+        finally:
+            result.close()
+    return result
+
+
+async def _await(yielded: Any, ctx: "TaskContext") -> Any:
+    if yielded is None:
+        await asyncio.sleep(0)
+        return None
+    if isinstance(yielded, bool):
+        raise TaskFailed(f"a task yielded {yielded!r}; yield None, seconds, a task or a future")
+    if isinstance(yielded, (int, float)):
+        await asyncio.sleep(float(yielded))
+        return None
+    if isinstance(yielded, Task):
+        return await execute(yielded, ctx)
+    if isinstance(yielded, concurrent.futures.Future):
+        return await asyncio.wrap_future(yielded)
+    if inspect.isawaitable(yielded):
+        return await yielded
+    raise TaskFailed(f"a task yielded {yielded!r}; yield None, seconds, a task or a future")
+
+
+__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "as_task", "choice", "execute", "number"]
