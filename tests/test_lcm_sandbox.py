@@ -9,7 +9,6 @@ import sys
 import time
 import urllib.request
 
-import pytest
 
 from conftest import ROOT, SANDBOX_MARKER
 

@@ -6,37 +6,17 @@ import subprocess
 import sys
 import threading
 
-import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
 from conftest import ROOT
 from drake_director.lcm_handle import make_lcm
-from drake_director.lcmtypes import planner_request_t, robot_state_t
 from drake_director.planning.client import PlannerClient
 from drake_director.planning.service import PlannerService
 from drake_director.robot_config import load_robot_config
-from drake_director.scenario import load_scenario
-from drake_director.sim.builder import build_sim
+from ik_helpers import standing_state
 
 ROBOT = ROOT / "models" / "atlas" / "robot.yaml"
-
-
-def standing_state() -> tuple[robot_state_t, RigidTransform]:
-    """A robot_state_t of the nominal stance, and the left grasp frame's pose."""
-    sim = build_sim(load_scenario("empty"), None, control="limp")
-    plant = sim.plant
-    context = plant.CreateDefaultContext()
-    encoder_msg = robot_state_t()
-    q = plant.GetPositions(context, sim.robot_instance)
-    encoder_msg.base_quaternion = list(q[:4])
-    encoder_msg.base_position = list(q[4:7])
-    encoder_msg.num_joints = len(sim.joints.names)
-    encoder_msg.joint_name = list(sim.joints.names)
-    encoder_msg.joint_position = list(q[sim.joints.q_index])
-    encoder_msg.joint_velocity = [0.0] * encoder_msg.num_joints
-    encoder_msg.joint_effort = [0.0] * encoder_msg.num_joints
-    return encoder_msg, plant.GetFrameByName("l_grasp").CalcPoseInWorld(context)
 
 
 @pytest.fixture

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.multibody.tree import JointIndex
+from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
-from drake_director.lcm_handle import handle_pending, make_lcm
+from drake_director.lcm_handle import make_lcm
 from drake_director.lcmtypes import joint_command_t
 from drake_director.scenario import available_scenarios, load_scenario
 from drake_director.sim.builder import build_sim

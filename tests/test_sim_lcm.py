@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
 
 from sim_helpers import InProcessSim
 

@@ -54,7 +54,6 @@ def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):
 
     robot = run.sim.robot
     arm = robot.joint_groups["left_arm"]
-    grasp = robot.hands["left"].grasp_frame
     ik = IkSolver(robot)
     q_now = plant.GetPositions(context, run.sim.robot_instance)
     others = [n for n in robot.joint_names if n not in arm]

@@ -14,6 +14,7 @@ collection. Messages are plain data; malformed ones are logged and skipped.
 from __future__ import annotations
 
 import json
+import struct
 import logging
 import threading
 import time
@@ -191,7 +192,7 @@ class AffordanceSync:
     def _on_request(self, data: bytes) -> None:
         try:
             request = affordance_request_t.decode(data)
-        except (ValueError, IndexError) as error:
+        except (ValueError, IndexError, struct.error) as error:
             self._error(f"unreadable affordance request ({error})")
             return
         if request.origin == self.origin:
@@ -206,7 +207,7 @@ class AffordanceSync:
     def _on_set(self, data: bytes) -> None:
         try:
             update = affordance_set_t.decode(data)
-        except (ValueError, IndexError) as error:
+        except (ValueError, IndexError, struct.error) as error:
             self._error(f"unreadable affordance message ({error})")
             return
         if update.origin == self.origin:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import numbers
 import threading
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Iterator, Literal, Sequence
 
 Kind = Literal["bool", "int", "float", "str", "enum", "vector", "color", "points"]

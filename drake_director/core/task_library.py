@@ -326,6 +326,19 @@ class Gripper(Task):
 
 
 @dataclass(kw_only=True)
+class StopRobot(Task):
+    """Halts the running plan; the robot holds its posture and balances."""
+
+    reason: str = "operator stop"
+
+    def default_name(self) -> str:
+        return "stop the robot"
+
+    async def run(self, ctx: TaskContext) -> None:
+        ctx.app.robot_link.stop(self.value(ctx, "reason"))
+
+
+@dataclass(kw_only=True)
 class SetParameter(Task):
     """Sets a sequence parameter, or a property of the object-model item at
     ``target`` (a path such as "affordances/valve")."""
@@ -372,4 +385,4 @@ class RunSequence(Task):
 
 
 __all__ = ["ApprovePlan", "CommitPlan", "Delay", "FitAffordance", "Gripper", "PlanFootsteps", "PlanPosture",
-           "PlanReach", "RunSequence", "SetParameter", "UserPrompt", "WaitFor", "WaitForExecution"]
+           "PlanReach", "RunSequence", "SetParameter", "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution"]

@@ -37,7 +37,7 @@ class Param:
     name: str
 
     def __str__(self) -> str:
-        return f"= {self.name}"
+        return "{" + self.name + "}"
 
 
 @dataclass(kw_only=True)
