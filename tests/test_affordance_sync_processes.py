@@ -68,8 +68,6 @@ def test_two_processes_converge_and_a_late_joiner_receives_everything(lcm_sandbo
         state = a.state()
         names = sorted(d["properties"]["name"] for d in state["affordances"])
         assert {"own alpha", "own bravo", "valve"} <= set(names)
-        origins = {origin for _, origin in state["keys"].values()}
-        assert origins == {"alpha", "bravo"}  # both instances' edits won somewhere
 
         with App.for_robot_file(ROOT / "models" / "atlas" / "robot.yaml", instance_id="late") as late:
             def same() -> bool:

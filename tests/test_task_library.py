@@ -112,6 +112,7 @@ def test_a_rejected_plan_pauses_and_replanning_continues(desk):
     queue.select(0)
     queue.resume()
     assert queue.wait(30) == "finished"
+    wait_until(lambda: desk.sent["plan"].last is not None)  # delivered by the pump thread
     assert desk.sent["plan"].last.plan_id == queue.context.store["plan:p"].plan_id != rejected.plan_id
 
 
@@ -151,6 +152,7 @@ def test_footsteps_to_an_affordance_stance_frame(desk):
                         CommitPlan(plan="walk", autonomous=True)])
     queue.start()
     assert queue.wait(30) == "finished", queue.message
+    wait_until(lambda: desk.sent["footsteps"].last is not None)
     steps = desk.sent["footsteps"].last
     assert steps.num_steps >= 2 and steps.plan_id == queue.context.store["plan:walk"].plan_id
     mid = (np.array(steps.position[-1]) + np.array(steps.position[-2])) / 2

@@ -10,7 +10,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from conftest import ROOT
 from drake_director.lcmtypes import plan_status_t
-from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.planning.constraints import IkRequest
+from drake_director.planning.hand_paths import arc_poses, solve_hand_path
 from drake_director.planning.ik import IkSolver
 from sim_helpers import InProcessSim
 
@@ -58,21 +59,24 @@ def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):
     q_now = plant.GetPositions(context, run.sim.robot_instance)
     others = [n for n in robot.joint_names if n not in arm]
     arm_index = [ik.plant.GetJointByName(n).position_start() for n in arm]
+    # The arm alone: base and every other joint held, so the feet stay put.
+    request = IkRequest(q_seed=q_now, base="fixed", feet={}, joint_locks=others, balance=False)
 
-    def arm_ik(X: RigidTransform, seed) -> np.ndarray:
-        # The arm alone: base and every other joint held, so the feet stay put.
-        request = IkRequest(q_seed=seed, base="fixed", feet={}, joint_locks=others, balance=False,
-                            hands={"left": HandGoal("pose", X, 0.002, 0.03)})
-        result = ik.solve(request)
-        assert result.feasible, result.summary()
-        return result.q
-
-    q_pre = arm_ik(rim(0.0, 0.12), q_now)
-    q_grasp = arm_ik(rim(0.0), q_pre)
-    turn, seed = [], q_grasp
-    for theta in np.radians(np.linspace(-11, -110, 10)):  # clockwise seen from the robot
-        seed = arm_ik(rim(theta), seed)
-        turn.append(seed[arm_index])
+    # Grasp and turn as one path, so the grasp posture is one the wrist can
+    # turn from (clockwise seen from the robot: about +x, the wall's normal).
+    turn_poses = arc_poses(rim(0.0), center, [1.0, 0.0, 0.0], np.radians(-110), 10)
+    path = solve_hand_path(ik, q_now, "left", [rim(0.0), *turn_poses], request,
+                           position_tolerance=0.002, angle_tolerance=0.03)
+    assert path.ok, path.problem
+    q_grasp = path.q[0]
+    for X, q in zip(turn_poses, path.q[1:]):
+        np.testing.assert_allclose(ik.frame_pose(q, robot.hands["left"].grasp_frame).translation(),
+                                   X.translation(), atol=0.002)
+    pre = solve_hand_path(ik, q_grasp, "left", [rim(0.0, 0.12)], request,
+                          position_tolerance=0.002, angle_tolerance=0.03, attempts=1)
+    assert pre.ok, pre.problem
+    q_pre = pre.q[0]
+    turn = [q[arm_index] for q in path.q[1:]]
 
     assert run_plan(run, 1, arm, [q_pre[arm_index]], 2.5).status == plan_status_t.SUCCEEDED
     assert run_plan(run, 2, arm, [q_grasp[arm_index]], 1.5).status == plan_status_t.SUCCEEDED

@@ -181,6 +181,7 @@ class TaskQueue:
         self._past_breakpoint = -1
         self._step_only = False
         self._skip_running = False
+        self._pause_message: str | None = None  # a pause waiting for the running task to stop
         self._record: TaskRecord | None = None
 
     # -- observation -----------------------------------------------------------
@@ -277,9 +278,13 @@ class TaskQueue:
     def _pause(self, message: str) -> None:
         if self.state != "running":
             return
-        self._set_state("paused", message)
-        if self._current is not None:
-            self._current.cancel()
+        if self._current is None:  # between tasks: nothing to interrupt
+            self._set_state("paused", message)
+            return
+        # The queue reads "paused" only once the task has really stopped, so
+        # whoever waits on the pause sees the task back to pending.
+        self._pause_message = message
+        self._current.cancel()
 
     def _skip(self) -> None:
         if self.head >= len(self.entries):
@@ -377,6 +382,7 @@ class TaskQueue:
                 self._set_state("paused", f"breakpoint before {entry.path}")
                 return
             outcome, message = await self._run_entry(index, entry)
+            pause, self._pause_message = self._pause_message, None
             if outcome == "succeeded":
                 self.head = index + 1
                 self._past_breakpoint = -1
@@ -392,6 +398,10 @@ class TaskQueue:
                 self._set_state("paused", message)
                 return
             else:  # interrupted by pause: the head stays and re-runs
+                self._set_state("paused", pause or "paused by the operator")
+                return
+            if pause is not None and self.state == "running":  # it finished before it could stop
+                self._set_state("paused", pause)
                 return
 
     async def _run_entry(self, index: int, entry: Entry) -> tuple[str, str]:
@@ -409,7 +419,7 @@ class TaskQueue:
                 self._skip_running = False
                 outcome = "skipped"
             else:
-                outcome, message = "interrupted", self.message
+                outcome, message = "interrupted", self._pause_message or "interrupted"
             if asyncio.current_task().cancelling():  # the loop itself is closing
                 raise
         except TaskFailed as error:

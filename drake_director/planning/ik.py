@@ -85,8 +85,14 @@ class IkSolver:
         self.plant.SetPositions(self.context, q)
         return self.plant.GetFrameByName(frame_name).CalcPoseInWorld(self.context)
 
-    def _joint_index(self, name: str) -> int:
+    def q_index(self, name: str) -> int:
+        """Where a one-dof joint's position sits in q."""
         return int(self.plant.GetJointByName(name).position_start())
+
+    @property
+    def joint_q_indices(self) -> list[int]:
+        """The robot file's joints' places in q, in its order."""
+        return list(self._q_index_of_joints)
 
     def _clean(self, q: np.ndarray) -> np.ndarray:
         q = np.array(q, dtype=float)
@@ -122,7 +128,7 @@ class IkSolver:
         # Back.
         back = self.robot.joint_groups.get("back", [])
         for name in back:
-            i = self._joint_index(name)
+            i = self.q_index(name)
             if request.back == "fixed":
                 prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
             elif request.back == "limited":
@@ -153,10 +159,10 @@ class IkSolver:
 
         # Joint locks and targets.
         for name in request.joint_locks:
-            i = self._joint_index(name)
+            i = self.q_index(name)
             prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
         for name, value in request.joint_targets.items():
-            i = self._joint_index(name)
+            i = self.q_index(name)
             prog.AddBoundingBoxConstraint(value, value, q[i])
             checks.append((f"joint {name} at target", lambda qs, i=i, v=value: abs(qs[i] - v), 1e-4, "rad"))
 
@@ -182,13 +188,13 @@ class IkSolver:
         target = seed.copy()
         if request.posture is not None:
             for name, value in request.posture.items():
-                target[self._joint_index(name)] = value
+                target[self.q_index(name)] = value
         W = np.ones(plant.num_positions())
         if self.joints.floating_base:
             W[:7] = 0.0
         prog.AddQuadraticErrorCost(np.diag(W), target, q)
         lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-        locked = {self._joint_index(n) for n in request.joint_locks}
+        locked = {self.q_index(n) for n in request.joint_locks}
         free = [i for i in self._q_index_of_joints if i not in locked]
         rng = np.random.default_rng(0)
         start = time.perf_counter()
