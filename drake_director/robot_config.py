@@ -77,6 +77,10 @@ class Channels:
     planner_response: str = "PLANNER_RESPONSE"
     affordances: str = "AFFORDANCE_UPDATE"
     affordance_request: str = "AFFORDANCE_REQUEST"
+    lidar_sweep: str = "LIDAR_SWEEP"
+    sensor_request: str = "SENSOR_REQUEST"
+    camera_prefix: str = "CAMERA_"
+    """Camera images go on <prefix><SENSOR NAME> (colour) and ..._DEPTH."""
 
 
 @dataclass

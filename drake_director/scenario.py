@@ -15,6 +15,7 @@ from pydrake.common.yaml import yaml_load_typed
 from pydrake.multibody.parsing import ModelDirectives, PackageMap
 
 from drake_director.paths import DIAGRAMS_DIR, MODELS_DIR, MODELS_PACKAGE
+from drake_director.sensor_settings import SensorSettings
 from drake_director.typed_yaml import ConfigError, dump_yaml, field_problem, load_typed_file
 
 BaseMode = Literal["floating", "harnessed"]
@@ -65,6 +66,8 @@ class Scenario:
     harness: Harness = field(default_factory=Harness)
     plant: PlantSettings = field(default_factory=PlantSettings)
     lcm: LcmSettings = field(default_factory=LcmSettings)
+    sensors: SensorSettings = field(default_factory=SensorSettings)
+    """The head camera and LIDAR (published when the sim runs with LCM)."""
     description: str = ""
     source: str = ""
 

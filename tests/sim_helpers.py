@@ -21,13 +21,13 @@ from lcm_helpers import Collector
 
 
 class InProcessSim:
-    def __init__(self, scenario="valve", base="harnessed", pushes=False):
+    def __init__(self, scenario="valve", base="harnessed", pushes=False, sensors=False):
         self.lcm = make_lcm("memq://")
         self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
         self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
         self.plan_status = Collector(self.lcm, "PLAN_STATUS", plan_status_t)
         self.scenario = load_scenario(scenario, base=base)
-        self.sim = build_sim(self.scenario, self.lcm, pushes=pushes)
+        self.sim = build_sim(self.scenario, self.lcm, pushes=pushes, sensors=sensors)  # sensors: opt-in, they cost time
         self.simulator = Simulator(self.sim.diagram)
         self.simulator.Initialize()
 

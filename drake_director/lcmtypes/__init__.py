@@ -9,11 +9,14 @@ from .affordance_set_t import affordance_set_t as affordance_set_t
 from .affordance_t import affordance_t as affordance_t
 from .footstep_plan_t import footstep_plan_t as footstep_plan_t
 from .gripper_command_t import gripper_command_t as gripper_command_t
+from .image_t import image_t as image_t
 from .joint_command_t import joint_command_t as joint_command_t
 from .joint_trajectory_t import joint_trajectory_t as joint_trajectory_t
 from .plan_status_t import plan_status_t as plan_status_t
 from .planner_request_t import planner_request_t as planner_request_t
 from .planner_response_t import planner_response_t as planner_response_t
+from .point_cloud_t import point_cloud_t as point_cloud_t
 from .robot_state_t import robot_state_t as robot_state_t
 from .robot_stop_t import robot_stop_t as robot_stop_t
+from .sensor_request_t import sensor_request_t as sensor_request_t
 from .sim_status_t import sim_status_t as sim_status_t

@@ -9,7 +9,7 @@ names a real robot's interface would have.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -35,6 +35,7 @@ from drake_director.lcmtypes import robot_state_t
 from drake_director.robot_config import RobotConfig, load_robot_config
 from drake_director.scenario import Scenario, make_package_map
 from drake_director.sim.disturbance import PushDisturbance
+from drake_director.sim.sensors import add_sensors
 from drake_director.sim.robot_interface import (
     JointCommandReceiver,
     RobotStateEncoder,
@@ -61,6 +62,8 @@ class Sim:
     X_WB_nominal: RigidTransform
     q_nominal: np.ndarray
     """Nominal joint positions, in robot-file order."""
+    sensors: dict = field(default_factory=dict)
+    """The sensor publishers by sensor name (head_camera, lidar)."""
 
 
 def add_robot(parser: Parser, robot: RobotConfig) -> ModelInstanceIndex:
@@ -115,6 +118,7 @@ def build_sim(
     control: ControlMode = "auto",
     qp_solver: str = "proxqp",
     pushes: bool = False,
+    sensors: bool = True,
 ) -> Sim:
     """Builds the sim Diagram of ``scenario``.
 
@@ -125,6 +129,8 @@ def build_sim(
     ``auto``, balance for a floating base and servos otherwise.
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
     ``pushes`` adds a PushDisturbance to shove the robot with.
+    ``sensors`` adds the scenario's head camera and LIDAR (they publish, so
+    only with ``lcm``).
     """
     builder = builder or DiagramBuilder()
     config = MultibodyPlantConfig(
@@ -186,6 +192,9 @@ def build_sim(
             ConstantVectorSource(np.concatenate([q_nominal[act], np.zeros(len(act))]))
         )
         builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
+    sensor_systems = {}
+    if sensors and lcm is not None:
+        sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm)
     pusher = None
     if pushes:  # a Python system the plant evaluates every step: only when wanted
         pusher = builder.AddSystem(PushDisturbance())
@@ -202,7 +211,8 @@ def build_sim(
         )
     diagram = builder.Build()
     diagram.set_name(f"drake_director_sim_{scenario.name}")
-    return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal)
+    return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal,
+               sensor_systems)
 
 
 def _servo_joints(robot: RobotConfig, control: str) -> set[str]:

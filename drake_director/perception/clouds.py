@@ -1,0 +1,75 @@
+"""Point cloud steps the fits share: image-box crops, planes, clusters."""
+
+from __future__ import annotations
+
+import numpy as np
+import open3d as o3d
+
+from drake_director.perception.camera_model import CameraModel
+
+
+class FitError(ValueError):
+    """A fit found nothing it can stand behind; the message says what to do."""
+
+
+def to_o3d(points: np.ndarray) -> o3d.geometry.PointCloud:
+    cloud = o3d.geometry.PointCloud()
+    cloud.points = o3d.utility.Vector3dVector(np.asarray(points, dtype=float))
+    return cloud
+
+
+def check_cloud(points: np.ndarray, minimum: int = 50) -> np.ndarray:
+    points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise FitError(f"expected an N x 3 point cloud, got shape {points.shape}")
+    finite = np.isfinite(points)
+    if not finite.all():
+        points = points[finite.all(axis=1)]
+    if len(points) < minimum:
+        raise FitError(f"the point cloud has {len(points)} points (at least {minimum} needed); "
+                       "take a LIDAR sweep first")
+    return points
+
+
+def crop_to_image_box(points: np.ndarray, camera: CameraModel, a: tuple[float, float],
+                      b: tuple[float, float], margin: float = 0.1, max_depth: float = 8.0) -> np.ndarray:
+    """Points whose projection falls in the box spanned by two clicks
+    (grown by ``margin`` of its size), in front of the camera."""
+    for u, v in (a, b):
+        camera.pixel_to_ray(u, v)  # raises for a click outside the image
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    grow = margin * (hi - lo) + 2.0
+    lo, hi = lo - grow, hi + grow
+    uv, z = camera.project(points)
+    u, v = uv[:, 0], uv[:, 1]
+    keep = (z > 0.05) & (z < max_depth) & (u >= lo[0]) & (u <= hi[0]) & (v >= lo[1]) & (v <= hi[1])
+    return points[keep]
+
+
+def dominant_plane(points: np.ndarray, distance: float = 0.01, iterations: int = 200,
+                   seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(a, b, c, d) with unit normal (ax + by + cz + d = 0) and the inlier mask."""
+    o3d.utility.random.seed(seed)
+    model, inliers = to_o3d(points).segment_plane(distance, 3, iterations)
+    plane = np.asarray(model, dtype=float)
+    plane /= np.linalg.norm(plane[:3])
+    mask = np.zeros(len(points), dtype=bool)
+    mask[np.asarray(inliers, dtype=int)] = True
+    return plane, mask
+
+
+def clusters(points: np.ndarray, eps: float, min_points: int = 10) -> list[np.ndarray]:
+    """Index arrays of DBSCAN clusters, largest first."""
+    labels = np.asarray(to_o3d(points).cluster_dbscan(eps, min_points, print_progress=False))
+    found = [np.flatnonzero(labels == k) for k in range(labels.max() + 1)] if len(labels) else []
+    return sorted(found, key=len, reverse=True)
+
+
+def plane_frame(normal: np.ndarray, up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
+    """Rotation (columns x, y, z) with z = normal and x as close to ``up`` as it can be."""
+    z = normal / np.linalg.norm(normal)
+    x = up - (up @ z) * z
+    if np.linalg.norm(x) < 1e-6:  # facing straight up or down: any x
+        x = np.array([1.0, 0.0, 0.0]) - z[0] * z
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])

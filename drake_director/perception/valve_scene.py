@@ -1,0 +1,102 @@
+"""Randomized valve scenes with ground truth, for the fit's tests, its
+benchmark and the valve experiment: the project's wall and valve models at
+a random height, distance and yaw, seen by the head's LIDAR and camera
+from a robot standing in front of it, head pitched toward the valve.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import BodyIndex
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_director.perception.camera_model import CameraModel
+from drake_director.perception.lidar import SpinningLidar
+from drake_director.perception.raycast_world import RaycastWorld, body_key
+from drake_director.scenario import make_package_map
+from drake_director.sensor_settings import CameraSettings, LidarSettings
+
+HEAD_HEIGHT = 1.65
+WHEEL_OFFSET = 0.1      # the wheel's centre, out from the mount along its z
+RIM_RADIUS = 0.18
+
+# Optical frame (z forward, x right, y down) in a body frame (x forward, z up).
+R_BODY_OPTICAL = RotationMatrix(np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]))
+
+
+@dataclass
+class ValveScene:
+    world: RaycastWorld
+    poses: dict[str, RigidTransform]
+    X_WS: RigidTransform
+    """The LIDAR (x forward: the spindle axis)."""
+    camera: CameraModel
+    centre: np.ndarray
+    axis: np.ndarray
+    """Ground truth: the wheel's centre and its axis (out of the wall)."""
+    wall_normal: np.ndarray
+
+    def clicks(self, rng: np.random.Generator, margin: float = 0.06, jitter: float = 8.0
+               ) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Two clicks at opposite corners of a square around the valve, as an
+        operator would place them (a few pixels off)."""
+        R = plane_axes(self.axis)
+        s = RIM_RADIUS + margin
+        corners = [self.centre + s * (R[:, 0] + R[:, 1]), self.centre - s * (R[:, 0] + R[:, 1])]
+        uv, _ = self.camera.project(np.array(corners))
+        uv = uv + rng.uniform(-jitter, jitter, uv.shape)
+        uv = np.clip(uv, 0, [self.camera.width - 1, self.camera.height - 1])
+        return (float(uv[0, 0]), float(uv[0, 1])), (float(uv[1, 0]), float(uv[1, 1]))
+
+
+def plane_axes(normal: np.ndarray) -> np.ndarray:
+    up = np.array([0.0, 0.0, 1.0])
+    x = up - (up @ normal) * normal
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(normal, x), normal])
+
+
+def random_valve_scene(rng: np.random.Generator, camera: CameraSettings = CameraSettings()) -> ValveScene:
+    distance = rng.uniform(1.0, 2.0)          # robot to the wall
+    height = rng.uniform(0.8, 1.3)            # valve mount above the floor
+    lateral = rng.uniform(-0.3, 0.3)
+    yaw = math.radians(rng.uniform(-20.0, 20.0))  # of the wall
+    wheel = rng.uniform(-math.pi, math.pi)
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    parser = Parser(plant)
+    parser.package_map().AddMap(make_package_map())
+    for name in ("ground", "wall", "valve"):
+        parser.AddModels(url=f"package://drake_director_models/world/{name}.sdf")
+    X_WWall = RigidTransform(RollPitchYaw(0, 0, math.pi + yaw), [distance, 0.0, 0.0])
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("ground"))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("wall"), X_WWall)
+    X_WallMount = RigidTransform(RollPitchYaw(0, math.pi / 2, 0), [0.0, lateral, height])
+    plant.WeldFrames(plant.GetFrameByName("wall"), plant.GetFrameByName("mount"), X_WallMount)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    plant.GetJointByName("valve_joint").set_angle(context, wheel)
+    world = RaycastWorld.from_scene_graph(plant, scene_graph.model_inspector())
+    poses = {body_key(plant, plant.get_body(BodyIndex(b))): plant.get_body(BodyIndex(b)).EvalPoseInWorld(context)
+             for b in range(plant.num_bodies())}
+    X_WM = X_WWall @ X_WallMount
+    axis = X_WM.rotation().col(2)
+    centre = X_WM @ np.array([0.0, 0.0, WHEEL_OFFSET])
+    head = np.array([0.0, 0.0, HEAD_HEIGHT])
+    look = centre - head
+    pitch = -math.atan2(look[2], math.hypot(look[0], look[1]))
+    heading = math.atan2(look[1], look[0])
+    R_WH = RotationMatrix(RollPitchYaw(0.0, pitch, heading))
+    X_WS = RigidTransform(R_WH, head)
+    model = CameraModel.from_settings(camera, RigidTransform(R_WH @ R_BODY_OPTICAL, head + R_WH @ [0, 0.035, 0]))
+    return ValveScene(world, poses, X_WS, model, centre, axis, X_WWall.rotation().col(0))
+
+
+def sweep(scene: ValveScene, settings: LidarSettings) -> np.ndarray:
+    return SpinningLidar(settings, scene.world).sweep(scene.X_WS, scene.poses)

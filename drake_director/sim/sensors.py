@@ -1,0 +1,208 @@
+"""The simulated MultiSense head: a camera rendered by Drake and a spinning
+LIDAR ray cast against the world, both published over LCM like the real
+head's driver would.
+
+Sensors only publish (their output is LCM, as on hardware), so they are
+publish events: the camera renders only when a frame is due or asked for,
+the LIDAR casts one line per 1/40 s of sim time and publishes each sweep as
+it completes. A sensor_request_t naming a sensor gets its latest data now.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from lcm import LCM
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    MakeRenderEngineVtk,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import BodyIndex, ModelInstanceIndex
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.sensors import CameraInfo, ImageDepth32F, ImageRgba8U, RgbdSensor
+
+from drake_director.lcm_handle import subscribe
+from drake_director.lcmtypes import image_t, point_cloud_t, sensor_request_t
+from drake_director.perception.camera_model import CameraModel
+from drake_director.perception.lidar import SpinningLidar
+from drake_director.perception.raycast_world import RaycastWorld, body_key
+from drake_director.robot_config import RobotConfig
+from drake_director.sensor_settings import CameraSettings, SensorSettings
+
+RENDERER = "vtk"
+CHECK_PERIOD = 0.05
+"""How often [s of sim time] the camera looks for a due frame or a request."""
+
+
+def _pose_message(msg, X: RigidTransform) -> None:
+    msg.position = [float(x) for x in X.translation()]
+    msg.quaternion = [float(x) for x in X.rotation().ToQuaternion().wxyz()]
+
+
+def image_message(name: str, t: float, model: CameraModel, pixels: np.ndarray, fmt: int) -> image_t:
+    msg = image_t()
+    msg.utime = int(round(t * 1e6))
+    msg.camera = name
+    msg.width, msg.height, msg.format = model.width, model.height, fmt
+    msg.fx, msg.fy, msg.cx, msg.cy = model.fx, model.fy, model.cx, model.cy
+    _pose_message(msg, model.X_WC)
+    msg.data = np.ascontiguousarray(pixels).tobytes()
+    msg.num_bytes = len(msg.data)
+    return msg
+
+
+def decode_image(msg: image_t) -> np.ndarray:
+    """height x width x 3 uint8, or height x width float32 metres."""
+    if msg.format == image_t.FORMAT_RGB8:
+        return np.frombuffer(msg.data, dtype=np.uint8).reshape(msg.height, msg.width, 3)
+    if msg.format == image_t.FORMAT_DEPTH32F:
+        return np.frombuffer(msg.data, dtype="<f4").reshape(msg.height, msg.width)
+    raise ValueError(f"image format {msg.format} is not one this project sends")
+
+
+def cloud_message(points: np.ndarray, sensor: str, sweep_id: int, start: float, end: float,
+                  origin: np.ndarray) -> point_cloud_t:
+    msg = point_cloud_t()
+    msg.utime, msg.start_utime = int(round(end * 1e6)), int(round(start * 1e6))
+    msg.sweep_id, msg.sensor, msg.frame = sweep_id, sensor, "world"
+    msg.sensor_origin = [float(x) for x in origin]
+    msg.data = np.ascontiguousarray(points, dtype="<f4").tobytes()
+    msg.num_points, msg.num_bytes = len(points), len(msg.data)
+    return msg
+
+
+def decode_cloud(msg: point_cloud_t) -> np.ndarray:
+    return np.frombuffer(msg.data, dtype="<f4").reshape(msg.num_points, 3).astype(float)
+
+
+class CameraPublisher(LeafSystem):
+    """Publishes the RgbdSensor's colour and depth images with the camera model."""
+
+    def __init__(self, name: str, settings: CameraSettings, lcm: LCM, channel: str, request_channel: str):
+        super().__init__()
+        self.name, self.settings, self.lcm, self.channel = name, settings, lcm, channel
+        self.DeclareAbstractInputPort("color", AbstractValue.Make(ImageRgba8U()))
+        self.DeclareAbstractInputPort("depth", AbstractValue.Make(ImageDepth32F()))
+        self.DeclareAbstractInputPort("X_WC", AbstractValue.Make(RigidTransform()))
+        self.DeclarePeriodicPublishEvent(CHECK_PERIOD, 0.0, self._maybe_publish)
+        self._slot = -1
+        self._requested = False
+        self.frames_published = 0
+        subscribe(lcm, request_channel, self._on_request)
+
+    def _on_request(self, data: bytes) -> None:
+        if sensor_request_t.decode(data).sensor == self.name:
+            self._requested = True
+
+    def _maybe_publish(self, context) -> None:
+        t = context.get_time()
+        slot = int(np.floor(t * self.settings.rate + 1e-6))  # frames are due at k / rate
+        if slot == self._slot and not self._requested:
+            return
+        self._requested, self._slot = False, slot
+        model = CameraModel.from_settings(self.settings, self.get_input_port(2).Eval(context))
+        rgba = self.get_input_port(0).Eval(context).data
+        depth = self.get_input_port(1).Eval(context).data[:, :, 0]
+        self.lcm.publish(self.channel, image_message(self.name, t, model, rgba[:, :, :3],
+                                                     image_t.FORMAT_RGB8).encode())
+        self.lcm.publish(self.channel + "_DEPTH", image_message(self.name, t, model, depth.astype("<f4"),
+                                                                image_t.FORMAT_DEPTH32F).encode())
+        self.frames_published += 1
+
+
+class LidarPublisher(LeafSystem):
+    """One LIDAR line per period from the sensor frame's pose; sweeps out on LCM."""
+
+    def __init__(self, name: str, lidar: SpinningLidar, plant: MultibodyPlant, sensor_frame: str,
+                 lcm: LCM, channel: str, request_channel: str):
+        super().__init__()
+        self.name, self.lidar, self.lcm, self.channel = name, lidar, lcm, channel
+        frame = plant.GetFrameByName(sensor_frame)
+        self._sensor_body = frame.body().index()
+        self._X_BS = frame.GetFixedPoseInBodyFrame()
+        keys = set(lidar.world.body_names)
+        self._bodies = [(b, key) for b in range(plant.num_bodies())
+                        if (key := body_key(plant, plant.get_body(BodyIndex(b)))) in keys]
+        self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
+        self.DeclarePeriodicPublishEvent(1.0 / lidar.settings.line_rate, 0.0, self._line)
+        self._lines: list[np.ndarray] = []
+        self._origins: list[np.ndarray] = []
+        self._sweep = None   # index of the sweep being assembled
+        self._start = 0.0
+        self.last_sweep: point_cloud_t | None = None
+        self.sweeps_published = 0
+        subscribe(lcm, request_channel, self._on_request)
+
+    def _on_request(self, data: bytes) -> None:
+        if sensor_request_t.decode(data).sensor == self.name and self.last_sweep is not None:
+            self.lcm.publish(self.channel, self.last_sweep.encode())
+
+    def _line(self, context) -> None:
+        t = context.get_time()
+        s = self.lidar.settings
+        sweep = int(np.floor(s.spin_rate * t / np.pi + 1e-9))
+        if self._sweep is not None and sweep != self._sweep and self._lines:
+            self._finish(t)
+        if self._sweep != sweep:
+            self._sweep, self._start = sweep, t
+        X_WB = self.get_input_port(0).Eval(context)
+        X_WS = X_WB[int(self._sensor_body)] @ self._X_BS
+        poses = {key: X_WB[b] for b, key in self._bodies}
+        self._lines.append(self.lidar.measure(np.array([t]), [X_WS], poses))
+        self._origins.append(X_WS.translation())
+
+    def _finish(self, t_end: float) -> None:
+        points = np.concatenate(self._lines) if self._lines else np.zeros((0, 3))
+        origin = self._origins[len(self._origins) // 2]
+        self.last_sweep = cloud_message(points, self.name, self._sweep, self._start, t_end, origin)
+        self._lines, self._origins = [], []
+        if self.lidar.settings.publish_sweeps:
+            self.lcm.publish(self.channel, self.last_sweep.encode())
+            self.sweeps_published += 1
+
+
+def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
+                robot: RobotConfig, instance: ModelInstanceIndex, settings: SensorSettings,
+                lcm: LCM) -> dict[str, LeafSystem]:
+    """Adds the robot file's head camera and LIDAR (those the scenario enables)."""
+    added: dict[str, LeafSystem] = {}
+    channels = robot.channels
+    camera = robot.sensors.get("head_camera")
+    if settings.camera.enabled and camera is not None:
+        if not scene_graph.HasRenderer(RENDERER):
+            scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+        s = settings.camera
+        model = CameraModel.from_settings(s)
+        frame = plant.GetFrameByName(camera.frame)
+        core = RenderCameraCore(RENDERER, CameraInfo(s.width, s.height, model.fx, model.fy, model.cx, model.cy),
+                                ClippingRange(s.near, s.far), RigidTransform())
+        sensor = builder.AddSystem(RgbdSensor(
+            plant.GetBodyFrameIdOrThrow(frame.body().index()), frame.GetFixedPoseInBodyFrame(),
+            ColorRenderCamera(core, False), DepthRenderCamera(core, DepthRange(s.near, s.far))))
+        sensor.set_name("head_camera_sensor")
+        builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+        publisher = builder.AddSystem(CameraPublisher(
+            "head_camera", s, lcm, channels.camera_prefix + "HEAD_CAMERA", channels.sensor_request))
+        publisher.set_name("head_camera_publisher")
+        builder.Connect(sensor.color_image_output_port(), publisher.get_input_port(0))
+        builder.Connect(sensor.depth_image_32F_output_port(), publisher.get_input_port(1))
+        builder.Connect(sensor.body_pose_in_world_output_port(), publisher.get_input_port(2))
+        added["head_camera"] = publisher
+    lidar = robot.sensors.get("lidar")
+    if settings.lidar.enabled and lidar is not None:
+        world = RaycastWorld.from_scene_graph(plant, scene_graph.model_inspector(), exclude=[instance])
+        publisher = builder.AddSystem(LidarPublisher(
+            "lidar", SpinningLidar(settings.lidar, world), plant, lidar.frame, lcm,
+            channels.lidar_sweep, channels.sensor_request))
+        publisher.set_name("lidar_publisher")
+        builder.Connect(plant.get_body_poses_output_port(), publisher.get_input_port(0))
+        added["lidar"] = publisher
+    return added
