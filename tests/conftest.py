@@ -1,4 +1,5 @@
-"""Shared fixtures: reference data, the LCM sandbox, an isolated HOME."""
+"""Shared fixtures: reference data, the IK solver and standing posture, the
+LCM sandbox, an isolated HOME."""
 
 from __future__ import annotations
 
@@ -18,6 +19,25 @@ def reference_models() -> Path:
     if not (REFERENCE / "atlas" / "atlas_convex_hull.urdf").exists():
         pytest.skip(f"reference models not present at {REFERENCE}")
     return REFERENCE
+
+
+@pytest.fixture(scope="module")
+def ik():
+    """Our Atlas's IK solver (per test module: each module gets a fresh one)."""
+    from drake_director.planning.ik import IkSolver
+    from drake_director.robot_config import load_robot_config
+
+    return IkSolver(load_robot_config(ROOT / "models" / "atlas" / "robot.yaml"))
+
+
+@pytest.fixture(scope="module")
+def q0():
+    """Atlas's nominal standing positions (the model's full q)."""
+    from drake_director.scenario import load_scenario
+    from drake_director.sim.builder import build_sim
+
+    sim = build_sim(load_scenario("empty"), None, control="limp")
+    return sim.plant.GetDefaultPositions(sim.robot_instance)
 
 
 @pytest.fixture

@@ -6,28 +6,12 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
-from conftest import ROOT
 from drake_director.planning.constraints import IkRequest
 from drake_director.planning.hand_paths import arc_poses, solve_hand_path
-from drake_director.planning.ik import IkSolver
-from drake_director.robot_config import load_robot_config
-from drake_director.scenario import load_scenario
-from drake_director.sim.builder import build_sim
 
 
 # The grasp frame's +y (out of the palm) along +x, toward a wall ahead.
 PALM_TOWARD_WALL = RotationMatrix(np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]))
-
-
-@pytest.fixture(scope="module")
-def ik():
-    return IkSolver(load_robot_config(ROOT / "models" / "atlas" / "robot.yaml"))
-
-
-@pytest.fixture(scope="module")
-def q0():
-    sim = build_sim(load_scenario("empty"), None, control="limp")
-    return sim.plant.GetDefaultPositions(sim.robot_instance)
 
 
 def arm_only(ik, q0, side="left") -> IkRequest:

@@ -6,24 +6,8 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from conftest import ROOT
 from ik_helpers import random_reachable_pose
 from drake_director.planning.constraints import HandGoal, IkRequest
-from drake_director.planning.ik import IkSolver
-from drake_director.robot_config import load_robot_config
-from drake_director.scenario import load_scenario
-from drake_director.sim.builder import build_sim
-
-
-@pytest.fixture(scope="module")
-def ik():
-    return IkSolver(load_robot_config(ROOT / "models" / "atlas" / "robot.yaml"))
-
-
-@pytest.fixture(scope="module")
-def q0():
-    sim = build_sim(load_scenario("empty"), None, control="limp")
-    return sim.plant.GetDefaultPositions(sim.robot_instance)
 
 
 def com_margin(ik, q, sides=("left", "right")):

@@ -73,7 +73,7 @@ def test_bad_input_is_a_clear_failure_never_a_wrong_pose(scene_and_cloud):
     uv, _ = scene.camera.project(np.array([scene.centre]))
     side = 1 if uv[0, 0] < scene.camera.width / 2 else -1
     u0 = uv[0, 0] + side * 170
-    with pytest.raises(FitError):
+    with pytest.raises(FitError, match="in front of the wall|form no object|no ring shape|does not fill"):
         fit_valve(points, scene.camera, (u0 - 25, uv[0, 1] - 25), (u0 + 25, uv[0, 1] + 25))
     # Half or three quarters of the rim hidden: too little of a ring to stand behind.
     R = scene.camera.X_WC.rotation().matrix()

@@ -46,9 +46,9 @@ def bench_camera(frames: int = 20) -> float:
     times = []
     for k in range(frames + 2):
         neck.set_angle(plant_context, 0.3 * math.sin(k))  # a new view: nothing cached
-        publisher._requested = True  # as a sensor request does
+        publisher.request()  # as a sensor request does
         t = time.perf_counter()
-        publisher._maybe_publish(pub_context)
+        publisher.publish_if_due(pub_context)
         times.append(time.perf_counter() - t)
     return 1e3 * statistics.median(times[2:])
 

@@ -6,8 +6,9 @@ Steps: crop the cloud to the clicked box; remove the wall (the dominant
 plane), keep what stands in front of it; take the cluster nearest the box's
 centre ray; a plane and a circle give the first guess, a robust torus fit
 the answer. Quality is the share of the rim's circumference that has points
-on the fitted torus: a fit from a few stray points, a wall with no valve or
-a half-hidden rim scores low and is reported as failed.
+on the fitted torus, and the ring must fill the box the clicks bracket: a
+fit from a few stray points, a wall with no valve or a half-hidden rim is
+reported as failed, never as a valve.
 """
 
 from __future__ import annotations
@@ -46,8 +47,9 @@ MIN_COVERAGE = 0.6
 MIN_FILL, MAX_FILL = 0.5, 1.2
 """The rim's radius over the half size of the clicked box, at the valve."""
 VOXEL = 0.008
-MAX_RING_POINTS = 1500
 """Points are thinned to one per cube this size [m] before fitting."""
+MAX_RING_POINTS = 1500
+"""At most this many rim points go into the torus fit (evenly taken)."""
 
 
 def fit_valve(points: np.ndarray, camera: CameraModel, click_a: tuple[float, float],

@@ -92,17 +92,21 @@ class CameraPublisher(LeafSystem):
         self.DeclareAbstractInputPort("color", AbstractValue.Make(ImageRgba8U()))
         self.DeclareAbstractInputPort("depth", AbstractValue.Make(ImageDepth32F()))
         self.DeclareAbstractInputPort("X_WC", AbstractValue.Make(RigidTransform()))
-        self.DeclarePeriodicPublishEvent(CHECK_PERIOD, 0.0, self._maybe_publish)
+        self.DeclarePeriodicPublishEvent(CHECK_PERIOD, 0.0, self.publish_if_due)
         self._slot = -1
         self._requested = False
         self.frames_published = 0
         subscribe(lcm, request_channel, self._on_request)
 
+    def request(self) -> None:
+        """Publish a frame at the next check, whatever the rate."""
+        self._requested = True
+
     def _on_request(self, data: bytes) -> None:
         if sensor_request_t.decode(data).sensor == self.name:
-            self._requested = True
+            self.request()
 
-    def _maybe_publish(self, context) -> None:
+    def publish_if_due(self, context) -> None:
         t = context.get_time()
         slot = int(np.floor(t * self.settings.rate + 1e-6))  # frames are due at k / rate
         if slot == self._slot and not self._requested:
