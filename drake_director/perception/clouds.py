@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import open3d as o3d
+from scipy.spatial import cKDTree
 
 from drake_director.perception.camera_model import CameraModel
 
@@ -59,10 +60,21 @@ def dominant_plane(points: np.ndarray, distance: float = 0.01, iterations: int =
 
 
 def clusters(points: np.ndarray, eps: float, min_points: int = 10) -> list[np.ndarray]:
-    """Index arrays of DBSCAN clusters, largest first."""
-    labels = np.asarray(to_o3d(points).cluster_dbscan(eps, min_points, print_progress=False))
-    found = [np.flatnonzero(labels == k) for k in range(labels.max() + 1)] if len(labels) else []
-    return sorted(found, key=len, reverse=True)
+    """Index arrays of DBSCAN clusters, largest first. DBSCAN runs on a cloud
+    thinned to eps / 2 (its cost grows with the neighbours per point); every
+    point then joins the cluster of its nearest thinned point."""
+    if len(points) == 0:
+        return []
+    coarse = np.asarray(to_o3d(points).voxel_down_sample(eps / 2).points)
+    per_voxel = max(1, len(points) / max(len(coarse), 1))
+    labels = np.asarray(to_o3d(coarse).cluster_dbscan(eps, max(2, int(min_points / per_voxel)),
+                                                       print_progress=False))
+    if len(labels) == 0 or labels.max() < 0:
+        return []
+    _, nearest = cKDTree(coarse).query(points)
+    fine = labels[nearest]
+    found = [np.flatnonzero(fine == k) for k in range(labels.max() + 1)]
+    return sorted((f for f in found if len(f) >= min_points), key=len, reverse=True)
 
 
 def plane_frame(normal: np.ndarray, up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
