@@ -13,8 +13,8 @@ from sim_helpers import InProcessSim
 
 
 class CoreRig:
-    def __init__(self, scenario: str = "empty", base: str = "floating"):
-        self.sim = InProcessSim(scenario=scenario, base=base)
+    def __init__(self, scenario: str = "empty", base: str = "floating", sensors: bool = False):
+        self.sim = InProcessSim(scenario=scenario, base=base, sensors=sensors)
         self.robot = self.sim.sim.robot
         # The sim's LCM pump dispatches the shared handle for everyone.
         self.app = App(self.robot, self.sim.lcm, pump=False)

@@ -13,6 +13,7 @@ from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.clouds import FitError
 from drake_director.perception.fit_valve import fit_valve
 from drake_director.perception.lidar import SpinningLidar
+from drake_director.perception.trials import run_trials
 from drake_director.perception.valve_scene import random_valve_scene, sweep
 from drake_director.sensor_settings import CameraSettings, LidarSettings
 
@@ -28,28 +29,9 @@ def valve_error(fit, scene) -> tuple[float, float]:
 
 
 def test_the_valve_is_fitted_within_a_centimetre_and_two_degrees_in_95_percent_of_random_scenes():
-    rng = np.random.default_rng(2026)
-    good, report = 0, []
-    for trial in range(TRIALS):
-        scene = random_valve_scene(rng)
-        settings = LidarSettings(range_noise=rng.uniform(0.002, 0.01), dropout=rng.uniform(0.0, 0.05),
-                                 seed=trial)
-        points = sweep(scene, settings)
-        a, b = scene.clicks(rng)
-        try:
-            fit = fit_valve(points, scene.camera, a, b)
-        except FitError as e:
-            report.append(f"trial {trial}: failed: {e}")
-            continue
-        position, angle = valve_error(fit, scene)
-        ok = position <= POSITION_TOLERANCE and angle <= ANGLE_TOLERANCE_DEG
-        good += ok
-        if not ok:
-            report.append(f"trial {trial}: off by {position * 1e3:.1f} mm, {angle:.2f} deg")
-        # The axis points at the sensor side, x up: the ring affordance's convention.
-        assert fit.X_WV.rotation().col(2) @ (scene.X_WS.translation() - fit.X_WV.translation()) > 0
-        assert fit.X_WV.rotation().col(0)[2] > 0.9
-    assert good >= 0.95 * TRIALS, "\n".join(report)
+    results = run_trials("valve", TRIALS)
+    report = [f"trial {k}: {r.message or r.errors}" for k, r in enumerate(results) if not r.ok]
+    assert sum(r.ok for r in results) >= 0.95 * TRIALS, "\n".join(report)
 
 
 @pytest.fixture(scope="module")
@@ -91,6 +73,9 @@ def test_bad_input_is_a_clear_failure_never_a_wrong_pose(scene_and_cloud):
     fit = fit_valve(points, scene.camera, a, b)
     position, angle = valve_error(fit, scene)
     assert position <= POSITION_TOLERANCE and angle <= ANGLE_TOLERANCE_DEG
+    # The ring affordance's convention: z along the axis toward the sensor, x up.
+    assert fit.X_WV.rotation().col(2) @ (scene.X_WS.translation() - fit.X_WV.translation()) > 0
+    assert fit.X_WV.rotation().col(0)[2] > 0.9
 
 
 def test_a_click_becomes_the_ray_through_what_was_clicked():

@@ -7,7 +7,7 @@ import numpy as np
 
 from drake_director.lcmtypes import image_t, point_cloud_t, sensor_request_t
 from drake_director.perception.camera_model import CameraModel
-from drake_director.sim.sensors import decode_cloud, decode_image
+from drake_director.sensor_messages import decode_cloud, decode_image
 from lcm_helpers import Collector
 from sim_helpers import InProcessSim
 

@@ -183,7 +183,8 @@ def test_fitting_places_or_updates_the_affordance_and_refuses_a_poor_fit(desk):
     assert valve.properties.get("position")[0] == 1.2  # a poor fit changes nothing
     queue = desk.queue([FitAffordance(fitter="lidar", affordance="valve")])
     queue.start()
-    assert queue.wait(10) == "paused" and "no fitter 'lidar'; registered: ring" in queue.message
+    assert queue.wait(10) == "paused" and "no fitter 'lidar'; registered: " in queue.message
+    assert "ring" in queue.message.split("registered: ")[1].split(", ")
 
 
 def test_gripper_stop_parameters_waits_and_delays(desk):

@@ -26,6 +26,7 @@ from drake_director.core.object_model import ObjectModel
 from drake_director.core.plan_lifecycle import PlanManager
 from drake_director.core.robot_link import RobotLink
 from drake_director.core.scene_file import load_scene, save_scene
+from drake_director.core.sensor_link import SensorLink
 from drake_director.core.task_loop import TaskLoop
 from drake_director.core.task_queue import QueueSet, TaskQueue
 from drake_director.core.task_sequence import TaskSequence, load_sequence
@@ -36,11 +37,13 @@ from drake_director.robot_config import RobotConfig, load_robot_config
 
 class App:
     """``App(robot_config)``; ``App.for_robot_file(path)``. Use as a context
-    manager, or call ``close()``: it stops the LCM and task threads."""
+    manager, or call ``close()``: it stops the LCM and task threads.
+    ``fitters``: register the perception fits (valve, platform, door, drill,
+    support_surfaces, objects) in ``app.fitters``."""
 
     def __init__(self, robot: RobotConfig, handle: lcm.LCM | None = None, *, instance_id: str | None = None,
                  sequence_paths: Iterable[Path] | None = None, pump: bool = True, request_affordances: bool = True,
-                 sync_period: float = 1.0 / 30.0):
+                 sync_period: float = 1.0 / 30.0, fitters: bool = True):
         from drake_director.paths import TASK_SEQUENCES_DIR
         self.robot = robot
         self.instance_id = instance_id or uuid.uuid4().hex[:8]
@@ -52,7 +55,12 @@ class App:
         self.robot_link = RobotLink(self.lcm, robot)
         self.planner = PlannerClient(self.lcm, robot.channels, pump=False)
         self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state)
+        self.sensors = SensorLink(self.lcm, robot)
         self.fitters: FitterRegistry = {}
+        if fitters:
+            from drake_director.perception.fitters import register
+            register(self)
+        self._kinematics = None
         self.sequence_paths = list(sequence_paths or [TASK_SEQUENCES_DIR])
         self.sequences: dict[str, TaskSequence] = {}
         self.task_loop = TaskLoop()
@@ -64,6 +72,15 @@ class App:
             self._thread.start()
         if request_affordances:
             self.sync.request_all()
+
+    @property
+    def kinematics(self):
+        """The robot's kinematic model (an IkSolver, built on first use): frames
+        from a robot state, e.g. the stance frame between the feet."""
+        if self._kinematics is None:
+            from drake_director.planning.ik import IkSolver
+            self._kinematics = IkSolver(self.robot)
+        return self._kinematics
 
     @classmethod
     def for_robot_file(cls, path: str | Path, **kwargs) -> "App":

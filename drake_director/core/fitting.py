@@ -14,6 +14,10 @@ from typing import Any, Callable, Protocol
 from drake_director.core.affordances import Affordance
 
 
+class FitError(ValueError):
+    """A fit found nothing it can stand behind; the message says what to do."""
+
+
 @dataclass
 class FitResult:
     affordance: Affordance | None     # None when nothing was found
@@ -21,6 +25,9 @@ class FitResult:
     threshold: float                  # below it the fit is reported as failed
     message: str = ""
     details: dict[str, Any] = field(default_factory=dict)
+    others: list[Affordance] = field(default_factory=list)
+    """Further affordances of a fit that finds several (support surfaces,
+    objects); the scene names them after the first: "<name> 2", ..."""
 
     @property
     def ok(self) -> bool:
@@ -33,4 +40,4 @@ class Fitter(Protocol):
 
 FitterRegistry = dict[str, Callable[[Any, dict[str, Any]], FitResult]]
 
-__all__ = ["FitResult", "Fitter", "FitterRegistry"]
+__all__ = ["FitError", "FitResult", "Fitter", "FitterRegistry"]

@@ -122,24 +122,34 @@ class FitAffordance(Task):
             raise TaskFailed(f"no fitter '{name}'; registered: {', '.join(app.fitters) or 'none'}")
         hints = {**self.hints, **ctx.store.get(f"hints:{self.affordance}", {})}
         result = await asyncio.to_thread(app.fitters[name], app, hints)
+        if result.affordance is None:
+            raise TaskFailed(f"fit of {self.affordance} failed: {result.message or 'nothing found'}")
         if not result.ok:
             raise TaskFailed(f"fit of {self.affordance} failed: quality {result.quality:.3g} below "
                              f"{result.threshold:.3g}. {result.message}".strip())
-        fitted = result.affordance
-        try:
-            existing = app.affordances.get(self.affordance)
-        except ObjectModelError:
-            existing = None
-        if existing is not None and existing.properties.get("type") == fitted.properties.get("type"):
-            values = {k: v for k, v in fitted.properties.values().items() if k not in ("name", "type", "visible")}
-            existing.properties.update(values)
-        else:
-            if existing is not None:
-                app.model.remove(existing)
-            fitted.properties.set("name", self.affordance)
-            app.affordances.add(fitted)
+        _place(app, self.affordance, result.affordance)
+        for k, other in enumerate(result.others, start=2):
+            _place(app, f"{self.affordance} {k}", other)
         ctx.store[f"fit:{self.affordance}"] = result
         ctx.log(f"fitted {self.affordance}: quality {result.quality:.3g}. {result.message}".strip())
+
+
+def _place(app, name: str, fitted) -> None:
+    """Puts a fitted affordance in the scene under ``name``: an affordance of
+    that name and type takes the fit's pose and dimensions (its id, and so
+    its sync history, stays); otherwise the fit replaces it."""
+    try:
+        existing = app.affordances.get(name)
+    except ObjectModelError:
+        existing = None
+    if existing is not None and existing.properties.get("type") == fitted.properties.get("type"):
+        values = {k: v for k, v in fitted.properties.values().items() if k not in ("name", "type", "visible")}
+        existing.properties.update(values)
+        return
+    if existing is not None:
+        app.model.remove(existing)
+    fitted.properties.set("name", name)
+    app.affordances.add(fitted)
 
 
 @dataclass(kw_only=True)

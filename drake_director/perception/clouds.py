@@ -6,11 +6,11 @@ import numpy as np
 import open3d as o3d
 from scipy.spatial import cKDTree
 
+from drake_director.core.fitting import FitError
 from drake_director.perception.camera_model import CameraModel
 
-
-class FitError(ValueError):
-    """A fit found nothing it can stand behind; the message says what to do."""
+__all__ = ["FitError", "check_cloud", "clusters", "crop_to_image_box", "dominant_plane", "plane_frame",
+           "plane_noise", "to_o3d"]
 
 
 def to_o3d(points: np.ndarray) -> o3d.geometry.PointCloud:
@@ -59,16 +59,23 @@ def dominant_plane(points: np.ndarray, distance: float = 0.01, iterations: int =
     return plane, mask
 
 
+def plane_noise(points: np.ndarray, plane: np.ndarray, inliers: np.ndarray) -> float:
+    """A robust estimate [m] of the sensor's scatter about a fitted plane
+    (1.4826 x the median absolute distance of its inliers): cuts "off the
+    plane" at a few of these, so noisy sweeps do not leave plane points behind."""
+    distance = points[inliers] @ plane[:3] + plane[3]
+    return float(1.4826 * np.median(np.abs(distance - np.median(distance)))) if len(distance) else 0.0
+
+
 def clusters(points: np.ndarray, eps: float, min_points: int = 10) -> list[np.ndarray]:
-    """Index arrays of DBSCAN clusters, largest first. DBSCAN runs on a cloud
+    """Index arrays of the connected groups of points (gaps under ``eps``)
+    with at least ``min_points`` each, largest first. DBSCAN links a cloud
     thinned to eps / 2 (its cost grows with the neighbours per point); every
-    point then joins the cluster of its nearest thinned point."""
+    point then joins the group of its nearest thinned point."""
     if len(points) == 0:
         return []
     coarse = np.asarray(to_o3d(points).voxel_down_sample(eps / 2).points)
-    per_voxel = max(1, len(points) / max(len(coarse), 1))
-    labels = np.asarray(to_o3d(coarse).cluster_dbscan(eps, max(2, int(min_points / per_voxel)),
-                                                       print_progress=False))
+    labels = np.asarray(to_o3d(coarse).cluster_dbscan(eps, 3, print_progress=False))
     if len(labels) == 0 or labels.max() < 0:
         return []
     _, nearest = cKDTree(coarse).query(points)

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import BodyIndex
@@ -20,15 +20,12 @@ from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.clouds import plane_frame
 from drake_director.perception.lidar import SpinningLidar
 from drake_director.perception.raycast_world import RaycastWorld, body_key
+from drake_director.perception.scene_kit import HEAD_HEIGHT, head_looking_at
 from drake_director.scenario import make_package_map
 from drake_director.sensor_settings import CameraSettings, LidarSettings
 
-HEAD_HEIGHT = 1.65
 WHEEL_OFFSET = 0.1      # the wheel's centre, out from the mount along its z
 RIM_RADIUS = 0.18
-
-# Optical frame (z forward, x right, y down) in a body frame (x forward, z up).
-R_BODY_OPTICAL = RotationMatrix(np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]))
 
 
 @dataclass
@@ -82,13 +79,7 @@ def random_valve_scene(rng: np.random.Generator, camera: CameraSettings = Camera
     X_WM = X_WWall @ X_WallMount
     axis = X_WM.rotation().col(2)
     centre = X_WM @ np.array([0.0, 0.0, WHEEL_OFFSET])
-    head = np.array([0.0, 0.0, HEAD_HEIGHT])
-    look = centre - head
-    pitch = -math.atan2(look[2], math.hypot(look[0], look[1]))
-    heading = math.atan2(look[1], look[0])
-    R_WH = RotationMatrix(RollPitchYaw(0.0, pitch, heading))
-    X_WS = RigidTransform(R_WH, head)
-    model = CameraModel.from_settings(camera, RigidTransform(R_WH @ R_BODY_OPTICAL, head + R_WH @ [0, 0.035, 0]))
+    X_WS, model = head_looking_at(np.array([0.0, 0.0, HEAD_HEIGHT]), centre, camera)
     return ValveScene(world, poses, X_WS, model, centre, axis, X_WWall.rotation().col(0))
 
 

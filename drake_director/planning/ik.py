@@ -94,6 +94,41 @@ class IkSolver:
         """The robot file's joints' places in q, in its order."""
         return list(self._q_index_of_joints)
 
+    def q_from_state(self, msg) -> np.ndarray:
+        """The plant's q from a robot state (robot_state_t, or a planner
+        request, which carries the same fields); ValueError says what is wrong."""
+        plant = self.plant
+        q = plant.GetDefaultPositions()
+        values = np.concatenate([msg.base_position, msg.base_quaternion, msg.joint_position])
+        if not np.all(np.isfinite(values)):
+            raise ValueError("the robot state holds NaN or infinite values")
+        if self.joints.floating_base:
+            quat = np.asarray(msg.base_quaternion, dtype=float)
+            if abs(np.linalg.norm(quat) - 1.0) > 1e-3:
+                raise ValueError("base_quaternion is not a unit quaternion")
+            q[:4] = quat
+            q[4:7] = msg.base_position
+        names = list(msg.joint_name)
+        missing = sorted(set(self.robot.joint_names) - set(names))
+        if missing:
+            raise ValueError(f"the robot state lacks joint(s) {', '.join(missing)}")
+        for name, value in zip(names, msg.joint_position):
+            if not plant.HasJointNamed(name):
+                raise ValueError(f"unknown joint {name} in the robot state")
+            q[plant.GetJointByName(name).position_start()] = value
+        return q
+
+    def stance_frame(self, q: np.ndarray) -> RigidTransform:
+        """Between the feet: origin midway between the sole frames, z up, x
+        the feet's mean heading (the paper's stance frame)."""
+        soles = [self.frame_pose(q, foot.sole_frame) for foot in self.robot.feet.values()]
+        if not soles:
+            raise ValueError(f"robot {self.robot.name} has no feet to stand on")
+        heading = sum(X.rotation().col(0) for X in soles)
+        yaw = float(np.arctan2(heading[1], heading[0]))
+        position = np.mean([X.translation() for X in soles], axis=0)
+        return RigidTransform(RotationMatrix.MakeZRotation(yaw), position)
+
     def _clean(self, q: np.ndarray) -> np.ndarray:
         q = np.array(q, dtype=float)
         if self.joints.floating_base:

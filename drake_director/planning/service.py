@@ -63,26 +63,10 @@ class PlannerService:
 
     # --- one request -----------------------------------------------------------
     def _q_from(self, msg: planner_request_t) -> np.ndarray:
-        plant = self.ik.plant
-        q = plant.GetDefaultPositions()
-        values = np.concatenate([msg.base_position, msg.base_quaternion, msg.joint_position])
-        if not np.all(np.isfinite(values)):
-            raise BadRequest("the robot state holds NaN or infinite values")
-        if self.ik.joints.floating_base:
-            quat = np.asarray(msg.base_quaternion, dtype=float)
-            if abs(np.linalg.norm(quat) - 1.0) > 1e-3:
-                raise BadRequest("base_quaternion is not a unit quaternion")
-            q[:4] = quat
-            q[4:7] = msg.base_position
-        names = list(msg.joint_name)
-        missing = sorted(set(self.robot.joint_names) - set(names))
-        if missing:
-            raise BadRequest(f"the robot state lacks joint(s) {', '.join(missing)}")
-        for name, value in zip(names, msg.joint_position):
-            if not plant.HasJointNamed(name):
-                raise BadRequest(f"unknown joint {name} in the robot state")
-            q[plant.GetJointByName(name).position_start()] = value
-        return q
+        try:
+            return self.ik.q_from_state(msg)
+        except ValueError as e:
+            raise BadRequest(str(e)) from None
 
     def plan(self, msg: planner_request_t) -> planner_response_t:
         """The response to one request (never raises for a bad request)."""

@@ -35,52 +35,12 @@ from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.lidar import SpinningLidar
 from drake_director.perception.raycast_world import RaycastWorld, body_key
 from drake_director.robot_config import RobotConfig
+from drake_director.sensor_messages import cloud_message, image_message
 from drake_director.sensor_settings import CameraSettings, SensorSettings
 
 RENDERER = "vtk"
 CHECK_PERIOD = 0.05
 """How often [s of sim time] the camera looks for a due frame or a request."""
-
-
-def _pose_message(msg, X: RigidTransform) -> None:
-    msg.position = [float(x) for x in X.translation()]
-    msg.quaternion = [float(x) for x in X.rotation().ToQuaternion().wxyz()]
-
-
-def image_message(name: str, t: float, model: CameraModel, pixels: np.ndarray, fmt: int) -> image_t:
-    msg = image_t()
-    msg.utime = int(round(t * 1e6))
-    msg.camera = name
-    msg.width, msg.height, msg.format = model.width, model.height, fmt
-    msg.fx, msg.fy, msg.cx, msg.cy = model.fx, model.fy, model.cx, model.cy
-    _pose_message(msg, model.X_WC)
-    msg.data = np.ascontiguousarray(pixels).tobytes()
-    msg.num_bytes = len(msg.data)
-    return msg
-
-
-def decode_image(msg: image_t) -> np.ndarray:
-    """height x width x 3 uint8, or height x width float32 metres."""
-    if msg.format == image_t.FORMAT_RGB8:
-        return np.frombuffer(msg.data, dtype=np.uint8).reshape(msg.height, msg.width, 3)
-    if msg.format == image_t.FORMAT_DEPTH32F:
-        return np.frombuffer(msg.data, dtype="<f4").reshape(msg.height, msg.width)
-    raise ValueError(f"image format {msg.format} is not one this project sends")
-
-
-def cloud_message(points: np.ndarray, sensor: str, sweep_id: int, start: float, end: float,
-                  origin: np.ndarray) -> point_cloud_t:
-    msg = point_cloud_t()
-    msg.utime, msg.start_utime = int(round(end * 1e6)), int(round(start * 1e6))
-    msg.sweep_id, msg.sensor, msg.frame = sweep_id, sensor, "world"
-    msg.sensor_origin = [float(x) for x in origin]
-    msg.data = np.ascontiguousarray(points, dtype="<f4").tobytes()
-    msg.num_points, msg.num_bytes = len(points), len(msg.data)
-    return msg
-
-
-def decode_cloud(msg: point_cloud_t) -> np.ndarray:
-    return np.frombuffer(msg.data, dtype="<f4").reshape(msg.num_points, 3).astype(float)
 
 
 class CameraPublisher(LeafSystem):

@@ -1,0 +1,148 @@
+"""The fits as App fitters: ``app.fitters[name](app, hints) -> FitResult``,
+the form FitAffordance tasks call (off the task loop's thread).
+
+Each takes the latest LIDAR sweep and camera frame from ``app.sensors`` and
+the operator's hints, and answers with an affordance the scene can hold, or
+with the fit's own message when it refuses. Hints:
+
+- ``valve``: ``clicks`` [[u, v], [u, v]] bracketing the valve on the camera image;
+- ``door``, ``drill``: ``click`` [u, v] on it;
+- ``platform``: nothing (the robot's stance is read from its state), or
+  ``stance`` (a RigidTransform);
+- ``support_surfaces``, ``objects``: ``region`` [[x, y, z], [x, y, z]] (optional)
+  world corners to search in. They return every surface (object) found, the
+  first as the affordance, the others in ``others``.
+
+Every hint may add ``camera`` (an image_t: the frame the clicks were made
+on; default the latest) and ``newer_than`` (a sweep utime to wait past).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from drake_director.core.affordances import make_affordance
+from drake_director.core.fitting import FitError, FitResult
+from drake_director.core.sensor_link import SensorUnavailable
+from drake_director.perception.camera_model import CameraModel
+
+
+def _cloud(app, hints) -> np.ndarray:
+    return app.sensors.sweep(newer_than=int(hints.get("newer_than", -1))).points
+
+
+def _camera(app, hints) -> CameraModel:
+    msg = hints.get("camera")
+    if msg is None:
+        _, msg = app.sensors.camera_frame()
+    return CameraModel.from_message(msg)
+
+
+def _pair(value, what: str) -> tuple[float, float]:
+    try:
+        u, v = (float(x) for x in value)
+    except (TypeError, ValueError):
+        raise FitError(f"{what} must be a pixel [u, v], not {value!r}") from None
+    return u, v
+
+
+def valve(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_valve import MIN_COVERAGE, fit_valve
+
+    clicks = hints.get("clicks")
+    if not clicks or len(clicks) != 2:
+        raise FitError("click twice on the camera image, on either side of the valve")
+    fit = fit_valve(_cloud(app, hints), _camera(app, hints), _pair(clicks[0], "a click"),
+                    _pair(clicks[1], "a click"))
+    ring = make_affordance("ring", "valve", fit.X_WV, radius=fit.radius)
+    return FitResult(ring, fit.coverage, MIN_COVERAGE,
+                     f"rim radius {fit.radius:.3f} m, {fit.coverage:.0%} of it seen, RMS {fit.rms * 1e3:.1f} mm",
+                     {"fit": fit})
+
+
+def platform(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_platform import MIN_INLIERS, fit_platform
+
+    stance = hints.get("stance")
+    if stance is None:
+        state = app.robot_link.state()
+        if state is None:
+            raise FitError("no robot state yet: the platform fit needs where the robot stands")
+        ik = app.kinematics
+        stance = ik.stance_frame(ik.q_from_state(state))
+    fit = fit_platform(_cloud(app, hints), stance)
+    board = make_affordance("platform", "platform", fit.X_WP)
+    return FitResult(board, float(fit.inliers), float(MIN_INLIERS),
+                     f"edge {fit.edge_length:.2f} m seen, {fit.inliers} of {fit.candidates} edge points on it, "
+                     f"RMS {fit.rms * 1e3:.1f} mm", {"fit": fit})
+
+
+def door(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_door import fit_door
+
+    fit = fit_door(_cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
+    affordance = make_affordance("door", "door", fit.X_WD, width=fit.width, height=fit.height, hinge=fit.hinge,
+                                 handle_height=fit.handle_height, handle_inset=max(fit.handle_inset, 0.0),
+                                 handle_standoff=fit.handle_standoff)
+    return FitResult(affordance, float(fit.handle_points), 8.0,
+                     f"{fit.width:.2f} x {fit.height:.2f} m, hinge {fit.hinge}, handle at "
+                     f"{fit.handle_height:.2f} m", {"fit": fit})
+
+
+def drill(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_drill import MIN_ON_MODEL, fit_drill
+
+    fit = fit_drill(_cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
+    return FitResult(make_affordance("drill", "drill", fit.X_WD), fit.on_model, MIN_ON_MODEL,
+                     f"{fit.on_model:.0%} of {fit.points} points on the model", {"fit": fit})
+
+
+def _region(hints):
+    region = hints.get("region")
+    return None if region is None else (np.asarray(region[0], dtype=float), np.asarray(region[1], dtype=float))
+
+
+def support_surfaces(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_surfaces import fit_support_surfaces
+
+    found = fit_support_surfaces(_cloud(app, hints), region=_region(hints))
+    boxes = [make_affordance("box", f"surface {k + 1}", s.X_WB, size=s.size) for k, s in enumerate(found)]
+    return FitResult(boxes[0], float(len(found)), 1.0, f"{len(found)} support surface(s), highest "
+                     f"{found[0].top_height:.2f} m", {"surfaces": found}, others=boxes[1:])
+
+
+def objects(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_objects import fit_object_hulls
+
+    hulls = fit_object_hulls(_cloud(app, hints), region=_region(hints))
+    made = [make_affordance("convex_hull", f"object {k + 1}", h.X_WB,
+                            points=tuple(tuple(map(float, v)) for v in h.vertices)) for k, h in enumerate(hulls)]
+    return FitResult(made[0], float(len(hulls)), 1.0, f"{len(hulls)} object(s)", {"hulls": hulls}, others=made[1:])
+
+
+def _refusals_as_results(fitter):
+    """A fit's refusal is a result the task shows, never an exception."""
+
+    def run(app, hints: dict[str, Any]) -> FitResult:
+        try:
+            return fitter(app, hints)
+        except (FitError, SensorUnavailable) as e:
+            return FitResult(None, 0.0, 1.0, str(e))
+
+    run.__name__ = fitter.__name__
+    run.__doc__ = fitter.__doc__
+    return run
+
+
+FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, platform, door, drill, support_surfaces, objects)}
+
+
+def register(app) -> None:
+    """Adds every fit to ``app.fitters`` (keeps any the app already has)."""
+    for name, fitter in FITTERS.items():
+        app.fitters.setdefault(name, fitter)
+
+
+__all__ = ["FITTERS", "register"]

@@ -1,0 +1,51 @@
+"""Fits through the App: a FitAffordance task on the simulated robot's own
+LIDAR sweep, and a refusal reaching the operator as the task's message."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from core_helpers import CoreRig
+from drake_director.core.task_library import FitAffordance
+from drake_director.core.task_queue import TaskQueue
+
+
+@pytest.fixture
+def rig():
+    rig = CoreRig(scenario="block", sensors=True)
+    yield rig
+    rig.close()
+
+
+def test_the_block_ahead_is_fitted_from_the_robots_own_sweep(rig):
+    app = rig.app
+    assert {"valve", "platform", "door", "drill", "support_surfaces", "objects"} <= set(app.fitters)
+    queue = TaskQueue("fit", [FitAffordance(fitter="support_surfaces", affordance="block")], app.task_loop, app=app)
+    assert rig.run(queue, sim_limit=10.0) == "finished", queue.message
+    plant = rig.sim.sim.plant
+    X_WB = plant.GetFrameByName("block").CalcPoseInWorld(rig.sim.plant_context())  # bottom centre
+    block = app.affordances.get("block")
+    assert block.type_name == "box"
+    top = block.pose().translation() + [0.0, 0.0, block.dim("size")[2] / 2]
+    assert abs(top[2] - 0.15) < 0.01
+    np.testing.assert_allclose(top[:2], X_WB.translation()[:2], atol=0.03)
+    assert sorted(block.dim("size")[:2]) == pytest.approx([0.4, 1.2], abs=0.05)
+    # Only the block stands on the ground (the robot does not see itself).
+    assert [a.name for a in app.affordances.affordances()] == ["block"]
+
+
+def test_a_refused_fit_pauses_the_queue_with_what_to_do(rig):
+    app = rig.app
+    rig.sim.advance(6.1)  # a sweep has arrived
+    tasks = [FitAffordance(fitter="valve", affordance="valve", hints={"clicks": [[10, 10]]}),
+             FitAffordance(fitter="platform", affordance="edge",
+                           hints={"stance": RigidTransform([5.0, 5.0, 0.0])})]
+    queue = TaskQueue("fit", tasks, app.task_loop, app=app)
+    assert rig.run(queue, sim_limit=5.0) == "paused"
+    assert "fit of valve failed: click twice on the camera image" in queue.message
+    queue.skip()
+    assert rig.run(queue, sim_limit=5.0) == "paused"
+    assert "fit of edge failed:" in queue.message  # open floor 7 m away: no edge there
+    assert "platform by hand" in queue.message or "step closer" in queue.message or "sweep" in queue.message

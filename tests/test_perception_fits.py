@@ -1,0 +1,116 @@
+"""Every fit against ground truth on 40 randomized scenes (see
+drake_director/perception/trials.py for the tolerances and their reasons),
+and each fit's refusals on input it cannot stand behind."""
+
+from __future__ import annotations
+
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from drake_director.core.affordances import make_affordance
+from drake_director.perception.clouds import FitError
+from drake_director.perception.fit_door import fit_door
+from drake_director.perception.fit_drill import fit_drill
+from drake_director.perception.fit_objects import fit_object_hulls
+from drake_director.perception.fit_platform import fit_platform
+from drake_director.perception.fit_surfaces import fit_support_surfaces
+from drake_director.perception.scene_kit import (
+    SensedScene,
+    random_door_scene,
+    random_drill_scene,
+    random_platform_scene,
+    random_terrain_scene,
+)
+from drake_director.perception.trials import run_trials
+from drake_director.sensor_settings import LidarSettings
+
+TRIALS = 40
+
+
+@pytest.mark.parametrize("name", ["platform", "door", "drill", "surfaces", "objects"])
+def test_the_fit_is_within_tolerance_in_95_percent_of_random_scenes(name):
+    results = run_trials(name, TRIALS)
+    good = sum(r.ok for r in results)
+    report = [f"trial {k}: {r.message or r.errors}" for k, r in enumerate(results) if not r.ok]
+    assert good >= 0.95 * TRIALS, "\n".join(report)
+
+
+def sweep(scene: SensedScene) -> np.ndarray:
+    return scene.sweep(LidarSettings(seed=1))
+
+
+def test_the_platform_fit_refuses_what_is_not_an_edge_ahead():
+    scene, X_WF = random_platform_scene(np.random.default_rng(4))
+    points = sweep(scene)
+    assert fit_platform(points, X_WF).inliers >= 10  # the scene itself fits
+    with pytest.raises(FitError, match="take a LIDAR sweep"):
+        fit_platform(points[:5], X_WF)
+    # Standing 1.5 m back, off the platform: nothing at its height around.
+    far = X_WF @ RigidTransform([-1.5, 0.0, 0.0])
+    with pytest.raises(FitError, match="points on the platform"):
+        fit_platform(points, far)
+    # On open floor: the surface runs on past the crop box, there is no edge.
+    floor = SensedScene([], scene.X_WS, scene.camera)
+    on_floor = RigidTransform(X_WF.rotation(), X_WF.translation() * [1, 1, 0])
+    with pytest.raises(FitError, match="runs on past the crop box"):
+        fit_platform(sweep(floor), on_floor)
+
+
+def test_the_door_fit_refuses_the_wall_the_sky_and_a_door_without_a_handle():
+    rng = np.random.default_rng(5)
+    scene = random_door_scene(rng)
+    door = scene.objects[0]
+    points = sweep(scene)
+    fit = fit_door(points, scene.camera, scene.click_on(door.pose() @ np.array([0, 0, 1.4]), rng))
+    assert fit.hinge == door.dim("hinge")
+    wall = scene.objects[1]
+    with pytest.raises(FitError, match="not a door"):
+        fit_door(points, scene.camera, scene.click_on(wall.pose() @ np.array([0.0, 0.3, 0.3]), rng))
+    # A sweep with nothing where the click points (only the floor was kept).
+    with pytest.raises(FitError, match="meets no LIDAR point"):
+        fit_door(points[points[:, 2] < 0.05], scene.camera,
+                 scene.click_on(door.pose() @ np.array([0, 0, 1.4]), rng))
+    plain = make_affordance("box", "plain door", door.pose() @ RigidTransform([-0.02, 0.0, 1.0]),
+                            size=(0.04, door.dim("width"), 2.0))
+    without = SensedScene([plain, *scene.objects[1:]], scene.X_WS, scene.camera)
+    with pytest.raises(FitError, match="no handle"):
+        fit_door(sweep(without), scene.camera, scene.click_on(door.pose() @ np.array([0, 0, 1.4]), rng))
+
+
+def test_the_drill_fit_refuses_the_table_and_a_box():
+    rng = np.random.default_rng(6)
+    scene = random_drill_scene(rng)
+    table, drill = scene.objects
+    points = sweep(scene)
+    assert fit_drill(points, scene.camera, scene.click_on(drill.frame_pose("grasp").translation(), rng))
+    # A click on bare table, away from the drill.
+    X_T, size = table.pose(), table.dim("size")
+    corner = X_T @ np.array([-size[0] / 2 + 0.05, 0.0, size[2] / 2])
+    if np.linalg.norm(corner[:2] - drill.pose().translation()[:2]) < 0.4:
+        corner = X_T @ np.array([-size[0] / 2 + 0.05, size[1] / 2 - 0.05, size[2] / 2])
+    with pytest.raises(FitError, match="click on the drill"):
+        fit_drill(points, scene.camera, scene.click_on(corner, rng, jitter=0.0))
+    # A box where the drill was: not the drill's shape.
+    box = make_affordance("box", "box", drill.pose() @ RigidTransform([0.0, 0.0, 0.1]), size=(0.12, 0.12, 0.2))
+    other = SensedScene([table, box], scene.X_WS, scene.camera)
+    with pytest.raises(FitError, match="do not look like the drill|not the size of the drill"):
+        fit_drill(sweep(other), scene.camera, scene.click_on(box.pose().translation(), rng, jitter=0.0))
+
+
+def test_surfaces_and_hulls_refuse_bare_ground_and_an_empty_region():
+    scene = random_terrain_scene(np.random.default_rng(7))
+    points = sweep(scene)
+    assert len(fit_support_surfaces(points)) == len(scene.objects)
+    bare = SensedScene([], scene.X_WS, scene.camera)
+    ground = sweep(bare)
+    with pytest.raises(FitError, match="nothing stands on the ground"):
+        fit_support_surfaces(ground)
+    with pytest.raises(FitError, match="no object stands out"):
+        fit_object_hulls(ground)
+    nowhere = (np.array([50.0, 50.0, 0.0]), np.array([51.0, 51.0, 1.0]))
+    with pytest.raises(FitError, match="search region"):
+        fit_support_surfaces(points, region=nowhere)
+    with pytest.raises(FitError, match="search region"):
+        fit_object_hulls(points, region=nowhere)
