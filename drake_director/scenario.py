@@ -7,11 +7,13 @@ in any Drake project; everything else is checked here, by field name.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 from pydrake.common.yaml import yaml_load_typed
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import ModelDirectives, PackageMap
 
 from drake_director.paths import DIAGRAMS_DIR, MODELS_DIR, MODELS_PACKAGE
@@ -29,6 +31,22 @@ class PlantSettings:
     def validate(self) -> None:
         if not 0.0 < self.time_step <= 0.01:
             raise field_problem("time_step", f"{self.time_step} s is outside (0, 0.01]")
+
+
+@dataclass
+class RobotPlacement:
+    """Where the robot starts: its nominal stance moved by this (e.g. up
+    onto a platform, turned toward a door)."""
+
+    translation: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    yaw_deg: float = 0.0
+
+    def validate(self) -> None:
+        if len(self.translation) != 3:
+            raise field_problem("translation", f"expected [x, y, z], got {self.translation}")
+
+    def transform(self) -> RigidTransform:
+        return RigidTransform(RotationMatrix.MakeZRotation(math.radians(self.yaw_deg)), list(self.translation))
 
 
 @dataclass
@@ -64,6 +82,7 @@ class Scenario:
     """Drake model directives: the world (ground, objects) and its poses."""
     base: BaseMode = "floating"
     harness: Harness = field(default_factory=Harness)
+    robot_pose: RobotPlacement = field(default_factory=RobotPlacement)
     plant: PlantSettings = field(default_factory=PlantSettings)
     lcm: LcmSettings = field(default_factory=LcmSettings)
     sensors: SensorSettings = field(default_factory=SensorSettings)

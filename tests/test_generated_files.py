@@ -16,6 +16,11 @@ def test_atlas_urdf_matches_its_parameter_table():
     assert result.returncode == 0, result.stderr
 
 
+def test_world_models_match_their_affordances():
+    result = run_check("gen_world_models.py")
+    assert result.returncode == 0, result.stderr
+
+
 def test_lcm_python_matches_fresh_lcm_gen():
     result = run_check("gen_lcmtypes.py")
     assert result.returncode == 0, result.stderr

@@ -13,11 +13,14 @@ from drake_director.scenario import available_scenarios, load_scenario
 from drake_director.sim.builder import build_sim
 
 
+SCENARIOS = ["empty", "valve", "block", "door", "drill", "terrain", "stairs", "egress"]
+
+
 def test_the_scenarios_are_listed():
-    assert {"empty", "valve"} <= set(available_scenarios())
+    assert set(SCENARIOS) <= set(available_scenarios())
 
 
-@pytest.mark.parametrize("name", ["empty", "valve"])
+@pytest.mark.parametrize("name", SCENARIOS)
 @pytest.mark.parametrize("base", ["floating", "harnessed"])
 def test_scenarios_build_with_each_base_mode(name, base):
     sim = build_sim(load_scenario(name, base=base), None)
@@ -27,7 +30,8 @@ def test_scenarios_build_with_each_base_mode(name, base):
     context = plant.CreateDefaultContext()
     # Standing: the lowest sole point is on the ground (harnessed: just above).
     soles = [plant.GetFrameByName(f"{s}_foot_sole").CalcPoseInWorld(context).translation()[2] for s in "lr"]
-    expected = 0.0 if base == "floating" else load_scenario(name).harness.clearance
+    scenario = load_scenario(name)
+    expected = scenario.robot_pose.translation[2] + (0.0 if base == "floating" else scenario.harness.clearance)
     assert min(soles) == pytest.approx(expected, abs=1e-9)
 
 

@@ -13,7 +13,7 @@ from pydrake.visualization._meldis import Meldis
 
 from conftest import ROOT
 from drake_director.lcm_handle import make_lcm
-from drake_director.lcmtypes import joint_command_t, robot_state_t, sim_status_t
+from drake_director.lcmtypes import image_t, joint_command_t, point_cloud_t, robot_state_t, sim_status_t
 from drake_director.model_table import load_model_table
 from lcm_helpers import Collector, pump_until
 
@@ -102,3 +102,23 @@ def test_meldis_shows_every_robot_link(sim_process):
     assert pump_until([meldis._lcm, listener], drawn, 120)
     valve_num = next(l.robot_num for l in loads.last.link if l.name == "plant::valve::wheel")
     assert meldis.meshcat.HasPath(f"/DRAKE_VIEWER/{valve_num}/plant/valve/wheel")
+
+
+def test_a_whole_lidar_sweep_and_camera_frames_cross_processes(sim_process):
+    """1.8 MB sweeps and 1.2 MB depth frames need the sandbox's large receive
+    buffer; the operator side's SensorLink gets them whole."""
+    from drake_director.core.sensor_link import SensorLink
+    from drake_director.robot_config import load_robot_config
+
+    lcm = make_lcm()
+    sensors = SensorLink(lcm, load_robot_config(ROOT / "models" / "atlas" / "robot.yaml"))
+    sweeps = Collector(lcm, "LIDAR_SWEEP", point_cloud_t)
+    depth = Collector(lcm, "CAMERA_HEAD_CAMERA_DEPTH", image_t)
+    proc = sim_process("--scenario", "valve", "--base", "harnessed", "--duration", "7")
+    assert pump_until([lcm], lambda: sweeps.last is not None and len(depth.messages) >= 3, 180)
+    sweep = sensors.sweep(timeout=1.0)
+    assert len(sweep.points) == sweeps.last.num_points > 50_000
+    assert np.all(np.abs(sweep.points[:, 1]) < 10.5)  # inside the 20 m ground and the wall
+    pixels, frame = sensors.camera_frame(depth=True, timeout=1.0)
+    assert pixels.shape == (480, 640) and np.isfinite(pixels).mean() > 0.5
+    assert proc.wait(timeout=60) == 0

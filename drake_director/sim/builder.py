@@ -147,7 +147,7 @@ def build_sim(
     except RuntimeError as e:
         raise ConfigError(scenario.source, "directives", str(e)) from e
 
-    X_WB = nominal_base_pose(robot)
+    X_WB = scenario.robot_pose.transform() @ nominal_base_pose(robot)
     base = plant.GetBodyByName(robot.base_link, instance)
     welded = scenario.base == "harnessed" or not robot.floating_base
     if welded:
