@@ -129,3 +129,14 @@ def test_a_closed_gripper_holds_a_cube_and_an_open_one_drops_it(tmp_path, side, 
         assert all(0.04 < q < hand.gripper_closed for q in fingers)  # stopped by the cube
     else:
         assert p_WC[2] < 0.05  # fell to the ground
+
+
+def test_the_robot_stands_where_the_scenario_places_it():
+    """egress puts the robot on a 0.2 m running board: it balances there."""
+    from sim_helpers import InProcessSim
+
+    run = InProcessSim(scenario="egress", base="floating")
+    start = run.pelvis_height()
+    run.advance(2.0)
+    assert start > 1.0  # 0.2 m above its nominal standing height
+    assert abs(run.pelvis_height() - start) < 0.01 and run.sim.controller.status.controller_ok
