@@ -9,8 +9,8 @@ from scipy.spatial import cKDTree
 from drake_director.core.fitting import FitError
 from drake_director.perception.camera_model import CameraModel
 
-__all__ = ["FitError", "check_cloud", "clusters", "crop_to_image_box", "dominant_plane", "plane_frame",
-           "plane_noise", "to_o3d"]
+__all__ = ["FitError", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region", "dominant_plane",
+           "plane_frame", "plane_noise", "seed_from_click", "to_o3d"]
 
 
 def to_o3d(points: np.ndarray) -> o3d.geometry.PointCloud:
@@ -45,6 +45,33 @@ def crop_to_image_box(points: np.ndarray, camera: CameraModel, a: tuple[float, f
     u, v = uv[:, 0], uv[:, 1]
     keep = (z > 0.05) & (z < max_depth) & (u >= lo[0]) & (u <= hi[0]) & (v >= lo[1]) & (v <= hi[1])
     return points[keep]
+
+
+def seed_from_click(points: np.ndarray, camera: CameraModel, click: tuple[float, float],
+                    radius: float = 0.02) -> np.ndarray:
+    """The first cloud point along a click's ray (within ``radius`` of it)."""
+    origin, direction = camera.pixel_to_ray(*click)
+    q = points - origin
+    along = q @ direction
+    off = np.linalg.norm(q - np.outer(along, direction), axis=1)
+    hit = np.flatnonzero((off < radius + 0.01 * along) & (along > 0.1))
+    if len(hit) == 0:
+        raise FitError("the click's ray meets no LIDAR point; click on the object itself, "
+                       "or take a new sweep")
+    return points[hit[np.argmin(along[hit])]]
+
+
+def crop_to_region(points: np.ndarray, region: tuple[np.ndarray, np.ndarray] | None,
+                   minimum: int) -> np.ndarray:
+    """The points inside a world box (low, high corners); None: all of them."""
+    if region is None:
+        return points
+    low, high = np.asarray(region[0], dtype=float), np.asarray(region[1], dtype=float)
+    inside = points[np.all((points >= low) & (points <= high), axis=1)]
+    if len(inside) < minimum:
+        raise FitError(f"only {len(inside)} points in the search region; move the region over the "
+                       "objects or take a new sweep")
+    return inside
 
 
 def dominant_plane(points: np.ndarray, distance: float = 0.01, iterations: int = 200,

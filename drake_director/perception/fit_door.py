@@ -22,9 +22,9 @@ from drake_director.perception.clouds import (
     clusters,
     dominant_plane,
     plane_noise,
+    seed_from_click,
     to_o3d,
 )
-from drake_director.perception.fit_drill import seed_from_click
 
 VOXEL = 0.01
 FRAME_CLEARANCE = 0.03

@@ -24,6 +24,7 @@ from drake_director.perception.clouds import (
     clusters,
     dominant_plane,
     plane_noise,
+    seed_from_click,
     to_o3d,
 )
 
@@ -41,20 +42,6 @@ class DrillFit:
     rms: float
     on_model: float
     """Share of the points within ON_MODEL of the fitted model."""
-
-
-def seed_from_click(points: np.ndarray, camera: CameraModel, click: tuple[float, float],
-                    radius: float = 0.02) -> np.ndarray:
-    """The first cloud point along a click's ray (within ``radius`` of it)."""
-    origin, direction = camera.pixel_to_ray(*click)
-    q = points - origin
-    along = q @ direction
-    off = np.linalg.norm(q - np.outer(along, direction), axis=1)
-    hit = np.flatnonzero((off < radius + 0.01 * along) & (along > 0.1))
-    if len(hit) == 0:
-        raise FitError("the click's ray meets no LIDAR point; click on the object itself, "
-                       "or take a new sweep")
-    return points[hit[np.argmin(along[hit])]]
 
 
 def fit_drill(points: np.ndarray, camera: CameraModel, click: tuple[float, float], *,
@@ -96,8 +83,8 @@ def fit_drill(points: np.ndarray, camera: CameraModel, click: tuple[float, float
         head = np.hypot(v, z - (gl + hr)) - hr + np.maximum(np.abs(u - (hl / 2 - gr)) - hl / 2, 0.0)
         return np.minimum(np.abs(grip), np.abs(head))
 
-    centre = part[part[:, 2] < table_z + gl * 0.8].mean(axis=0) if np.any(part[:, 2] < table_z + gl * 0.8) \
-        else part.mean(axis=0)
+    grip = part[part[:, 2] < table_z + 0.8 * gl]   # below the head: the grip's points
+    centre = (grip if len(grip) else part).mean(axis=0)
     best = None
     for yaw0 in np.linspace(-np.pi, np.pi, 8, endpoint=False):
         result = least_squares(residual, [centre[0], centre[1], yaw0], loss="soft_l1", f_scale=0.004,

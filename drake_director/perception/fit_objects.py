@@ -18,6 +18,7 @@ from drake_director.perception.clouds import (
     FitError,
     check_cloud,
     clusters,
+    crop_to_region,
     dominant_plane,
     plane_noise,
     to_o3d,
@@ -48,9 +49,7 @@ def fit_object_hulls(points: np.ndarray, *, region: tuple[np.ndarray, np.ndarray
     corners), largest first. Groups bigger than ``max_size`` (walls) are left
     out. Raises FitError when there is none."""
     points = check_cloud(points)
-    if region is not None:
-        low, high = np.asarray(region[0], dtype=float), np.asarray(region[1], dtype=float)
-        points = points[np.all((points >= low) & (points <= high), axis=1)]
+    points = crop_to_region(points, region, MIN_POINTS)
     points = np.asarray(to_o3d(points).voxel_down_sample(VOXEL).points)
     if len(points) < MIN_POINTS:
         raise FitError(f"only {len(points)} points in the search region; move it over the objects")

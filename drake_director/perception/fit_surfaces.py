@@ -17,7 +17,7 @@ import open3d as o3d
 from pydrake.math import RigidTransform, RotationMatrix
 from scipy.spatial import ConvexHull
 
-from drake_director.perception.clouds import FitError, check_cloud, clusters, to_o3d
+from drake_director.perception.clouds import FitError, check_cloud, clusters, crop_to_region, to_o3d
 
 VOXEL = 0.01
 MAX_TILT_DEG = 15.0
@@ -44,12 +44,7 @@ def fit_support_surfaces(points: np.ndarray, *, region: tuple[np.ndarray, np.nda
     """``region``: (low, high) corners of a world box to search in. Returns the
     surfaces, highest first; raises FitError when there is none."""
     points = check_cloud(points)
-    if region is not None:
-        low, high = np.asarray(region[0], dtype=float), np.asarray(region[1], dtype=float)
-        points = points[np.all((points >= low) & (points <= high), axis=1)]
-        if len(points) < MIN_POINTS:
-            raise FitError(f"only {len(points)} points in the search region; move the region over the "
-                           "blocks or take a new sweep")
+    points = crop_to_region(points, region, MIN_POINTS)
     if ground_z is None:  # the ground: the most populated height
         z = points[:, 2]
         counts, edges = np.histogram(z, bins=np.arange(z.min(), z.max() + 0.02, 0.01))
