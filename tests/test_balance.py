@@ -41,6 +41,15 @@ def test_stands_ten_seconds_with_the_com_still(robot):
     assert drift < 0.005
     assert_standing(robot)
     assert robot.plan_status.last.status == plan_status_t.IDLE
+    # Standing still, the feet carry the robot's weight, inside their friction cones.
+    controller = robot.sim.controller
+    forces = controller.qp.solve(controller._refs).contact_forces
+    plant = robot.sim.plant
+    weight = plant.CalcTotalMass(robot.plant_context(), [robot.sim.robot_instance]) * 9.81
+    total = sum(f.sum(axis=1) for f in forces.values())
+    assert abs(total[2] - weight) < 0.02 * weight and np.linalg.norm(total[:2]) < 0.02 * weight
+    for f in forces.values():
+        assert np.all(f[2] >= -1e-6)
 
 
 @pytest.mark.parametrize("direction", [(1, 0, 0), (-1, 0, 0), (0, 1, 0)])

@@ -40,6 +40,8 @@ _log = logging.getLogger(__name__)
 
 HOLD_TICKS = 25
 """Ticks the last torques are held after a QP failure before damping."""
+FALL_CHECK_PERIOD = 0.02
+"""How often [s of sim time] the controller looks for a fall."""
 
 
 def inside_polygon(p: np.ndarray, points: np.ndarray, margin: float = 0.0) -> bool:
@@ -128,6 +130,7 @@ class WholeBodyController(LeafSystem):
         self._t = 0.0
         self._standing_height: float | None = None
         self._fallen = False
+        self._next_fall_check = 0.0
 
     # --- state mapping ---------------------------------------------------------
     def _set_model_state(self, x: np.ndarray) -> np.ndarray:
@@ -288,7 +291,9 @@ class WholeBodyController(LeafSystem):
         if self._refs is None:
             self._refs = self._initial_references(q_joints)
         self._handle_messages(t, q_joints)
-        self._check_fallen()
+        if t >= self._next_fall_check:  # a fall takes far longer than this period
+            self._next_fall_check = t + FALL_CHECK_PERIOD - 1e-9
+            self._check_fallen()
         self._track_plan(t, q_joints)
         self._track_walking(t, q_joints)
         tau_out = discrete_state.get_mutable_vector(self._tau).get_mutable_value()

@@ -16,6 +16,8 @@ from the robot file, so it never reads the simulator's internals.
 
 from __future__ import annotations
 
+import math
+
 import time
 from dataclasses import dataclass, field
 
@@ -69,21 +71,36 @@ class QpResult:
     torque: np.ndarray
     """Actuator order of the robot's model instance."""
     vdot: np.ndarray
-    contact_forces: dict[str, np.ndarray]
-    """Per foot, 3 x points world-frame forces."""
+    beta: np.ndarray
+    """Friction-pyramid weights, 4 per sole point, feet in the QP's order."""
+    qp: "WholeBodyQp"
+
+    @property
+    def contact_forces(self) -> dict[str, np.ndarray]:
+        """Per foot, 3 x points world-frame forces (computed when asked for:
+        the controller itself needs only the torques)."""
+        forces, offset = {}, 0
+        for side in self.qp.sides:
+            k = self.qp.sole_points[side].shape[1]
+            forces[side] = self.qp.pyramid @ self.beta[offset:offset + 4 * k].reshape(k, 4).T
+            offset += 4 * k
+        return forces
 
 
 def _rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
     """Axis times angle of R_desired R', both 3x3 arrays (the SO(3) log)."""
     E = R_desired @ R.T
-    w = np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
-    cos = min(1.0, max(-1.0, 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)))
-    angle = np.arccos(cos)
-    sin = np.sin(angle)
+    # Scalars in plain Python: numpy's per-call overhead dominates at 3x3.
+    (e00, e01, e02), (e10, e11, e12), (e20, e21, e22) = E.tolist()
+    wx, wy, wz = e21 - e12, e02 - e20, e10 - e01
+    cos = min(1.0, max(-1.0, 0.5 * (e00 + e11 + e22 - 1.0)))
+    angle = math.acos(cos)
+    sin = math.sin(angle)
     if sin > 1e-6:
-        return w * (0.5 * angle / sin)
+        k = 0.5 * angle / sin
+        return np.array([wx * k, wy * k, wz * k])
     if cos > 0.0:
-        return 0.5 * w  # small angle
+        return np.array([0.5 * wx, 0.5 * wy, 0.5 * wz])  # small angle
     # Near pi: the axis is the column of E + I with the largest norm.
     B = E + np.eye(3)
     axis = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
@@ -163,12 +180,16 @@ class WholeBodyQp:
         self._C = np.zeros((self.n_in, self.n))
         self._JcW = np.zeros((self.nv, self.n_beta))
         self._pyramids = {side: np.kron(np.eye(p.shape[1]), self.pyramid) for side, p in self.sole_points.items()}
+        # Room for every task's rows: swing feet, CoM, base, pelvis and torso.
+        task_rows = 6 * len(self.sides) + 3 + 2 + 3 + 3
+        self._task_J = np.zeros((task_rows, self.nv))
+        self._task_b = np.zeros(task_rows)
+        self._task_w = np.zeros(task_rows)
 
     # --- state -----------------------------------------------------------------
     def set_state(self, q: np.ndarray, v: np.ndarray) -> None:
         """q, v of the controller's model (base first, model joint order)."""
-        self.plant.SetPositions(self.context, q)
-        self.plant.SetVelocities(self.context, v)
+        self.plant.SetPositionsAndVelocities(self.context, np.concatenate([q, v]))
 
     def com(self) -> np.ndarray:
         return self.plant.CalcCenterOfMassPositionInWorld(self.context)
@@ -193,15 +214,18 @@ class WholeBodyQp:
         M = plant.CalcMassMatrix(ctx)
         h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx) + self.damping * v
 
-        # Least-squares tasks || J vdot - target ||^2, gathered and weighted together.
-        task_J: list[np.ndarray] = []
-        task_b: list[np.ndarray] = []
-        task_w: list[np.ndarray] = []
+        # Least-squares tasks || J vdot - target ||^2, stacked into one
+        # preallocated weighted system.
+        task_J, task_b, task_w = self._task_J, self._task_b, self._task_w
+        rows_used = [0]
 
         def add_task(J: np.ndarray, target: np.ndarray, weight: float) -> None:
-            task_J.append(J)
-            task_b.append(target)
-            task_w.append(np.full(target.shape[0], weight))
+            r0 = rows_used[0]
+            r1 = r0 + target.shape[0]
+            task_J[r0:r1] = J
+            task_b[r0:r1] = target
+            task_w[r0:r1] = weight
+            rows_used[0] = r1
 
         A = self._A
         A[6:] = 0.0
@@ -247,8 +271,9 @@ class WholeBodyQp:
         # Torque limits on the actuated rows.
         rows = self.actuated_rows
         C = self._C
-        C[:, :nv] = M[rows]
-        C[:, nv:] = -JcW[rows]
+        M_rows, JcW_rows = M[rows], JcW[rows]
+        C[:, :nv] = M_rows
+        C[:, nv:] = -JcW_rows
         lower = -self.effort_limit - h[rows]
         upper = self.effort_limit - h[rows]
 
@@ -276,9 +301,8 @@ class WholeBodyQp:
             self._orientation_task(add_task, self.torso, refs.R_torso, s.torso_orientation, v,
                                    refs.torso_weight)
 
-        Jt = np.vstack(task_J)
-        bt = np.concatenate(task_b)
-        wt = np.concatenate(task_w)
+        used = rows_used[0]
+        Jt, bt, wt = task_J[:used], task_b[:used], task_w[:used]
         H = np.zeros((n, n))
         g = np.zeros(n)
         Jtw = Jt.T * wt
@@ -311,19 +335,13 @@ class WholeBodyQp:
         x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         self.solve_ms.append(1e3 * (time.perf_counter() - start))
         vdot, beta = x[:nv], x[nv:]
-        tau = M[rows] @ vdot + h[rows] - JcW[rows] @ beta
-        if not np.isfinite(tau.sum()):
+        tau = M_rows @ vdot + h[rows] - JcW_rows @ beta
+        if not math.isfinite(float(tau.sum())):
             raise QpSolveError("non-finite torques")
-        np.clip(tau, -self.effort_limit, self.effort_limit, out=tau)
-        forces = {}
-        offset = 0
-        for side in self.sides:
-            k = self.sole_points[side].shape[1]
-            forces[side] = self.pyramid @ beta[offset:offset + 4 * k].reshape(k, 4).T
-            offset += 4 * k
-        return QpResult(tau, vdot, forces)
+        np.minimum(np.maximum(tau, -self.effort_limit, out=tau), self.effort_limit, out=tau)
+        return QpResult(tau, vdot, beta, self)
 
-    def _bias(self, key: str, J: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def _bias(self, key, J: np.ndarray, v: np.ndarray) -> np.ndarray:
         """J'v from the Jacobian's change over the last control period: as
         accurate as Drake's bias terms at this rate, at a fraction of the cost."""
         previous = self._J_prev.get(key)
@@ -335,8 +353,8 @@ class WholeBodyQp:
     def _orientation_task(self, add_task, frame, R_des: RotationMatrix, gains: TaskGains, v,
                           scale: float) -> None:
         plant, ctx = self.plant, self.context
-        J = plant.CalcJacobianSpatialVelocity(ctx, _kV, frame, self._zero3, self.world, self.world)[:3]
-        bias = self._bias(frame.name(), J, v)
+        J = plant.CalcJacobianAngularVelocity(ctx, _kV, frame, self.world, self.world)
+        bias = self._bias(frame.index(), J, v)
         R = self.frame_pose(frame).rotation().matrix()
         alpha = gains.kp * _rotation_error(R_des.matrix(), R) - gains.kd * (J @ v)
         add_task(J, alpha - bias, gains.weight * scale)
