@@ -156,6 +156,8 @@ class RobotConfig:
     channels: Channels = field(default_factory=Channels)
     postures: str | None = None
     """Posture library file, relative to the robot file."""
+    footstep_patterns: str | None = None
+    """Footstep patterns on support surfaces, relative to the robot file."""
     torso_link: str | None = None
     """Link whose orientation the balance controller keeps upright."""
     balance: BalanceSettings = field(default_factory=BalanceSettings)
@@ -192,6 +194,11 @@ class RobotConfig:
 
     def postures_path(self) -> Path | None:
         return None if self.postures is None else (Path(self.source).parent / self.postures).resolve()
+
+    def footstep_patterns_path(self) -> Path | None:
+        if self.footstep_patterns is None:
+            return None
+        return (Path(self.source).parent / self.footstep_patterns).resolve()
 
     def gains_for(self, joint: str) -> Gains:
         for group, joints in self.joint_groups.items():

@@ -49,3 +49,22 @@ def test_a_refused_fit_pauses_the_queue_with_what_to_do(rig):
     assert rig.run(queue, sim_limit=5.0) == "paused"
     assert "fit of edge failed:" in queue.message  # open floor 7 m away: no edge there
     assert "platform by hand" in queue.message or "step closer" in queue.message or "sweep" in queue.message
+
+
+def test_fit_the_block_then_step_up_onto_it_with_the_stored_pattern(rig):
+    """The paper's terrain workflow: fit the support surface, place the
+    pre-planned footsteps on it, execute."""
+    from drake_director.core.task_library import CommitPlan, PlanFootsteps, WaitForExecution
+
+    app = rig.app
+    tasks = [FitAffordance(fitter="support_surfaces", affordance="block"),
+             PlanFootsteps(affordance="block", pattern="step_up", plan="up"),
+             CommitPlan(plan="up", autonomous=True), WaitForExecution(plan="up", timeout=30.0)]
+    queue = TaskQueue("terrain", tasks, app.task_loop, app=app)
+    assert rig.run(queue, sim_limit=25.0) == "finished", queue.message
+    plant, context = rig.sim.sim.plant, rig.sim.plant_context()
+    for foot in rig.robot.feet.values():
+        sole = plant.GetFrameByName(foot.sole_frame).CalcPoseInWorld(context).translation()
+        assert sole[2] == pytest.approx(0.15, abs=0.01)  # on the block's top
+        assert 0.25 + 0.1 < sole[0] < 0.65  # past its near edge, on it
+    assert rig.sim.pelvis_height() > 0.95

@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+import numpy as np
+
 from drake_director.core.object_model import ObjectModelError
 from drake_director.core.plan_lifecycle import Plan, PlanCommitRefused, PlanState
 from drake_director.core.properties import PropertyError
@@ -204,10 +206,14 @@ class PlanPosture(Task):
 @dataclass(kw_only=True)
 class PlanFootsteps(Task):
     """Plans footsteps to an affordance's stance frame (its x axis gives the
-    heading), or to goal_x, goal_y, goal_yaw when no affordance is named."""
+    heading), or to goal_x, goal_y, goal_yaw when no affordance is named; or,
+    with a ``pattern`` (the robot's footstep patterns: step_up, step_off...),
+    the pattern's steps on support surfaces: ``affordance`` names one or more
+    box or platform affordances, comma-separated, in the order walked."""
 
     affordance: str = ""
     frame: str = "stance"
+    pattern: str = ""
     goal_x: float = 0.0
     goal_y: float = 0.0
     goal_yaw: float = number(0.0, unit="rad")
@@ -220,6 +226,19 @@ class PlanFootsteps(Task):
     async def run(self, ctx: TaskContext) -> None:
         state = _state(ctx)
         affordance = self.value(ctx, "affordance")
+        pattern = self.value(ctx, "pattern")
+        if pattern:
+            names = [n.strip() for n in str(affordance).split(",") if n.strip()]
+            if not names:
+                raise TaskFailed(f"footstep pattern {pattern} needs the support surfaces to step on: "
+                                 "name their affordances")
+            ik = ctx.app.kinematics
+            here = ik.stance_frame(ik.q_from_state(state)).translation()
+            surfaces = [_support_surface(ctx, name, here) for name in names]
+            future = ctx.app.planner.pattern_footsteps(state, pattern, surfaces)
+            await _planned(ctx, self.value(ctx, "plan"), future, state, f"{pattern} on {', '.join(names)}",
+                           float(self.value(ctx, "timeout")))
+            return
         if affordance:
             frame = self.value(ctx, "frame")
             X = _frame(ctx, affordance, frame)
@@ -230,6 +249,21 @@ class PlanFootsteps(Task):
             yaw, what = float(self.value(ctx, "goal_yaw")), f"({goal[0]:.2f}, {goal[1]:.2f})"
         future = ctx.app.planner.footsteps(state, goal, yaw)
         await _planned(ctx, self.value(ctx, "plan"), future, state, f"walk to {what}", float(self.value(ctx, "timeout")))
+
+
+def _support_surface(ctx: TaskContext, name: str, here: np.ndarray):
+    """A box's top edge facing the robot, or a platform's edge, as a pattern surface."""
+    from drake_director.planning.footstep_patterns import Surface, box_edge
+
+    try:
+        affordance = ctx.app.affordances.get(name)
+    except ObjectModelError:
+        raise TaskFailed(f"no affordance '{name}' to step on; fit the support surfaces first") from None
+    if affordance.type_name == "platform":
+        return Surface(affordance.frame_pose("edge"), float(affordance.dim("size")[2]))
+    if affordance.type_name == "box":
+        return box_edge(affordance.pose(), affordance.dim("size"), here)
+    raise TaskFailed(f"'{name}' is a {affordance.type_name}; footstep patterns step on boxes and platforms")
 
 
 @dataclass(kw_only=True)

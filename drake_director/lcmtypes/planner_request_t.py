@@ -17,14 +17,16 @@ class planner_request_t(object):
     with goal_quaternion (w, x, y, z), optionally via a pregrasp (standoff).
     kind "posture": go to the posture `posture` of the robot's posture library.
     kind "footsteps": walk so that the point between the soles ends at
-    goal_position[0..1] facing goal_yaw (rad).
+    goal_position[0..1] facing goal_yaw (rad); or, with a `pattern` of the
+    robot's footstep patterns, steps placed on support surfaces: one frame
+    per surface (its edge frame: x y z qw qx qy qz, then its height), in order.
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "double", "int32_t", "double", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -68,6 +70,16 @@ class planner_request_t(object):
         """ LCM Type: double[num_boxes][7] """
         self.box_size = []
         """ LCM Type: double[num_boxes][3] """
+        self.pattern = ""
+        """
+        Footsteps from a stored pattern, relative to support surfaces.
+        LCM Type: string
+        """
+
+        self.num_frames = 0
+        """ LCM Type: int32_t """
+        self.frame_pose = []
+        """ LCM Type: double[num_frames][8] """
         self.base_position = [ 0.0 for dim0 in range(3) ]
         """
         The robot state to plan from (as in robot_state_t).
@@ -115,6 +127,13 @@ class planner_request_t(object):
             buf.write(struct.pack('>7d', *self.box_pose[i0][:7]))
         for i0 in range(self.num_boxes):
             buf.write(struct.pack('>3d', *self.box_size[i0][:3]))
+        __pattern_encoded = self.pattern.encode('utf-8')
+        buf.write(struct.pack('>I', len(__pattern_encoded)+1))
+        buf.write(__pattern_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">i", self.num_frames))
+        for i0 in range(self.num_frames):
+            buf.write(struct.pack('>8d', *self.frame_pose[i0][:8]))
         buf.write(struct.pack('>3d', *self.base_position[:3]))
         buf.write(struct.pack('>4d', *self.base_quaternion[:4]))
         buf.write(struct.pack(">i", self.num_joints))
@@ -159,6 +178,12 @@ class planner_request_t(object):
         self.box_size = []
         for i0 in range(self.num_boxes):
             self.box_size.append(struct.unpack('>3d', buf.read(24)))
+        __pattern_len = struct.unpack('>I', buf.read(4))[0]
+        self.pattern = buf.read(__pattern_len)[:-1].decode('utf-8', 'replace')
+        self.num_frames = struct.unpack(">i", buf.read(4))[0]
+        self.frame_pose = []
+        for i0 in range(self.num_frames):
+            self.frame_pose.append(struct.unpack('>8d', buf.read(64)))
         self.base_position = struct.unpack('>3d', buf.read(24))
         self.base_quaternion = struct.unpack('>4d', buf.read(32))
         self.num_joints = struct.unpack(">i", buf.read(4))[0]
@@ -172,7 +197,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x4a1002e4eba32185) & 0xffffffffffffffff
+        tmphash = (0x79516fc92ca58d44) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -99,5 +99,13 @@ class PlannerClient:
         msg.goal_yaw = float(goal_yaw)
         return self.request(msg)
 
+    def pattern_footsteps(self, state: robot_state_t, pattern: str, surfaces) -> Future:
+        """Steps of a stored pattern on support surfaces (footstep_patterns.Surface, in order)."""
+        msg = self._from_state(state, "footsteps")
+        msg.pattern = pattern
+        msg.num_frames = len(surfaces)
+        msg.frame_pose = [s.to_row() for s in surfaces]
+        return self.request(msg)
+
 
 __all__ = ["PlannerClient"]

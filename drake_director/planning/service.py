@@ -23,6 +23,7 @@ from drake_director.control.plans import PlanRefused
 from drake_director.lcm_handle import subscribe
 from drake_director.lcmtypes import planner_request_t, planner_response_t
 from drake_director.planning.collision import BoxObstacle, CollisionReach
+from drake_director.planning.footstep_patterns import Surface, load_patterns, plan_pattern
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
 from drake_director.planning.ik import ConstraintCheck, IkSolver
 from drake_director.planning.joint_plans import JointPlan, JointPlanner, load_postures
@@ -56,6 +57,8 @@ class PlannerService:
         self.planner = JointPlanner(self.ik, exclude=servo)
         path = robot.postures_path()
         self.postures = load_postures(path, robot.joint_names) if path is not None else {}
+        patterns = robot.footstep_patterns_path()
+        self.patterns = load_patterns(patterns) if patterns is not None else {}
         self.undecodable = 0
         self.answered = 0
         self._queue: queue.Queue[bytes] = queue.Queue()
@@ -154,12 +157,22 @@ class PlannerService:
         return arm_plan
 
     def _footsteps(self, msg: planner_request_t, q: np.ndarray):
-        if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
-            raise BadRequest("the walking goal is not finite")
         plant, ctx = self.ik.plant, self.ik.context
         plant.SetPositions(ctx, q)
         soles = {side: plant.GetFrameByName(f.sole_frame).CalcPoseInWorld(ctx)
                  for side, f in self.robot.feet.items()}
+        if msg.pattern:
+            pattern = self.patterns.get(msg.pattern)
+            if pattern is None:
+                raise BadRequest(f"no footstep pattern '{msg.pattern}'; the robot has: "
+                                 f"{', '.join(self.patterns) or 'none'}")
+            try:
+                surfaces = [Surface.from_row(row) for row in msg.frame_pose]
+            except ValueError as e:
+                raise BadRequest(str(e)) from None
+            return plan_pattern(soles, surfaces, pattern, self.robot.balance.steps)
+        if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
+            raise BadRequest("the walking goal is not finite")
         return plan_footsteps(soles, np.asarray(msg.goal_position[:2]), msg.goal_yaw, self.robot.balance.steps)
 
     # --- the loop --------------------------------------------------------------

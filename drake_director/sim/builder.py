@@ -35,7 +35,6 @@ from drake_director.lcmtypes import robot_state_t
 from drake_director.robot_config import RobotConfig, load_robot_config
 from drake_director.scenario import Scenario, make_package_map
 from drake_director.sim.disturbance import PushDisturbance
-from drake_director.sim.sensors import add_sensors
 from drake_director.sim.robot_interface import (
     JointCommandReceiver,
     RobotStateEncoder,
@@ -194,6 +193,7 @@ def build_sim(
         builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
     sensor_systems = {}
     if sensors and lcm is not None:
+        from drake_director.sim.sensors import add_sensors  # open3d and the renderer: only when used
         sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm)
     pusher = None
     if pushes:  # a Python system the plant evaluates every step: only when wanted

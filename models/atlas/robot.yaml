@@ -5,6 +5,7 @@ model: atlas.urdf
 base_link: pelvis
 torso_link: utorso
 postures: postures.yaml
+footstep_patterns: footstep_patterns.yaml
 floating_base: true
 
 joint_groups:
