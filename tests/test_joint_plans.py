@@ -51,6 +51,34 @@ def test_a_planned_reach_is_feasible_within_limits_and_the_robot_gets_there(robo
     assert robot.pelvis_height() > 0.8
 
 
+def test_a_refined_reach_is_smooth_bounded_and_still_gets_there(robot):
+    """Trajectory optimization turns the per-knot reach into one B-spline:
+    same ends, at rest at both, velocities and accelerations bounded, near
+    every knot; the robot executes it."""
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "r_grasp")  # the reach of the test above
+    goal = RigidTransform(X0.rotation() @ RollPitchYaw(0.3, 0.0, 0.0).ToRotationMatrix(),
+                          X0.translation() + [0.25, -0.05, 0.25])
+    plan = planner.reach(q, "right", goal)
+    refined = planner.refine(plan)
+    assert refined is not plan, "the refinement failed and returned the plan unchanged"
+    np.testing.assert_allclose(refined.positions[[0, -1]], plan.positions[[0, -1]], atol=1e-6)
+    dt = np.diff(refined.times)[:, None]
+    velocity = np.diff(refined.positions, axis=0) / dt
+    assert np.all(np.abs(velocity) <= 0.2 * planner._velocity + 1e-6)
+    assert np.all(np.abs(velocity[[0, -1]]) < 0.2 * np.abs(velocity).max())  # starts and stops gently
+    acceleration = np.diff(velocity, axis=0) / dt[1:]
+    assert np.max(np.abs(acceleration)) <= 1.5 * 1.05
+    # It passes near every knot of the IK path, in order.
+    for knot in plan.positions[1:-1]:
+        assert np.min(np.max(np.abs(refined.positions - knot), axis=1)) < 0.1
+    status = execute(robot, refined, 6, margin=4.0)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    X = robot.sim.plant.GetFrameByName("r_grasp").CalcPoseInWorld(robot.plant_context())
+    assert np.linalg.norm(X.translation() - goal.translation()) < 0.03
+
+
 def test_a_posture_from_the_library_is_planned_and_reached(robot):
     planner = planner_for(robot)
     postures = load_postures(POSTURES, robot.sim.robot.joint_names)

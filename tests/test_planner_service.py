@@ -6,6 +6,7 @@ import subprocess
 import sys
 import threading
 
+import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
@@ -81,6 +82,8 @@ def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process)
     (lambda m: m.joint_position.__setitem__(0, float("nan")), "NaN or infinite"),
     (lambda m: setattr(m, "base_quaternion", [2.0, 0.0, 0.0, 0.0]), "not a unit quaternion"),
     (lambda m: setattr(m, "standoff", -0.1), "standoff must be >= 0"),
+    (lambda m: (setattr(m, "refine", True), setattr(m, "avoid_collisions", True)), "cannot be combined"),
+    (lambda m: (setattr(m, "kind", "footsteps"), setattr(m, "pattern", "moonwalk")), "no footstep pattern 'moonwalk'"),
 ])
 def test_bad_requests_get_error_responses(in_process, edit, error):
     _, client, _ = in_process
@@ -93,6 +96,17 @@ def test_bad_requests_get_error_responses(in_process, edit, error):
     response = client.request(msg).result(timeout=60)
     assert not response.ok
     assert error in response.error
+
+
+def test_a_refined_reach_comes_back_smoothed(in_process):
+    _, client, _ = in_process
+    state, X = standing_state()
+    goal = RigidTransform(X.rotation(), X.translation() + [0.2, 0.0, 0.25])
+    plain = client.reach(state, "left", goal).result(timeout=60)
+    refined = client.reach(state, "left", goal, refine=True).result(timeout=60)
+    assert plain.ok and refined.ok and refined.feasible
+    assert refined.trajectory.num_knots > plain.trajectory.num_knots  # resampled from the spline
+    np.testing.assert_allclose(refined.trajectory.positions[-1], plain.trajectory.positions[-1], atol=1e-6)
 
 
 def test_garbage_is_ignored_and_the_service_keeps_answering(in_process):

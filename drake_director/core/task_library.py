@@ -164,7 +164,9 @@ class PlanReach(Task):
     frame: str = "grasp"
     standoff: float = number(0.0, minimum=0.0, unit="m")
     avoid_collisions: bool = False
-    base: str = choice("fixed", ("fixed", "free", "xyz", "z"))
+    refine: bool = False
+    """Smooth the plan by trajectory optimization (not with avoid_collisions)."""
+    base: str = choice("fixed", ("fixed", "free", "xyz_only", "z_only", "limited"))
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -181,14 +183,18 @@ class PlanReach(Task):
             boxes = [a.bounding_box() for a in app.affordances.affordances()
                      if a is not target and a.properties.get("visible")]
         future = app.planner.reach(state, self.value(ctx, "side"), X, base=self.value(ctx, "base"), boxes=boxes,
-                                   standoff=float(self.value(ctx, "standoff")))
+                                   standoff=float(self.value(ctx, "standoff")), refine=bool(self.value(ctx, "refine")))
         await _planned(ctx, self.value(ctx, "plan"), future, state,
                        f"reach {self.value(ctx, 'side')} hand to {affordance} {frame}", float(self.value(ctx, "timeout")))
 
 
 @dataclass(kw_only=True)
 class PlanPosture(Task):
+    """Plans a move to a posture of the robot's posture library."""
+
     posture: str = "nominal"
+    refine: bool = False
+    """Smooth the plan by trajectory optimization."""
     plan: str = "posture"
     timeout: float = number(30.0, minimum=0.1, unit="s")
 
@@ -198,7 +204,7 @@ class PlanPosture(Task):
     async def run(self, ctx: TaskContext) -> None:
         state = _state(ctx)
         posture = self.value(ctx, "posture")
-        future = ctx.app.planner.posture(state, posture)
+        future = ctx.app.planner.posture(state, posture, refine=bool(self.value(ctx, "refine")))
         await _planned(ctx, self.value(ctx, "plan"), future, state, f"go to posture {posture}",
                        float(self.value(ctx, "timeout")))
 

@@ -22,11 +22,11 @@ class planner_request_t(object):
     per surface (its edge frame: x y z qw qx qy qz, then its height), in order.
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -53,10 +53,17 @@ class planner_request_t(object):
         LCM Type: double
         """
 
-        self.avoid_collisions = False
+        self.refine = False
         """
         > 0: "reach" goes via a pregrasp this far back along the
         grasp frame's +y (the approach axis), then straight in
+        LCM Type: boolean
+        """
+
+        self.avoid_collisions = False
+        """
+        "reach", "posture": smooth the per-knot plan with Drake's
+        KinematicTrajectoryOptimization (bounded velocity and acceleration)
         Collision avoidance for "reach": keep min_distance (m) from these boxes
         (pose x y z qw qx qy qz, size x y z) and from the robot itself.
         LCM Type: boolean
@@ -122,7 +129,7 @@ class planner_request_t(object):
         buf.write(struct.pack('>I', len(__base_mode_encoded)+1))
         buf.write(__base_mode_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">dbdi", self.standoff, self.avoid_collisions, self.min_distance, self.num_boxes))
+        buf.write(struct.pack(">dbbdi", self.standoff, self.refine, self.avoid_collisions, self.min_distance, self.num_boxes))
         for i0 in range(self.num_boxes):
             buf.write(struct.pack('>7d', *self.box_pose[i0][:7]))
         for i0 in range(self.num_boxes):
@@ -170,6 +177,7 @@ class planner_request_t(object):
         __base_mode_len = struct.unpack('>I', buf.read(4))[0]
         self.base_mode = buf.read(__base_mode_len)[:-1].decode('utf-8', 'replace')
         self.standoff = struct.unpack(">d", buf.read(8))[0]
+        self.refine = bool(struct.unpack('b', buf.read(1))[0])
         self.avoid_collisions = bool(struct.unpack('b', buf.read(1))[0])
         self.min_distance, self.num_boxes = struct.unpack(">di", buf.read(12))
         self.box_pose = []
@@ -197,7 +205,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x79516fc92ca58d44) & 0xffffffffffffffff
+        tmphash = (0xb3d28cf252bc50d) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -70,13 +70,14 @@ class PlannerClient:
         return msg
 
     def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed",
-              boxes=None, min_distance: float = 0.03, standoff: float = 0.0) -> Future:
+              boxes=None, min_distance: float = 0.03, standoff: float = 0.0, refine: bool = False) -> Future:
         """``boxes``: (RigidTransform, size) pairs to keep min_distance from;
         given, the reach is collision-aware (the robot avoids itself too).
         ``standoff`` > 0 reaches via a pregrasp that far back along the approach."""
         msg = self._from_state(state, "reach")
         msg.side = side
         msg.standoff = standoff
+        msg.refine = refine
         msg.goal_position = list(X_WG.translation())
         msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
         msg.base_mode = base
@@ -88,9 +89,10 @@ class PlannerClient:
             msg.box_size = [list(map(float, size)) for _, size in boxes]
         return self.request(msg)
 
-    def posture(self, state: robot_state_t, name: str) -> Future:
+    def posture(self, state: robot_state_t, name: str, refine: bool = False) -> Future:
         msg = self._from_state(state, "posture")
         msg.posture = name
+        msg.refine = refine
         return self.request(msg)
 
     def footsteps(self, state: robot_state_t, goal_xy, goal_yaw: float) -> Future:

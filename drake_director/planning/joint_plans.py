@@ -115,6 +115,14 @@ class JointPlanner:
         positions = np.vstack([first.positions, second.positions[1:]])
         return JointPlan(self.joint_names, times, positions, first.reports + second.reports)
 
+    def refine(self, plan: JointPlan, **kwargs) -> JointPlan:
+        """``plan`` smoothed by trajectory optimization (see
+        refine_with_trajectory_optimization) within this robot's limits."""
+        plant = self.ik.plant
+        lower = plant.GetPositionLowerLimits()[self._q_index]
+        upper = plant.GetPositionUpperLimits()[self._q_index]
+        return refine_with_trajectory_optimization(plan, self._velocity, lower, upper, **kwargs)
+
     def posture(self, q_now: np.ndarray, targets: dict[str, float], *, speed_fraction: float = 0.2,
                 min_segment: float = 0.5) -> JointPlan:
         """To a named posture: the targets as joint goals, balanced, feet fixed."""
@@ -139,3 +147,60 @@ def load_postures(path: str | Path, joint_names: list[str]) -> dict[str, dict[st
                 raise ConfigError(path, f"postures.{name}.{joint}", f"expected a finite number, got {value!r}")
         out[name] = {j: float(v) for j, v in joints.items()}
     return out
+
+
+def refine_with_trajectory_optimization(plan: JointPlan, velocity_limit: np.ndarray, lower: np.ndarray,
+                                        upper: np.ndarray, *, speed_fraction: float = 0.2,
+                                        acceleration: float = 1.5, knot_tolerance: float = 0.05,
+                                        control_points: int = 12, samples: int = 25) -> JointPlan:
+    """The per-knot plan as one smooth, time-optimal B-spline (Drake's
+    KinematicTrajectoryOptimization): same start and end postures, passing
+    within ``knot_tolerance`` rad of every knot (so the hand keeps the IK's
+    path), at rest at both ends, no joint above ``speed_fraction`` of its
+    velocity limit and none accelerating faster than ``acceleration``
+    rad/s^2 (the balance controller's comfort). Returns the plan resampled at ``samples`` knots; on a
+    solver failure, the original plan, unchanged."""
+    from pydrake.planning import KinematicTrajectoryOptimization
+    from pydrake.solvers import SnoptSolver
+    from pydrake.trajectories import BsplineTrajectory, PiecewisePolynomial
+
+    qs, times = np.asarray(plan.positions, dtype=float), np.asarray(plan.times, dtype=float)
+    n = qs.shape[1]
+    kto = KinematicTrajectoryOptimization(n, control_points, 4)
+    prog = kto.get_mutable_prog()
+    kto.AddDurationCost(1.0)
+    kto.AddPathEnergyCost(1.0)  # smooth (a path-length cost is not, where joints rest)
+    kto.AddPositionBounds(lower, upper)
+    vmax = speed_fraction * np.asarray(velocity_limit, dtype=float)
+    kto.AddVelocityBounds(-vmax, vmax)
+    kto.AddAccelerationBounds(np.full(n, -acceleration), np.full(n, acceleration))
+    kto.AddDurationConstraint(0.1, max(10.0, 2.0 * times[-1]))
+    kto.AddPathPositionConstraint(qs[0], qs[0], 0.0)
+    kto.AddPathPositionConstraint(qs[-1], qs[-1], 1.0)
+    zero = np.zeros(n)
+    kto.AddPathVelocityConstraint(zero, zero, 0.0)
+    kto.AddPathVelocityConstraint(zero, zero, 1.0)
+    s_knots = times / times[-1]
+    for s, q in zip(s_knots[1:-1], qs[1:-1]):
+        kto.AddPathPositionConstraint(q - knot_tolerance, q + knot_tolerance, float(s))
+    # Start from the per-knot path itself.
+    guess = PiecewisePolynomial.CubicShapePreserving(times, qs.T, zero_end_point_derivatives=True)
+    s_guess = np.linspace(0.0, 1.0, control_points)
+    points = [guess.value(s * times[-1]) for s in s_guess]
+    kto.SetInitialGuess(BsplineTrajectory(_scaled_basis(control_points, times[-1]), points))
+    result = SnoptSolver().Solve(prog)
+    if not result.is_success():
+        import logging
+        logging.getLogger(__name__).warning("trajectory refinement failed: %s (SNOPT info %s)",
+                                            result.get_solution_result(), result.get_solver_details().info)
+        return plan
+    trajectory = kto.ReconstructTrajectory(result)
+    t = np.linspace(trajectory.start_time(), trajectory.end_time(), samples)
+    positions = np.array([trajectory.value(x).ravel() for x in t])
+    return JointPlan(plan.joint_names, t - t[0], positions, plan.reports)
+
+
+def _scaled_basis(control_points: int, duration: float):
+    from pydrake.math import BsplineBasis, KnotVectorType
+
+    return BsplineBasis(4, control_points, KnotVectorType.kClampedUniform, 0.0, duration)

@@ -81,6 +81,8 @@ class PlannerService:
             q = self._q_from(msg)
             if msg.kind in ("reach", "posture"):
                 plan = self._joint_plan(msg, q)
+                if msg.refine and plan.feasible:
+                    plan = self.planner.refine(plan)
                 response.trajectory = plan.to_message(msg.request_id)
                 response.feasible = plan.feasible
                 response.summary = plan.summary()
@@ -123,6 +125,9 @@ class PlannerService:
         if base not in ("fixed", "free", "xyz_only", "z_only", "limited"):
             raise BadRequest(f"unknown base mode '{base}'")
         if msg.avoid_collisions:
+            if msg.refine:
+                raise BadRequest("refine and avoid_collisions cannot be combined: the refinement keeps "
+                                 "no distance from obstacles; ask for one or the other")
             return self._collision_reach(msg, q, X)
         if not np.isfinite(msg.standoff) or msg.standoff < 0.0:
             raise BadRequest(f"standoff must be >= 0, got {msg.standoff}")
