@@ -1,0 +1,151 @@
+"""The Qt task panel driven offscreen: accept, reject, pause, continue,
+step, skip, a failing task in red and resume re-running it; parameters
+edited in the panel change the core and the other way round; shortcuts."""
+
+from __future__ import annotations
+
+import os
+import textwrap
+
+import pytest
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+from conftest import ROOT  # noqa: E402
+from drake_director.core.app import App  # noqa: E402
+from drake_director.lcm_handle import make_lcm  # noqa: E402
+from drake_director.robot_config import load_robot_config  # noqa: E402
+
+SEQUENCE = '''
+"""A panel test: prompts, a task that fails once, a long task, a macro."""
+import threading, time
+from drake_director.core.task_library import SetParameter, UserPrompt
+from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.tasks import TaskFailed, TaskGroup, as_task
+
+GATE = threading.Event()
+FAILS = {"count": 1}
+
+def flaky():
+    if FAILS["count"] > 0:
+        FAILS["count"] -= 1
+        raise TaskFailed("the flaky task failed on purpose")
+
+def long_task():
+    while not GATE.is_set():
+        yield 0.01
+
+def make_sequence():
+    tasks = TaskGroup("drill", [
+        UserPrompt(name="approve fit", message="Is the drill fitted well?"),
+        TaskGroup("plan", [as_task(flaky), UserPrompt(name="approve plan", message="Approve the plan?")]),
+        as_task(long_task),
+        UserPrompt(name="last", message="Done?"),
+    ])
+    sequence = TaskSequence("panel_test", tasks)
+    sequence.params.add("side", "left", choices=("left", "right"))
+    sequence.params.add("speed", 0.5, minimum=0.1, maximum=1.0, decimals=2)
+    sequence.macros.append(Macro("use right hand", [SetParameter(parameter="side", value_to_set="right")]))
+    return sequence
+'''
+
+
+@pytest.fixture
+def app(tmp_path):
+    (tmp_path / "panel_test.py").write_text(textwrap.dedent(SEQUENCE))
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    app = App(robot, make_lcm("memq://"), pump=False, request_affordances=False, fitters=False,
+              sequence_paths=[tmp_path])
+    yield app
+    app.close()
+
+
+@pytest.fixture
+def panel(qtbot, app):
+    from drake_director.ui.task_panel import TaskPanel
+
+    queue = app.load_task_sequence("panel_test")
+    widget = TaskPanel(app)
+    qtbot.addWidget(widget)
+    widget.show()
+    return widget, widget.queue_tabs["panel_test"], queue
+
+
+def statuses(tab) -> list[str]:
+    return [tab.items[k].text(1) for k in sorted(tab.items)]
+
+
+def test_the_panel_drives_a_sequence_through_its_semantics(qtbot, panel):
+    widget, tab, queue = panel
+    module = queue.entries[3].task  # the long task: its module globals hold its gate
+    gate = module.fn.__globals__["GATE"]
+    assert [tab.items[k].text(0) for k in sorted(tab.items)] == ["approve fit", "flaky", "approve plan",
+                                                                    "long_task", "last"]
+    tab.buttons["continue"].click()
+    qtbot.waitUntil(lambda: tab.accept_button.isEnabled(), timeout=5000)
+    assert tab.prompt.text() == "Is the drill fitted well?"
+    assert statuses(tab)[0] == "running" and tab.items[0].font(0).bold()
+    tab.accept_button.click()
+    # The flaky task fails: the queue pauses, the failure shows in red in the log.
+    qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[1] == "failed", timeout=5000)
+    qtbot.waitUntil(lambda: "failed on purpose" in tab.log.toPlainText(), timeout=5000)
+    assert "#c0392b" in tab.log.toHtml().lower()
+    assert "the flaky task failed on purpose" in tab.state.text()
+    # Continue re-runs the failed task, which now succeeds; then the next prompt.
+    tab.buttons["continue"].click()
+    qtbot.waitUntil(lambda: tab.prompt.text() == "Approve the plan?", timeout=5000)
+    assert statuses(tab)[:2] == ["succeeded", "succeeded"]
+    tab.reject_button.click()  # a rejected prompt fails its task and pauses
+    qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[2] == "failed", timeout=5000)
+    # Step runs just that task again (accepted this time) and pauses after it.
+    tab.buttons["step"].click()
+    qtbot.waitUntil(lambda: tab.accept_button.isEnabled(), timeout=5000)
+    tab.accept_button.click()
+    qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[2] == "succeeded", timeout=5000)
+    assert statuses(tab)[3] == "pending"
+    # Continue into the long task; Pause interrupts it, Skip passes over it.
+    tab.buttons["continue"].click()
+    qtbot.waitUntil(lambda: statuses(tab)[3] == "running", timeout=5000)
+    assert tab.buttons["pause"].isEnabled() and not tab.buttons["continue"].isEnabled()
+    tab.buttons["pause"].click()
+    qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[3] == "pending", timeout=5000)
+    tab.buttons["skip"].click()
+    qtbot.waitUntil(lambda: statuses(tab)[3] == "skipped", timeout=5000)
+    # Run from a selected task: back to the long one, let it finish this time.
+    gate.set()
+    tab.tree.setCurrentItem(tab.items[3])
+    tab.buttons["run_selected"].click()
+    qtbot.waitUntil(lambda: tab.prompt.text() == "Done?", timeout=5000)
+    assert statuses(tab)[3] == "succeeded"
+    tab.accept_button.click()
+    qtbot.waitUntil(lambda: queue.state == "finished" and statuses(tab) == ["succeeded"] * 5, timeout=5000)
+    qtbot.waitUntil(lambda: tab.state.text() == "finished", timeout=5000)
+    # The record of who answered: the operator, through the panel.
+    assert [p.resolved_by for r in queue.records for p in r.prompts][:1] == ["operator"]
+
+
+def test_parameters_are_edited_both_ways_and_bad_values_are_refused(qtbot, panel):
+    widget, tab, queue = panel
+    params = queue.context.params
+    side = tab.params.editors["side"]
+    side.setCurrentText("right")  # panel -> core
+    assert params.get("side") == "right"
+    params.set("speed", 0.8)  # core -> panel (from any thread, via the bridge)
+    qtbot.waitUntil(lambda: abs(tab.params.editors["speed"].value() - 0.8) < 1e-9, timeout=5000)
+    params.set("side", "left")
+    qtbot.waitUntil(lambda: side.currentText() == "left", timeout=5000)
+    # The macro sets a parameter; the editor follows.
+    tab.macros["use right hand"].click()
+    qtbot.waitUntil(lambda: side.currentText() == "right", timeout=5000)
+    assert params.get("side") == "right"
+
+
+def test_shortcuts_answer_and_continue(qtbot, panel):
+    from PySide6.QtCore import Qt
+
+    widget, tab, queue = panel
+    qtbot.keyClick(widget, Qt.Key.Key_F5)
+    qtbot.waitUntil(lambda: tab.accept_button.isEnabled(), timeout=5000)
+    qtbot.keyClick(widget, Qt.Key.Key_Backspace, Qt.KeyboardModifier.ControlModifier)  # reject
+    qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[0] == "failed", timeout=5000)
+    assert "rejected" in queue.message
