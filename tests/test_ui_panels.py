@@ -1,6 +1,7 @@
-"""The Qt task panel driven offscreen: accept, reject, pause, continue,
+"""The Qt panels driven offscreen. Task panel: accept, reject, pause, continue,
 step, skip, a failing task in red and resume re-running it; parameters
-edited in the panel change the core and the other way round; shortcuts."""
+edited in the panel change the core and the other way round; shortcuts.
+Scene browser: follows the object model, edits it."""
 
 from __future__ import annotations
 
@@ -149,3 +150,48 @@ def test_shortcuts_answer_and_continue(qtbot, panel):
     qtbot.keyClick(widget, Qt.Key.Key_Backspace, Qt.KeyboardModifier.ControlModifier)  # reject
     qtbot.waitUntil(lambda: queue.state == "paused" and statuses(tab)[0] == "failed", timeout=5000)
     assert "rejected" in queue.message
+
+
+def test_the_scene_browser_follows_the_model_and_edits_it(qtbot):
+    import threading
+
+    from pydrake.math import RigidTransform
+    from PySide6.QtWidgets import QDoubleSpinBox, QLineEdit
+
+    from drake_director.core.affordance_manager import AffordanceManager
+    from drake_director.core.object_model import ObjectModel
+    from drake_director.ui.scene_browser import SceneBrowser
+
+    model = ObjectModel()
+    affordances = AffordanceManager(model)
+    valve = affordances.create("ring", "valve", RigidTransform([1.0, 0.0, 1.1]), radius=0.18)
+    browser = SceneBrowser(model)
+    qtbot.addWidget(browser)
+    assert valve.id in browser.nodes and browser.nodes[valve.id].text(0) == "valve"
+    # Added from another thread (a fit, the sync): it appears.
+    worker = threading.Thread(target=lambda: affordances.create("box", "crate"))
+    worker.start()
+    worker.join()
+    crate = affordances.get("crate")
+    qtbot.waitUntil(lambda: crate.id in browser.nodes, timeout=5000)
+    # Select the valve: its dimensions are editors; an edit sets the core.
+    browser.select(valve)
+    radius = browser.form.editors["radius"]
+    assert isinstance(radius, QDoubleSpinBox) and radius.value() == pytest.approx(0.18)
+    radius.setValue(0.2)
+    radius.editingFinished.emit()
+    assert valve.dim("radius") == pytest.approx(0.2)
+    # The core moves it: the position editor follows; a bad typed value is refused and reverted.
+    valve.properties.set("position", (1.5, 0.0, 1.0))
+    position = browser.form.editors["position"]
+    qtbot.waitUntil(lambda: position.text() == "1.5, 0, 1", timeout=5000)
+    assert isinstance(position, QLineEdit)
+    position.setText("1, two, 3")
+    position.editingFinished.emit()
+    assert "not a list of numbers" in browser.form.error.text()
+    assert position.text() == "1.5, 0, 1" and valve.properties.get("position") == (1.5, 0.0, 1.0)
+    # Renamed and removed anywhere: the tree follows.
+    valve.properties.set("name", "wheel")
+    qtbot.waitUntil(lambda: browser.nodes[valve.id].text(0) == "wheel", timeout=5000)
+    model.remove(crate)
+    qtbot.waitUntil(lambda: crate.id not in browser.nodes, timeout=5000)
