@@ -1,0 +1,65 @@
+"""Affordances in Meshcat follow the object model: drawn, moved, resized,
+hidden, removed (read back from Meshcat's own scene tree: paths and the
+messages it would send the browser)."""
+
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+import pytest
+from pydrake.geometry import Meshcat, MeshcatParams
+from pydrake.math import RigidTransform, RollPitchYaw
+
+from drake_director.core.affordance_manager import AffordanceManager
+from drake_director.core.object_model import ObjectModel
+from drake_director.ui.meshcat_scene import AffordanceDrawing
+
+
+def sent_transform(meshcat: Meshcat, path: str) -> np.ndarray:
+    """The 4x4 of Meshcat's packed set_transform message (msgpack: 16 float64)."""
+    packed = meshcat._GetPackedTransform(path)
+    start = packed.index(b"matrix\xdc\x00\x10") + len(b"matrix\xdc\x00\x10")
+    values = [struct.unpack(">d", packed[start + 9 * k + 1:start + 9 * k + 9])[0] for k in range(16)]
+    assert all(packed[start + 9 * k] == 0xCB for k in range(16))
+    return np.array(values).reshape(4, 4).T  # column-major
+
+
+@pytest.fixture(scope="module")
+def meshcat():
+    return Meshcat(MeshcatParams(host="127.0.0.1"))
+
+
+def test_affordances_are_drawn_moved_resized_hidden_and_removed(meshcat):
+    model = ObjectModel()
+    affordances = AffordanceManager(model)
+    valve = affordances.create("ring", "valve", RigidTransform(RollPitchYaw(0, 0, 0.5), [1.0, 0.2, 1.1]))
+    drawing = AffordanceDrawing(model, meshcat, prefix="/test_affordances")
+    path = drawing.path(valve)
+    assert meshcat.HasPath(f"{path}/geometry/0") and meshcat.HasPath(f"{path}/frames/grasp/x")
+    np.testing.assert_allclose(sent_transform(meshcat, path), valve.pose().GetAsMatrix4(), atol=1e-12)
+    # Created after the drawing started, in another type.
+    box = affordances.create("box", "crate", RigidTransform([2.0, 0.0, 0.15]), size=(0.3, 0.3, 0.3))
+    assert meshcat.HasPath(f"{drawing.path(box)}/geometry/0")
+    hull = affordances.create("convex_hull", "rock", RigidTransform([0.5, 1.0, 0.1]))
+    assert meshcat.HasPath(f"{drawing.path(hull)}/geometry/0")
+    # Moved through its properties (as the panel does): the sent transform follows.
+    valve.properties.set("position", (1.5, 0.0, 1.0))
+    np.testing.assert_allclose(sent_transform(meshcat, path)[:3, 3], [1.5, 0.0, 1.0], atol=1e-12)
+    # Resized: a ring of 16 capsules is redrawn with its frames.
+    valve.properties.set("radius", 0.25)
+    assert meshcat.HasPath(f"{path}/geometry/15") and meshcat.HasPath(f"{path}/frames/pregrasp/z")
+    # An operator's frame appears with the affordance.
+    valve.add_frame("look", RigidTransform([0.0, 0.0, 0.5]))
+    assert meshcat.HasPath(f"{path}/frames/look/x")
+    # Hidden and shown (msgpack false / true in the property message).
+    valve.properties.set("visible", False)
+    assert meshcat._GetPackedProperty(path, "visible").endswith(b"value\xc2")
+    valve.properties.set("visible", True)
+    assert meshcat._GetPackedProperty(path, "visible").endswith(b"value\xc3")
+    model.remove(box)
+    assert not meshcat.HasPath(drawing.path(box))
+    drawing.close()
+    assert not meshcat.HasPath("/test_affordances")
+    valve.properties.set("position", (0.0, 0.0, 0.0))  # no longer listening: nothing redrawn
+    assert not meshcat.HasPath(path)
