@@ -100,3 +100,28 @@ def joints_between(plant: MultibodyPlant, base_link: str, link: str) -> list[str
         names.append(joint.name())
         body = joint.parent_body()
     return names
+
+
+def q_from_state(plant: MultibodyPlant, robot: RobotConfig, floating_base: bool, msg) -> np.ndarray:
+    """The q of a plant holding only this robot, from a robot state message
+    (robot_state_t, or a planner request: the same fields). ValueError says
+    what is wrong with the message."""
+    q = plant.GetDefaultPositions()
+    values = np.concatenate([msg.base_position, msg.base_quaternion, msg.joint_position])
+    if not np.all(np.isfinite(values)):
+        raise ValueError("the robot state holds NaN or infinite values")
+    if floating_base:
+        quat = np.asarray(msg.base_quaternion, dtype=float)
+        if abs(np.linalg.norm(quat) - 1.0) > 1e-3:
+            raise ValueError("base_quaternion is not a unit quaternion")
+        q[:4] = quat
+        q[4:7] = msg.base_position
+    names = list(msg.joint_name)
+    missing = sorted(set(robot.joint_names) - set(names))
+    if missing:
+        raise ValueError(f"the robot state lacks joint(s) {', '.join(missing)}")
+    for name, value in zip(names, msg.joint_position):
+        if not plant.HasJointNamed(name):
+            raise ValueError(f"unknown joint {name} in the robot state")
+        q[plant.GetJointByName(name).position_start()] = value
+    return q

@@ -63,3 +63,30 @@ def test_affordances_are_drawn_moved_resized_hidden_and_removed(meshcat):
     assert not meshcat.HasPath("/test_affordances")
     valve.properties.set("position", (0.0, 0.0, 0.0))  # no longer listening: nothing redrawn
     assert not meshcat.HasPath(path)
+
+
+def test_the_robot_is_drawn_at_its_state_and_a_ghost_is_translucent(meshcat):
+    from ik_helpers import standing_state
+    from conftest import ROOT
+    from drake_director.robot_config import load_robot_config
+    from drake_director.ui.robot_drawing import RobotDrawing
+
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    drawing = RobotDrawing(robot, meshcat, prefix="/test_robot")
+    state, X_left_grasp = standing_state()
+    state.base_position = [0.3, -0.2, state.base_position[2]]
+    drawing.show_state(state)
+    pelvis = sent_transform(meshcat, "/test_robot/atlas/pelvis")
+    np.testing.assert_allclose(pelvis[:3, 3], state.base_position, atol=1e-9)
+    hand_before = sent_transform(meshcat, "/test_robot/atlas/l_hand")[:3, 3]
+    k = list(state.joint_name).index("l_arm_elx")
+    state.joint_position[k] += 0.5
+    drawing.show_state(state)
+    assert np.linalg.norm(sent_transform(meshcat, "/test_robot/atlas/l_hand")[:3, 3] - hand_before) > 0.05
+    state.joint_name[0] = "wing"
+    with pytest.raises(ValueError, match="unknown joint wing|lacks joint"):
+        drawing.show_state(state)
+    ghost = RobotDrawing(robot, meshcat, prefix="/test_ghost", alpha=0.3)
+    assert b"modulated_opacity" in meshcat._GetPackedProperty("/test_ghost", "modulated_opacity")
+    ghost.show_hidden(True)
+    assert meshcat._GetPackedProperty("/test_ghost", "visible").endswith(b"value\xc2")

@@ -19,7 +19,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.solvers import SnoptSolver, SolverOptions
 from scipy.spatial import ConvexHull
 
-from drake_director.joint_map import make_joint_map
+from drake_director.joint_map import make_joint_map, q_from_state
 from drake_director.planning.constraints import HandGoal, IkRequest
 from drake_director.robot_config import RobotConfig
 from drake_director.scenario import make_package_map
@@ -97,26 +97,7 @@ class IkSolver:
     def q_from_state(self, msg) -> np.ndarray:
         """The plant's q from a robot state (robot_state_t, or a planner
         request, which carries the same fields); ValueError says what is wrong."""
-        plant = self.plant
-        q = plant.GetDefaultPositions()
-        values = np.concatenate([msg.base_position, msg.base_quaternion, msg.joint_position])
-        if not np.all(np.isfinite(values)):
-            raise ValueError("the robot state holds NaN or infinite values")
-        if self.joints.floating_base:
-            quat = np.asarray(msg.base_quaternion, dtype=float)
-            if abs(np.linalg.norm(quat) - 1.0) > 1e-3:
-                raise ValueError("base_quaternion is not a unit quaternion")
-            q[:4] = quat
-            q[4:7] = msg.base_position
-        names = list(msg.joint_name)
-        missing = sorted(set(self.robot.joint_names) - set(names))
-        if missing:
-            raise ValueError(f"the robot state lacks joint(s) {', '.join(missing)}")
-        for name, value in zip(names, msg.joint_position):
-            if not plant.HasJointNamed(name):
-                raise ValueError(f"unknown joint {name} in the robot state")
-            q[plant.GetJointByName(name).position_start()] = value
-        return q
+        return q_from_state(self.plant, self.robot, self.joints.floating_base, msg)
 
     def stance_frame(self, q: np.ndarray) -> RigidTransform:
         """Between the feet: origin midway between the sole frames, z up, x
