@@ -90,3 +90,40 @@ def test_the_robot_is_drawn_at_its_state_and_a_ghost_is_translucent(meshcat):
     assert b"modulated_opacity" in meshcat._GetPackedProperty("/test_ghost", "modulated_opacity")
     ghost.show_hidden(True)
     assert meshcat._GetPackedProperty("/test_ghost", "visible").endswith(b"value\xc2")
+
+
+def test_a_plan_plays_on_a_ghost_and_footsteps_and_clouds_are_drawn(meshcat):
+    from conftest import ROOT
+    from drake_director.lcmtypes import footstep_plan_t
+    from drake_director.robot_config import load_robot_config
+    from drake_director.ui.plan_drawing import PlanPlayback, draw_cloud, draw_footsteps
+    from drake_director.ui.robot_drawing import RobotDrawing
+
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    ghost = RobotDrawing(robot, meshcat, prefix="/test_plan", alpha=0.4)
+    q0 = ghost.plant.GetDefaultPositions()
+    q0[:4], q0[6] = [1.0, 0.0, 0.0, 0.0], 0.9
+    playback = PlanPlayback(ghost, q0, ["l_arm_elx", "l_arm_ely"], [0.0, 1.0, 2.0],
+                            [[0.0, 0.0], [0.8, 0.5], [1.6, 1.0]])
+    hands = []
+    for t in (0.0, 1.0, 2.0, 5.0):  # past the end: the last posture
+        q = playback.show_at(t)
+        hands.append(sent_transform(meshcat, "/test_plan/atlas/l_hand")[:3, 3])
+    assert q[ghost.plant.GetJointByName("l_arm_elx").position_start()] == pytest.approx(1.6)
+    assert np.linalg.norm(hands[1] - hands[0]) > 0.02 and np.linalg.norm(hands[2] - hands[1]) > 0.02
+    np.testing.assert_allclose(hands[3], hands[2], atol=1e-12)
+    with pytest.raises(ValueError, match="needs positions of shape"):
+        PlanPlayback(ghost, q0, ["l_arm_elx"], [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]])
+
+    steps = footstep_plan_t()
+    steps.num_steps = 2
+    steps.side, steps.position, steps.yaw = ["left", "right"], [[0.3, 0.1, 0.0], [0.6, -0.1, 0.0]], [0.0, 0.5]
+    draw_footsteps(meshcat, steps, "/test_steps")
+    assert meshcat.HasPath("/test_steps/1") and not meshcat.HasPath("/test_steps/2")
+    placed = sent_transform(meshcat, "/test_steps/1")
+    np.testing.assert_allclose(placed[:2, 3], [0.6 + 0.04 * np.cos(0.5), -0.1 + 0.04 * np.sin(0.5)], atol=1e-9)
+
+    rng = np.random.default_rng(0)
+    assert draw_cloud(meshcat, rng.uniform(-1, 1, (150_000, 3)), "/test_cloud", max_points=20_000) == 20_000
+    assert draw_cloud(meshcat, np.array([[0.0, 0.0, 1.0], [np.nan, 0.0, 0.0]]), "/test_cloud2") == 1
+    assert meshcat.HasPath("/test_cloud") and meshcat.HasPath("/test_cloud2")
