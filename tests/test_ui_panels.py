@@ -195,3 +195,50 @@ def test_the_scene_browser_follows_the_model_and_edits_it(qtbot):
     qtbot.waitUntil(lambda: browser.nodes[valve.id].text(0) == "wheel", timeout=5000)
     model.remove(crate)
     qtbot.waitUntil(lambda: crate.id not in browser.nodes, timeout=5000)
+
+
+def test_clicks_on_the_camera_view_become_the_rays_and_hints_a_fit_uses(qtbot):
+    import numpy as np
+    from pydrake.math import RigidTransform, RollPitchYaw
+    from PySide6.QtCore import QPoint, Qt
+
+    from drake_director.lcmtypes import image_t
+    from drake_director.perception.camera_model import CameraModel
+    from drake_director.sensor_messages import image_message
+    from drake_director.sensor_settings import CameraSettings
+    from drake_director.ui.camera_view import CameraView
+
+    camera = CameraModel.from_settings(CameraSettings(), RigidTransform(RollPitchYaw(-1.8, 0.0, -1.57),
+                                                                        [0.1, 0.0, 1.6]))
+    pixels = np.zeros((480, 640, 3), dtype=np.uint8)
+    pixels[:, :, 1] = np.arange(640, dtype=np.uint8)[None, :] // 3
+    msg = image_message("head_camera", 1.0, camera, pixels, image_t.FORMAT_RGB8)
+    view = CameraView()
+    qtbot.addWidget(view)
+    view.resize(640, 480)  # one widget pixel per image pixel
+    view.show()
+    view.show_frame(msg)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(200, 100))
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(400, 300))
+    assert [tuple(round(x) for x in c) for c in view.clicks] == [(200, 100), (400, 300)]
+    u, v = view.clicks[0]
+    origin, direction = view.ray(u, v)
+    expected = camera.pixel_to_ray(u, v)
+    np.testing.assert_allclose(origin, expected[0], atol=1e-12)
+    np.testing.assert_allclose(direction, expected[1], atol=1e-12)
+    hints = view.hints()
+    assert hints["camera"] is msg and len(hints["clicks"]) == 2
+    # The fitter's camera model is the clicked frame's: the same ray.
+    model = CameraModel.from_message(hints["camera"])
+    np.testing.assert_allclose(model.pixel_to_ray(*hints["clicks"][0])[1], direction, atol=1e-9)
+    # A third click starts a new pair; a right click clears; a new frame clears.
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(10, 10))
+    assert len(view.clicks) == 1
+    qtbot.mouseClick(view, Qt.MouseButton.RightButton, pos=QPoint(10, 10))
+    assert view.clicks == []
+    with pytest.raises(ValueError, match="click on the camera image"):
+        view.hints()
+    # Twice as large a widget: the same image pixel from the doubled position.
+    view.resize(1280, 960)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(401, 201))
+    assert tuple(round(x) for x in view.clicks[0]) == (200, 100)
