@@ -242,3 +242,16 @@ def test_clicks_on_the_camera_view_become_the_rays_and_hints_a_fit_uses(qtbot):
     view.resize(1280, 960)
     qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(401, 201))
     assert tuple(round(x) for x in view.clicks[0]) == (200, 100)
+
+
+def test_the_screenshot_tool_writes_the_panels(tmp_path):
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, str(ROOT / "tools" / "screenshots.py"), "--out", str(tmp_path)],
+                            capture_output=True, text=True, timeout=180,
+                            env={**os.environ, "QT_QPA_PLATFORM": "offscreen"})
+    assert result.returncode == 0, result.stderr[-2000:]
+    for name in ("task_panel.png", "scene_browser.png", "camera_view.png"):
+        data = (tmp_path / name).read_bytes()
+        assert data.startswith(b"\x89PNG") and len(data) > 5_000

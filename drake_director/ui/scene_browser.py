@@ -52,6 +52,7 @@ class SceneBrowser(QWidget):
         (parent.addChild(node) if parent is not None else self.tree.addTopLevelItem(node))
         node.setExpanded(True)
         self.nodes[item.id] = node
+        self.tree.resizeColumnToContents(0)
 
     def _remove(self, item: Item) -> None:
         node = self.nodes.pop(item.id, None)

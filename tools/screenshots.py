@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Writes PNGs of the UI's panels (offscreen Qt) to docs/screenshots/.
+
+Usage: python tools/screenshots.py [--out DIR]
+Today: the task panel (the reach_and_grasp sequence asking its first
+question), the scene browser with a fitted valve selected, and the head
+camera view with two clicks. The main window and the Meshcat view join
+them with issue 7.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+def settle(qapp, seconds: float = 0.5) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        qapp.processEvents()
+        time.sleep(0.01)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "screenshots")
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    import numpy as np
+    from pydrake.math import RigidTransform, RotationMatrix
+    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication
+
+    from drake_director.core.app import App
+    from drake_director.lcm_handle import make_lcm
+    from drake_director.perception.scene_kit import random_door_scene
+    from drake_director.robot_config import load_robot_config
+    from drake_director.sensor_messages import image_message
+    from drake_director.lcmtypes import image_t
+    from drake_director.ui.camera_view import CameraView
+    from drake_director.ui.scene_browser import SceneBrowser
+    from drake_director.ui.task_panel import TaskPanel
+
+    qapp = QApplication.instance() or QApplication([])
+    app = App(load_robot_config(ROOT / "models" / "atlas" / "robot.yaml"), make_lcm("memq://"), pump=False,
+              request_affordances=False, fitters=False)
+    try:
+        app.affordances.create("ring", "valve", RigidTransform(RotationMatrix.MakeYRotation(-np.pi / 2),
+                                                               [1.0, 0.3, 1.1]), radius=0.18)
+        queue = app.load_task_sequence("reach_and_grasp")
+        panel = TaskPanel(app)
+        panel.resize(1100, 650)
+        panel.show()
+        queue.start()
+        settle(qapp)
+        written = [args.out / "task_panel.png"]
+        panel.grab().save(str(written[-1]))
+
+        browser = SceneBrowser(app.model)
+        browser.resize(420, 700)
+        browser.show()
+        browser.select(app.affordances.get("valve"))
+        settle(qapp, 0.2)
+        written.append(args.out / "scene_browser.png")
+        browser.grab().save(str(written[-1]))
+
+        # The camera view on a rendered-by-ray-casting depth picture of a door scene.
+        scene = random_door_scene(np.random.default_rng(1))
+        cam = scene.camera
+        v, u = np.mgrid[0:cam.height, 0:cam.width]
+        rays = [cam.pixel_to_ray(float(a), float(b))[1] for a, b in zip(u.ravel()[::1], v.ravel()[::1])]
+        depth = scene.world.cast(np.tile(cam.X_WC.translation(), (len(rays), 1)), np.array(rays), {})
+        shade = np.clip(255 * (1.0 - (depth - 0.5) / 4.0), 0, 255)
+        shade[~np.isfinite(depth)] = 40
+        pixels = np.repeat(shade.reshape(cam.height, cam.width, 1), 3, axis=2).astype(np.uint8)
+        view = CameraView()
+        view.resize(cam.width, cam.height)
+        view.show()
+        view.show_frame(image_message("head_camera", 0.0, cam, pixels, image_t.FORMAT_RGB8))
+        for x, y in ((250, 150), (390, 330)):
+            pos = QPoint(x, y)
+            view.mousePressEvent(QMouseEvent(QMouseEvent.Type.MouseButtonPress, pos, view.mapToGlobal(pos),
+                                             Qt.MouseButton.LeftButton, Qt.MouseButton.LeftButton,
+                                             Qt.KeyboardModifier.NoModifier))
+        settle(qapp, 0.2)
+        written.append(args.out / "camera_view.png")
+        view.grab().save(str(written[-1]))
+    finally:
+        app.close()
+    for path in written:
+        print(f"wrote {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
