@@ -61,6 +61,7 @@ class App:
             from drake_director.perception.fitters import register
             register(self)
         self._kinematics = None
+        self._teleop = None
         self.sequence_paths = list(sequence_paths or [TASK_SEQUENCES_DIR])
         self.sequences: dict[str, TaskSequence] = {}
         self.task_loop = TaskLoop()
@@ -81,6 +82,16 @@ class App:
             from drake_director.planning.ik import IkSolver
             self._kinematics = IkSolver(self.robot)
         return self._kinematics
+
+    @property
+    def teleop(self):
+        """The teleop goal (core.teleop.Teleop, built on first use, with a
+        kinematic model of its own so its drag worker shares no plant context)."""
+        if self._teleop is None:
+            from drake_director.core.teleop import Teleop
+            from drake_director.planning.ik import IkSolver
+            self._teleop = Teleop(IkSolver(self.robot), self.planner, self.plans, self.robot_link.state)
+        return self._teleop
 
     @classmethod
     def for_robot_file(cls, path: str | Path, **kwargs) -> "App":
@@ -130,6 +141,8 @@ class App:
     # -- lifetime --------------------------------------------------------------------
     def close(self) -> None:
         self._stop.set()
+        if self._teleop is not None:
+            self._teleop.close()
         if self._thread is not None:
             self._thread.join(timeout=5)
         self.task_loop.close()

@@ -20,13 +20,17 @@ class planner_request_t(object):
     goal_position[0..1] facing goal_yaw (rad); or, with a `pattern` of the
     robot's footstep patterns, steps placed on support surfaces: one frame
     per surface (its edge frame: x y z qw qx qy qz, then its height), in order.
+    kind "ik": the teleop panel's whole-body goal, every body part in its mode
+    (base_mode, back_mode, foot and hand modes, joint locks and targets,
+    balance); `posture`, when set, is the posture the cost pulls toward. The
+    answer's trajectory goes from the request's state to the solution.
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -87,8 +91,75 @@ class planner_request_t(object):
         """ LCM Type: int32_t """
         self.frame_pose = []
         """ LCM Type: double[num_frames][8] """
+        self.back_mode = ""
+        """
+        Whole-body IK for kind "ik" (see drake_director/planning/ik_messages.py).
+        LCM Type: string
+        """
+
+        self.num_feet = 0
+        """
+        "fixed", "free" or "limited"
+        LCM Type: int32_t
+        """
+
+        self.foot_side = []
+        """ LCM Type: string[num_feet] """
+        self.foot_mode = []
+        """ LCM Type: string[num_feet] """
+        self.num_hands = 0
+        """
+        "fixed", "sliding" or "free"
+        LCM Type: int32_t
+        """
+
+        self.hand_side = []
+        """ LCM Type: string[num_hands] """
+        self.hand_mode = []
+        """ LCM Type: string[num_hands] """
+        self.hand_pose = []
+        """
+        "pose", "position", "gaze", "orbit", "fixed" or "free"
+        LCM Type: double[num_hands][7]
+        """
+
+        self.hand_axis = []
+        """
+        goal X_WG: x y z qw qx qy qz
+        LCM Type: double[num_hands][3]
+        """
+
+        self.hand_distance = []
+        """
+        "orbit": the axis through the goal's origin
+        LCM Type: double[num_hands]
+        """
+
+        self.num_locks = 0
+        """
+        "gaze": distance from the target
+        LCM Type: int32_t
+        """
+
+        self.joint_lock = []
+        """ LCM Type: string[num_locks] """
+        self.num_targets = 0
+        """ LCM Type: int32_t """
+        self.target_joint = []
+        """ LCM Type: string[num_targets] """
+        self.target_position = []
+        """ LCM Type: double[num_targets] """
+        self.balance = False
+        """ LCM Type: boolean """
+        self.com_margin = 0.0
+        """
+        quasi-static: CoM over the fixed feet's polygon
+        LCM Type: double
+        """
+
         self.base_position = [ 0.0 for dim0 in range(3) ]
         """
+        m, inside the polygon
         The robot state to plan from (as in robot_state_t).
         LCM Type: double[3]
         """
@@ -141,6 +212,51 @@ class planner_request_t(object):
         buf.write(struct.pack(">i", self.num_frames))
         for i0 in range(self.num_frames):
             buf.write(struct.pack('>8d', *self.frame_pose[i0][:8]))
+        __back_mode_encoded = self.back_mode.encode('utf-8')
+        buf.write(struct.pack('>I', len(__back_mode_encoded)+1))
+        buf.write(__back_mode_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">i", self.num_feet))
+        for i0 in range(self.num_feet):
+            __foot_side_encoded = self.foot_side[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__foot_side_encoded)+1))
+            buf.write(__foot_side_encoded)
+            buf.write(b"\0")
+        for i0 in range(self.num_feet):
+            __foot_mode_encoded = self.foot_mode[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__foot_mode_encoded)+1))
+            buf.write(__foot_mode_encoded)
+            buf.write(b"\0")
+        buf.write(struct.pack(">i", self.num_hands))
+        for i0 in range(self.num_hands):
+            __hand_side_encoded = self.hand_side[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__hand_side_encoded)+1))
+            buf.write(__hand_side_encoded)
+            buf.write(b"\0")
+        for i0 in range(self.num_hands):
+            __hand_mode_encoded = self.hand_mode[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__hand_mode_encoded)+1))
+            buf.write(__hand_mode_encoded)
+            buf.write(b"\0")
+        for i0 in range(self.num_hands):
+            buf.write(struct.pack('>7d', *self.hand_pose[i0][:7]))
+        for i0 in range(self.num_hands):
+            buf.write(struct.pack('>3d', *self.hand_axis[i0][:3]))
+        buf.write(struct.pack('>%dd' % self.num_hands, *self.hand_distance[:self.num_hands]))
+        buf.write(struct.pack(">i", self.num_locks))
+        for i0 in range(self.num_locks):
+            __joint_lock_encoded = self.joint_lock[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__joint_lock_encoded)+1))
+            buf.write(__joint_lock_encoded)
+            buf.write(b"\0")
+        buf.write(struct.pack(">i", self.num_targets))
+        for i0 in range(self.num_targets):
+            __target_joint_encoded = self.target_joint[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__target_joint_encoded)+1))
+            buf.write(__target_joint_encoded)
+            buf.write(b"\0")
+        buf.write(struct.pack('>%dd' % self.num_targets, *self.target_position[:self.num_targets]))
+        buf.write(struct.pack(">bd", self.balance, self.com_margin))
         buf.write(struct.pack('>3d', *self.base_position[:3]))
         buf.write(struct.pack('>4d', *self.base_quaternion[:4]))
         buf.write(struct.pack(">i", self.num_joints))
@@ -192,6 +308,46 @@ class planner_request_t(object):
         self.frame_pose = []
         for i0 in range(self.num_frames):
             self.frame_pose.append(struct.unpack('>8d', buf.read(64)))
+        __back_mode_len = struct.unpack('>I', buf.read(4))[0]
+        self.back_mode = buf.read(__back_mode_len)[:-1].decode('utf-8', 'replace')
+        self.num_feet = struct.unpack(">i", buf.read(4))[0]
+        self.foot_side = []
+        for i0 in range(self.num_feet):
+            __foot_side_len = struct.unpack('>I', buf.read(4))[0]
+            self.foot_side.append(buf.read(__foot_side_len)[:-1].decode('utf-8', 'replace'))
+        self.foot_mode = []
+        for i0 in range(self.num_feet):
+            __foot_mode_len = struct.unpack('>I', buf.read(4))[0]
+            self.foot_mode.append(buf.read(__foot_mode_len)[:-1].decode('utf-8', 'replace'))
+        self.num_hands = struct.unpack(">i", buf.read(4))[0]
+        self.hand_side = []
+        for i0 in range(self.num_hands):
+            __hand_side_len = struct.unpack('>I', buf.read(4))[0]
+            self.hand_side.append(buf.read(__hand_side_len)[:-1].decode('utf-8', 'replace'))
+        self.hand_mode = []
+        for i0 in range(self.num_hands):
+            __hand_mode_len = struct.unpack('>I', buf.read(4))[0]
+            self.hand_mode.append(buf.read(__hand_mode_len)[:-1].decode('utf-8', 'replace'))
+        self.hand_pose = []
+        for i0 in range(self.num_hands):
+            self.hand_pose.append(struct.unpack('>7d', buf.read(56)))
+        self.hand_axis = []
+        for i0 in range(self.num_hands):
+            self.hand_axis.append(struct.unpack('>3d', buf.read(24)))
+        self.hand_distance = struct.unpack('>%dd' % self.num_hands, buf.read(self.num_hands * 8))
+        self.num_locks = struct.unpack(">i", buf.read(4))[0]
+        self.joint_lock = []
+        for i0 in range(self.num_locks):
+            __joint_lock_len = struct.unpack('>I', buf.read(4))[0]
+            self.joint_lock.append(buf.read(__joint_lock_len)[:-1].decode('utf-8', 'replace'))
+        self.num_targets = struct.unpack(">i", buf.read(4))[0]
+        self.target_joint = []
+        for i0 in range(self.num_targets):
+            __target_joint_len = struct.unpack('>I', buf.read(4))[0]
+            self.target_joint.append(buf.read(__target_joint_len)[:-1].decode('utf-8', 'replace'))
+        self.target_position = struct.unpack('>%dd' % self.num_targets, buf.read(self.num_targets * 8))
+        self.balance = bool(struct.unpack('b', buf.read(1))[0])
+        self.com_margin = struct.unpack(">d", buf.read(8))[0]
         self.base_position = struct.unpack('>3d', buf.read(24))
         self.base_quaternion = struct.unpack('>4d', buf.read(32))
         self.num_joints = struct.unpack(">i", buf.read(4))[0]
@@ -205,7 +361,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0xb3d28cf252bc50d) & 0xffffffffffffffff
+        tmphash = (0x4027f4616705420f) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

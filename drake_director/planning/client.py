@@ -95,6 +95,12 @@ class PlannerClient:
         msg.refine = refine
         return self.request(msg)
 
+    def ik(self, state: robot_state_t, request, posture: str = "") -> Future:
+        """A whole-body IK (an IkRequest: every body part's mode; its seed is
+        ``state``), answered with a plan from state to the solution."""
+        from drake_director.planning.ik_messages import fill_ik_fields
+        return self.request(fill_ik_fields(self._from_state(state, "ik"), request, posture))
+
     def footsteps(self, state: robot_state_t, goal_xy, goal_yaw: float) -> Future:
         msg = self._from_state(state, "footsteps")
         msg.goal_position = [float(goal_xy[0]), float(goal_xy[1]), 0.0]

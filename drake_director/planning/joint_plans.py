@@ -123,6 +123,12 @@ class JointPlanner:
         upper = plant.GetPositionUpperLimits()[self._q_index]
         return refine_with_trajectory_optimization(plan, self._velocity, lower, upper, **kwargs)
 
+    def solve(self, q_now: np.ndarray, request: IkRequest, *, speed_fraction: float = 0.2,
+              min_segment: float = 0.5) -> JointPlan:
+        """To the solution of a whole-body request (the teleop panel's), from q_now."""
+        result = self.ik.solve(request)
+        return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
+
     def posture(self, q_now: np.ndarray, targets: dict[str, float], *, speed_fraction: float = 0.2,
                 min_segment: float = 0.5) -> JointPlan:
         """To a named posture: the targets as joint goals, balanced, feet fixed."""

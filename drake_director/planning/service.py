@@ -26,6 +26,7 @@ from drake_director.planning.collision import BoxObstacle, CollisionReach
 from drake_director.planning.footstep_patterns import Surface, load_patterns, plan_pattern
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
 from drake_director.planning.ik import ConstraintCheck, IkSolver
+from drake_director.planning.ik_messages import ik_request_from_message
 from drake_director.planning.joint_plans import JointPlan, JointPlanner, load_postures
 from drake_director.robot_config import RobotConfig
 
@@ -86,28 +87,45 @@ class PlannerService:
                 response.trajectory = plan.to_message(msg.request_id)
                 response.feasible = plan.feasible
                 response.summary = plan.summary()
-                checks = [c for r in plan.reports for c in r.checks]
-                worst = {}
-                for c in checks:  # the worst violation of each constraint over the knots
-                    if c.name not in worst or c.violation > worst[c.name].violation:
-                        worst[c.name] = c
-                response.num_checks = len(worst)
-                response.check_name = list(worst)
-                response.check_violation = [float(c.violation) for c in worst.values()]
-                response.check_tolerance = [float(c.tolerance) for c in worst.values()]
+                self._fill_checks(response, plan)
+            elif msg.kind == "ik":
+                plan = self._ik_plan(msg, q)
+                response.trajectory = plan.to_message(msg.request_id)
+                response.feasible = plan.feasible
+                response.summary = plan.summary()
+                self._fill_checks(response, plan)
             elif msg.kind == "footsteps":
                 steps = self._footsteps(msg, q)
                 response.footsteps = footstep_message(msg.request_id, steps)
                 response.feasible = True
                 response.summary = f"{len(steps)} footsteps"
             else:
-                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, footsteps")
+                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, ik, footsteps")
             response.ok = True
         except (BadRequest, PlanRefused) as e:
             response.ok = False
             response.error = str(e)
         response.solve_time = time.perf_counter() - start
         return response
+
+    @staticmethod
+    def _fill_checks(response: planner_response_t, plan: JointPlan) -> None:
+        worst = {}
+        for c in (c for r in plan.reports for c in r.checks):  # each constraint's worst over the knots
+            if c.name not in worst or c.violation > worst[c.name].violation:
+                worst[c.name] = c
+        response.num_checks = len(worst)
+        response.check_name = list(worst)
+        response.check_violation = [float(c.violation) for c in worst.values()]
+        response.check_tolerance = [float(c.tolerance) for c in worst.values()]
+
+    def _ik_plan(self, msg: planner_request_t, q: np.ndarray) -> JointPlan:
+        try:
+            request = ik_request_from_message(msg, q, hand_sides=self.robot.hands, foot_sides=self.robot.feet,
+                                              joint_names=self.robot.joint_names, postures=self.postures)
+        except ValueError as e:
+            raise BadRequest(str(e)) from None
+        return self.planner.solve(q, request)
 
     def _joint_plan(self, msg: planner_request_t, q: np.ndarray) -> JointPlan:
         if msg.kind == "posture":
