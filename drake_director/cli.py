@@ -88,18 +88,48 @@ def _run_planner(args) -> int:
     return 0
 
 
+def _add_ui(sub) -> None:
+    p = sub.add_parser(
+        "ui",
+        help="run an operator instance: task panel, main window, Meshcat 3D view",
+        description="Open the operator UI (task panel and main window over the shared-autonomy core) "
+        "on LCM, with its own Meshcat 3D view on 127.0.0.1; several may run at once.",
+    )
+    p.add_argument("--scenario", default="valve", help="scenario whose robot is operated (default: valve)")
+    p.add_argument("--sequence", action="append", default=[], metavar="NAME",
+                   help="task sequence to load in the task panel (repeatable)")
+    p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
+    p.add_argument("--duration", type=_positive_or_zero, help="quit after this many wall seconds")
+    p.add_argument("--instance-id", help="this instance's id in the affordance sync (default: random)")
+    p.add_argument("--lcm-url", help="LCM URL (default: $LCM_DEFAULT_URL)")
+    p.set_defaults(run=_run_ui)
+
+
+def _run_ui(args) -> int:
+    from drake_director.ui.operator_ui import UiOptions, run_ui
+
+    return run_ui(UiOptions(scenario=args.scenario, sequences=args.sequence, meshcat_port=args.meshcat_port,
+                            lcm_url=args.lcm_url, duration=args.duration, instance_id=args.instance_id))
+
+
 def _add_demo(sub) -> None:
     p = sub.add_parser(
         "demo",
         help="start every process of a scenario on this machine",
         description="Start the processes of drake-director for a scenario on this machine "
-        "(the simulated robot with Meshcat on 127.0.0.1) and stop them together on Ctrl-C.",
+        "(the simulated robot, the planner and the operator UI, whose Meshcat 3D view is on "
+        "127.0.0.1) and stop them together on Ctrl-C.",
     )
     p.add_argument("scenario", nargs="?", default="valve", help="scenario name in diagrams/ (default: valve)")
     p.add_argument("--base", choices=["floating", "harnessed"], default="floating",
                    help="robot base mode: floating stands under the balance controller, "
                    "harnessed hangs on joint servos (default: floating)")
     p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
+    p.add_argument("--headless", action="store_true",
+                   help="no operator UI: the sim draws itself in Meshcat instead (also when there is no display)")
+    p.add_argument("--sequence", action="append", metavar="NAME",
+                   help="task sequence for the UI's task panel (repeatable; default: the scenario's name, if "
+                   "there is such a sequence)")
     p.add_argument("--duration", type=_positive_or_zero, help="stop after this many wall seconds")
     p.set_defaults(run=_run_demo)
 
@@ -107,7 +137,8 @@ def _add_demo(sub) -> None:
 def _run_demo(args) -> int:
     from drake_director.demo import run_demo
 
-    return run_demo(args.scenario, base=args.base, meshcat_port=args.meshcat_port, duration=args.duration)
+    return run_demo(args.scenario, base=args.base, meshcat_port=args.meshcat_port, duration=args.duration,
+                    headless=args.headless, sequences=args.sequence)
 
 
 def make_parser() -> argparse.ArgumentParser:
@@ -119,6 +150,7 @@ def make_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _add_sim(sub)
     _add_planner(sub)
+    _add_ui(sub)
     _add_demo(sub)
     return parser
 

@@ -1,7 +1,8 @@
 """``drake-director demo``: every process of a scenario on one machine.
 
-The demo is a small supervisor: it starts each process (the simulated robot
-and the planner; the operator UI joins them when it lands), relays their output
+The demo is a small supervisor: it starts each process (the simulated robot,
+the planner and the operator UI, or with ``headless`` no UI and the sim drawing
+itself in Meshcat), relays their output
 with a prefix, prints the Meshcat URL, and stops all of them together, by PID,
 on Ctrl-C, on SIGTERM, after ``duration``, or as soon as one of them exits.
 """
@@ -68,19 +69,43 @@ class Supervisor:
                 proc.wait()
 
 
-def demo_processes(scenario: str, *, base: str, meshcat_port: int | None) -> list[ProcessSpec]:
-    sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", scenario, "--base", base, "--meshcat"]
-    if meshcat_port is not None:
-        sim += ["--meshcat-port", str(meshcat_port)]
+def demo_processes(scenario: str, *, base: str, meshcat_port: int | None, headless: bool = True,
+                   sequences: list[str] = ()) -> list[ProcessSpec]:
+    """The sim and planner, and the UI unless headless; the Meshcat port goes
+    to the UI's 3D view (headless: to the sim's own drawing)."""
+    port = ["--meshcat-port", str(meshcat_port)] if meshcat_port is not None else []
+    sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", scenario, "--base", base]
+    sim += ["--meshcat", *port] if headless else []
     planner = [sys.executable, "-m", "drake_director", "planner"]
-    return [ProcessSpec("sim", sim), ProcessSpec("planner", planner)]
+    specs = [ProcessSpec("sim", sim), ProcessSpec("planner", planner)]
+    if not headless:
+        ui = [sys.executable, "-m", "drake_director", "ui", "--scenario", scenario, *port]
+        for name in sequences:
+            ui += ["--sequence", name]
+        specs.append(ProcessSpec("ui", ui))
+    return specs
+
+
+def default_sequences(scenario: str) -> list[str]:
+    """The task sequence named like the scenario, when there is one."""
+    from drake_director.paths import TASK_SEQUENCES_DIR
+    return [scenario] if (TASK_SEQUENCES_DIR / f"{scenario}.py").exists() else []
 
 
 def run_demo(scenario: str, *, base: str = "floating", meshcat_port: int | None = None,
-             duration: float | None = None, out=None) -> int:
+             duration: float | None = None, out=None, headless: bool = False,
+             sequences: list[str] | None = None) -> int:
+    from drake_director.ui.operator_ui import has_display
+
     out = out or sys.stdout
     load_scenario(scenario)  # a bad scenario fails here, before any process starts
-    supervisor = Supervisor(demo_processes(scenario, base=base, meshcat_port=meshcat_port), out=out)
+    if not headless and not has_display():
+        print("drake-director demo: no display found (DISPLAY, WAYLAND_DISPLAY and QT_QPA_PLATFORM unset): "
+              "running headless, without the operator UI.", file=out, flush=True)
+        headless = True
+    sequences = default_sequences(scenario) if sequences is None else sequences
+    supervisor = Supervisor(demo_processes(scenario, base=base, meshcat_port=meshcat_port, headless=headless,
+                                           sequences=sequences), out=out)
     stop = threading.Event()
     previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     print(f"drake-director demo: starting '{scenario}'; the Meshcat URL follows; Ctrl-C stops all.",

@@ -91,6 +91,14 @@ class SensorLink:
                 self._decoded = Sweep(decode_cloud(msg), msg.utime, msg.sweep_id, np.array(msg.sensor_origin))
             return self._decoded
 
+    def latest_image(self) -> image_t | None:
+        """The newest colour frame, or None (never waits: for views)."""
+        return self._image
+
+    def latest_cloud(self) -> point_cloud_t | None:
+        """The newest sweep's message, or None (never waits: for views)."""
+        return self._cloud
+
     def camera_frame(self, *, depth: bool = False, timeout: float = 5.0) -> tuple[np.ndarray, image_t]:
         """The latest head-camera frame (pixels, message); the message gives
         the camera model (CameraModel.from_message)."""

@@ -129,14 +129,14 @@ class FitAffordance(Task):
         if not result.ok:
             raise TaskFailed(f"fit of {self.affordance} failed: quality {result.quality:.3g} below "
                              f"{result.threshold:.3g}. {result.message}".strip())
-        _place(app, self.affordance, result.affordance)
+        place_fit(app, self.affordance, result.affordance)
         for k, other in enumerate(result.others, start=2):
-            _place(app, f"{self.affordance} {k}", other)
+            place_fit(app, f"{self.affordance} {k}", other)
         ctx.store[f"fit:{self.affordance}"] = result
         ctx.log(f"fitted {self.affordance}: quality {result.quality:.3g}. {result.message}".strip())
 
 
-def _place(app, name: str, fitted) -> None:
+def place_fit(app, name: str, fitted) -> None:
     """Puts a fitted affordance in the scene under ``name``: an affordance of
     that name and type takes the fit's pose and dimensions (its id, and so
     its sync history, stays); otherwise the fit replaces it."""

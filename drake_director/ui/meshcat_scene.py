@@ -3,11 +3,14 @@ object model: created, moved, resized, recoloured, hidden or removed
 anywhere (the properties panel, a fit, another instance through the sync),
 the drawing changes with it.
 
-Meshcat queues its own messages to the browser, so the listeners here call
-it directly from whatever thread changed the model; nothing waits on Qt.
+Meshcat takes calls only on its own thread: the listeners hand each
+drawing to ``run`` (a MeshcatHost's ``post``), or draw at once when the
+model is only changed on Meshcat's thread (the default); nothing waits on Qt.
 """
 
 from __future__ import annotations
+
+from typing import Callable
 
 import numpy as np
 from pydrake.geometry import Convex, Meshcat, Rgba
@@ -23,17 +26,22 @@ _AXES = ((0, Rgba(0.9, 0.1, 0.1, 1.0)), (1, Rgba(0.1, 0.8, 0.1, 1.0)), (2, Rgba(
 
 
 class AffordanceDrawing:
-    def __init__(self, model: ObjectModel, meshcat: Meshcat, prefix: str = PREFIX):
+    def __init__(self, model: ObjectModel, meshcat: Meshcat, prefix: str = PREFIX,
+                 run: Callable[..., None] | None = None):
         self.model, self.meshcat, self.prefix = model, meshcat, prefix
-        self._disconnects = [model.connect("added", self._on_added), model.connect("removed", self._on_removed),
-                             model.connect("changed", self._on_changed)]
+        self._frame_owner: dict[str, Affordance] = {}  # a removed frame no longer knows its affordance
+        self._run = run or (lambda fn, *args, key=None: fn(*args))
+        self._disconnects = [model.connect("added", lambda item: self._run(self._on_added, item)),
+                             model.connect("removed", lambda item: self._run(self._on_removed, item)),
+                             model.connect("changed", lambda item, name, old, new:
+                                           self._run(self._on_changed, item, name, new))]
         for item in model.items(Affordance):
-            self.draw(item)
+            self._run(self.draw, item)
 
     def close(self) -> None:
         for disconnect in self._disconnects:
             disconnect()
-        self.meshcat.Delete(self.prefix)
+        self._run(self.meshcat.Delete, self.prefix)
 
     def path(self, affordance: Affordance) -> str:
         return f"{self.prefix}/{affordance.id}"
@@ -62,13 +70,14 @@ class AffordanceDrawing:
         path = self.path(affordance)
         self.meshcat.Delete(f"{path}/frames")
         for name, frame in affordance.frames().items():
+            self._frame_owner[frame.id] = affordance
             X = frame.local_pose()
             for axis, rgba in _AXES:
                 end = X.translation() + TRIAD_LENGTH * X.rotation().col(axis)
                 self.meshcat.SetLineSegments(f"{path}/frames/{name}/{'xyz'[axis]}",
                                              X.translation().reshape(3, 1), end.reshape(3, 1), 2.0, rgba)
 
-    # -- model events (any thread) ------------------------------------------------------
+    # -- model events (on Meshcat's thread) ------------------------------------------------
     def _on_added(self, item: Item) -> None:
         if isinstance(item, Affordance):
             self.draw(item)
@@ -78,10 +87,10 @@ class AffordanceDrawing:
     def _on_removed(self, item: Item) -> None:
         if isinstance(item, Affordance):
             self.meshcat.Delete(self.path(item))
-        elif isinstance(item, FrameItem) and isinstance(item.parent, Affordance):
-            self.draw_frames(item.parent)
+        elif isinstance(item, FrameItem) and item.id in self._frame_owner:
+            self.draw_frames(self._frame_owner.pop(item.id))
 
-    def _on_changed(self, item: Item, name: str, old, new) -> None:
+    def _on_changed(self, item: Item, name: str, new) -> None:
         if isinstance(item, FrameItem):
             if isinstance(item.parent, Affordance):
                 self.draw_frames(item.parent)

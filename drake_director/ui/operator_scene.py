@@ -1,0 +1,188 @@
+"""Everything the operator sees in Meshcat, wired to one App.
+
+The robot at its estimated state; the teleop goal (the paper's Fig. 4: the
+current pose translucent, the desired pose opaque) with its goal frames;
+a candidate plan played on a ghost; footstep plans; the latest LIDAR sweep
+(decimated); affordances with their frames; and Meshcat sliders that move
+the selected affordance. All of it runs on the MeshcatHost thread; the
+App's threads and the UI only post to it.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from pydrake.geometry import Rgba
+from pydrake.math import RigidTransform, RollPitchYaw
+
+from drake_director.core.affordances import Affordance
+from drake_director.core.plan_lifecycle import Plan, PlanState
+from drake_director.sensor_messages import decode_cloud
+from drake_director.ui.meshcat_host import MeshcatHost
+from drake_director.ui.meshcat_scene import AffordanceDrawing
+from drake_director.ui.plan_drawing import PlanPlayback, draw_cloud, draw_footsteps
+from drake_director.ui.robot_drawing import RobotDrawing
+
+ROOT = "/drake_director"
+SLIDERS = ("x", "y", "z", "yaw")
+TELEOP_OPACITY = 0.35
+
+
+class OperatorScene:
+    def __init__(self, app, host: MeshcatHost, *, state_rate: float = 60.0, max_cloud_points: int = 60_000):
+        self.app, self.host, self.meshcat = app, host, host.meshcat
+        self.max_cloud_points = max_cloud_points
+        robot = app.robot
+        self.robot = host.call(RobotDrawing, robot, self.meshcat, f"{ROOT}/robot")
+        self.goal = host.call(RobotDrawing, robot, self.meshcat, f"{ROOT}/teleop_goal")
+        self.plan_ghost = host.call(RobotDrawing, robot, self.meshcat, f"{ROOT}/plan", 0.45)
+        host.call(self.goal.show_hidden, True)
+        host.call(self.plan_ghost.show_hidden, True)
+        self.affordances = AffordanceDrawing(app.model, self.meshcat, f"{ROOT}/affordances", run=host.post)
+        self.drawn_utime = -1
+        self.drawn_at = 0.0
+        self.drawn_cloud = -1
+        self.playback: PlanPlayback | None = None
+        self.playback_plan: Plan | None = None
+        self.teleop_active = False
+        self.slider_target: Affordance | None = None
+        self._slider_values: dict[str, float] = {}
+        self._disconnects = [app.plans.connect(lambda plan: host.post(self._on_plan, plan))]
+        self._disconnects.append(app.teleop.connect(
+            lambda kind, value: host.post(self._on_teleop, kind, value, key=("teleop", kind))))
+        host.every(1.0 / state_rate, self._draw_state)
+        host.every(0.5, self._draw_cloud)
+        host.every(0.1, self._poll_sliders)
+
+    def close(self) -> None:
+        for disconnect in self._disconnects:
+            disconnect()
+        self.affordances.close()
+
+    # -- the robot (Meshcat thread) ---------------------------------------------------------
+    def _draw_state(self) -> None:
+        state = self.app.robot_link.state()
+        if state is None or state.utime == self.drawn_utime:
+            return
+        self.robot.show_state(state)
+        if self.teleop_active:
+            self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
+        self.drawn_utime, self.drawn_at = state.utime, time.monotonic()
+
+    def _draw_cloud(self) -> None:
+        msg = self.app.sensors.latest_cloud()
+        if msg is None or msg.utime == self.drawn_cloud:
+            return
+        draw_cloud(self.meshcat, decode_cloud(msg), f"{ROOT}/lidar", max_points=self.max_cloud_points)
+        self.drawn_cloud = msg.utime
+
+    # -- teleop -------------------------------------------------------------------------------
+    def _on_teleop(self, kind: str, value) -> None:
+        if kind == "ghost":
+            self.show_teleop_goal(value)
+        elif kind == "settings":
+            self._draw_goal_frames(value)
+
+    def show_teleop_goal(self, q: np.ndarray | None) -> None:
+        """The desired pose opaque, the robot translucent; None ends teleop."""
+        self.teleop_active = q is not None
+        if q is None:
+            self.goal.show_hidden(True)
+            self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", 1.0)
+            self.meshcat.Delete(f"{ROOT}/teleop_frames")
+            return
+        self.goal.show_hidden(False)
+        self.goal.show(q)
+        self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
+        self._draw_goal_frames(self.app.teleop.settings)
+
+    def _draw_goal_frames(self, settings) -> None:
+        path = f"{ROOT}/teleop_frames"
+        self.meshcat.Delete(path)
+        for side, X in settings.goals.items():
+            if settings.hands.get(side) in ("pose", "position", "gaze", "orbit"):
+                for axis, rgba in enumerate((Rgba(0.9, 0.1, 0.1, 1), Rgba(0.1, 0.8, 0.1, 1), Rgba(0.1, 0.3, 0.9, 1))):
+                    end = X.translation() + 0.12 * X.rotation().col(axis)
+                    self.meshcat.SetLineSegments(f"{path}/{side}/{'xyz'[axis]}", X.translation().reshape(3, 1),
+                                                 end.reshape(3, 1), 4.0, rgba)
+
+    # -- plans ----------------------------------------------------------------------------------
+    def _on_plan(self, plan: Plan) -> None:
+        if plan.state is PlanState.CANDIDATE:
+            self.load_plan(plan)
+        elif plan.state.terminal and plan is self.playback_plan:
+            self.plan_ghost.show_hidden(True)
+
+    def load_plan(self, plan: Plan) -> None:
+        """Shows a plan: footsteps drawn, or a joint plan ready to play on the ghost."""
+        self.playback_plan = plan
+        if plan.kind == "footsteps" and plan.footsteps is not None:
+            draw_footsteps(self.meshcat, plan.footsteps, f"{ROOT}/footsteps")
+            self.playback = None
+            return
+        state = self.app.robot_link.state()
+        if plan.trajectory is None or state is None:
+            return
+        q_start = self.robot.q_from_state(state)
+        self.playback = PlanPlayback.from_message(self.plan_ghost, q_start, plan.trajectory)
+        self.plan_ghost.show_hidden(False)
+        self.playback.show_at(0.0)
+
+    def show_plan_at(self, t: float) -> None:
+        if self.playback is not None:
+            self.plan_ghost.show_hidden(False)
+            self.playback.show_at(t)
+
+    def hide_plan(self) -> None:
+        self.plan_ghost.show_hidden(True)
+        self.meshcat.Delete(f"{ROOT}/footsteps")
+
+    # -- Meshcat sliders for the selected affordance -----------------------------------------
+    def edit_with_sliders(self, affordance: Affordance | None) -> None:
+        """Puts x, y, z and yaw sliders for ``affordance`` in Meshcat's panel
+        (None removes them); moving one moves the affordance everywhere."""
+        for name in self._slider_values:
+            self.meshcat.DeleteSlider(f"affordance {name}")
+        self._slider_values = {}
+        self.slider_target = affordance
+        if affordance is None:
+            return
+        x, y, z = affordance.pose().translation()
+        yaw = float(RollPitchYaw(affordance.pose().rotation()).yaw_angle())
+        for name, value, span, step in (("x", x, 3.0, 0.005), ("y", y, 3.0, 0.005), ("z", z, 2.0, 0.005),
+                                        ("yaw", yaw, np.pi, 0.01)):
+            low, high = (-np.pi, np.pi) if name == "yaw" else (value - span, value + span)
+            self.meshcat.AddSlider(f"affordance {name}", low, high, step, value)
+            self._slider_values[name] = self.meshcat.GetSliderValue(f"affordance {name}")
+
+    def _poll_sliders(self) -> None:
+        target = self.slider_target
+        if target is None or not self._slider_values:
+            return
+        if target.model is None:  # removed meanwhile
+            self.edit_with_sliders(None)
+            return
+        now = {name: self.meshcat.GetSliderValue(f"affordance {name}") for name in self._slider_values}
+        if all(abs(now[n] - self._slider_values[n]) < 1e-9 for n in now):
+            self._follow(target)
+            return
+        X = target.pose()
+        rpy = RollPitchYaw(X.rotation())
+        moved = RigidTransform(RollPitchYaw(rpy.roll_angle(), rpy.pitch_angle(), now["yaw"]),
+                               [now["x"], now["y"], now["z"]])
+        self._slider_values = now
+        target.set_pose(moved)
+
+    def _follow(self, target: Affordance) -> None:
+        """Sliders follow the affordance when it moved elsewhere."""
+        X = target.pose()
+        values = dict(zip(("x", "y", "z"), X.translation()))
+        values["yaw"] = float(RollPitchYaw(X.rotation()).yaw_angle())
+        for name, value in values.items():
+            if abs(value - self._slider_values[name]) > 1e-6:
+                self.meshcat.SetSliderValue(f"affordance {name}", value)
+                self._slider_values[name] = self.meshcat.GetSliderValue(f"affordance {name}")
+
+
+__all__ = ["OperatorScene", "SLIDERS"]
