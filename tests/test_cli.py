@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import signal
 import subprocess
@@ -15,7 +16,8 @@ import pytest
 from drake_director.cli import make_parser, main
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["planner", "--help"], ["demo", "--help"]])
+@pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["planner", "--help"], ["ui", "--help"],
+                                  ["demo", "--help"]])
 def test_every_subcommand_has_help(argv, capsys):
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -29,7 +31,7 @@ def test_every_subcommand_has_help(argv, capsys):
 def test_subcommands_are_listed():
     parser = make_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
-    assert {"sim", "planner", "demo"} <= set(sub.choices)
+    assert {"sim", "planner", "ui", "demo"} <= set(sub.choices)
 
 
 def test_a_bad_scenario_exits_2_with_one_clear_line(tmp_path, capsys):
@@ -63,16 +65,38 @@ def read_until(proc, pattern: str, timeout: float) -> re.Match:
     raise AssertionError(f"no line matching {pattern!r} in:\n{''.join(seen)}")
 
 
-def test_demo_serves_meshcat_and_stops_all_its_processes(lcm_sandbox):
+def test_the_ui_needs_a_display_and_says_so(monkeypatch, capsys):
+    for var in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"):
+        monkeypatch.delenv(var, raising=False)
+    assert main(["ui", "--lcm-url", "memq://", "--duration", "1"]) == 2
+    assert "no display" in capsys.readouterr().err
+
+
+def test_the_ui_runs_offscreen_for_a_duration_and_exits_0():
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
+    done = subprocess.run([sys.executable, "-m", "drake_director", "ui", "--scenario", "empty", "--sequence",
+                           "reach_and_grasp", "--duration", "2", "--lcm-url", "memq://"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert re.search(r"drake-director ui: atlas, instance \w+; meshcat: http://127\.0\.0\.1:\d+", done.stdout)
+    assert "stopped after" in done.stdout
+
+
+@pytest.mark.parametrize("ui", [False, True], ids=["headless", "with-ui"])
+def test_demo_serves_meshcat_and_stops_all_its_processes(lcm_sandbox, ui, monkeypatch):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    if ui:
+        env["QT_QPA_PLATFORM"] = "offscreen"
     proc = subprocess.Popen([sys.executable, "-m", "drake_director", "demo", "valve"],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     try:
-        url = read_until(proc, r"meshcat: (http://127\.0\.0\.1:\d+)", 120).group(1)
+        prefix = r"\[ui\] drake-director ui: .*" if ui else r"\[sim\] .*"
+        url = read_until(proc, prefix + r"meshcat: (http://127\.0\.0\.1:\d+)", 120).group(1)
         with urllib.request.urlopen(url, timeout=10) as response:
             assert response.status == 200
             assert b"meshcat" in response.read().lower()
         children = psutil.Process(proc.pid).children(recursive=True)
-        assert children, "the demo started no process"
+        assert len(children) == (3 if ui else 2), [c.cmdline() for c in children]
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=60) == 0
         gone, alive = psutil.wait_procs(children, timeout=10)

@@ -4,8 +4,6 @@ messages it would send the browser)."""
 
 from __future__ import annotations
 
-import struct
-
 import numpy as np
 import pytest
 from pydrake.geometry import Meshcat, MeshcatParams
@@ -14,15 +12,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from drake_director.core.affordance_manager import AffordanceManager
 from drake_director.core.object_model import ObjectModel
 from drake_director.ui.meshcat_scene import AffordanceDrawing
-
-
-def sent_transform(meshcat: Meshcat, path: str) -> np.ndarray:
-    """The 4x4 of Meshcat's packed set_transform message (msgpack: 16 float64)."""
-    packed = meshcat._GetPackedTransform(path)
-    start = packed.index(b"matrix\xdc\x00\x10") + len(b"matrix\xdc\x00\x10")
-    values = [struct.unpack(">d", packed[start + 9 * k + 1:start + 9 * k + 9])[0] for k in range(16)]
-    assert all(packed[start + 9 * k] == 0xCB for k in range(16))
-    return np.array(values).reshape(4, 4).T  # column-major
+from meshcat_helpers import sent_transform
 
 
 @pytest.fixture(scope="module")

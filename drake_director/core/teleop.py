@@ -64,6 +64,7 @@ class Teleop:
         self._wake = threading.Condition(self._lock)
         self._pending: tuple[str, RigidTransform] | None = None
         self._closed = False
+        self._busy = False
         self.ghost_q: np.ndarray | None = None
         self.drag_error = 0.0
         self.last_request: IkRequest | None = None
@@ -211,22 +212,26 @@ class Teleop:
                     return
                 side, X = self._pending
                 self._pending = None
+                self._busy = True
             try:
                 with self._kinematics_lock:
                     q, self.drag_error = self._drag_for(side).update(self._ghost_seed(), X)
             except Exception as e:  # noqa: BLE001 - reported to the operator, the worker lives on
                 self._emit("error", f"teleop drag: {e}")
-                continue
-            self.ghost_q = q
-            self._emit("ghost", q)
+                q = None
+            if q is not None:
+                self.ghost_q = q
+                self._emit("ghost", q)
+            with self._lock:
+                self._busy = False
 
     def idle(self, timeout: float = 2.0) -> bool:
-        """Waits until the drag worker has taken every update (tests, scripts)."""
+        """Waits until the drag worker has drawn every update (tests, scripts)."""
         import time
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             with self._lock:
-                if self._pending is None:
+                if self._pending is None and not self._busy:
                     return True
             time.sleep(0.002)
         return False

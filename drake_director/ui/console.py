@@ -11,10 +11,23 @@ from __future__ import annotations
 import code
 import contextlib
 import io
+import sys
+import traceback
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import QLineEdit, QPlainTextEdit, QVBoxLayout, QWidget
+
+
+class _Interpreter(code.InteractiveInterpreter):
+    """Tracebacks go to the console pane, whatever sys.excepthook is."""
+
+    def showtraceback(self) -> None:
+        kind, value, tb = sys.exc_info()
+        self.write("".join(traceback.format_exception(kind, value, tb.tb_next if tb else None)))
+
+    def showsyntaxerror(self, filename=None, **kwargs) -> None:
+        self.write("".join(traceback.format_exception_only(*sys.exc_info()[:2])))
 
 
 class _Input(QLineEdit):
@@ -34,7 +47,7 @@ class _Input(QLineEdit):
 class Console(QWidget):
     def __init__(self, namespace: dict, parent: QWidget | None = None):
         super().__init__(parent)
-        self.interpreter = code.InteractiveInterpreter(namespace)
+        self.interpreter = _Interpreter(namespace)
         self.namespace = namespace
         self.output = QPlainTextEdit()
         self.output.setReadOnly(True)

@@ -178,6 +178,7 @@ class PlaybackPanel(QWidget):
             self.say(str(e), error=True)
             return
         self.say(done)
+        self._refresh()
 
     def approve(self) -> None:
         if self.plan is not None:
