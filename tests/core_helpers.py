@@ -28,6 +28,14 @@ class CoreRig:
         self.sim.advance(seconds)
         self.app.sync.process_pending()
 
+    def answer(self, future, wall_limit: float = 120.0):
+        """A planner future's result, stepping the sim (whose pump delivers it)."""
+        deadline = time.monotonic() + wall_limit
+        while not future.done():
+            assert time.monotonic() < deadline, "no planner answer"
+            self.step()
+        return future.result()
+
     def run(self, queue: TaskQueue, sim_limit: float = 60.0, wall_limit: float = 240.0) -> str:
         """Starts (or continues) the queue and steps the sim until it stops."""
         queue.start()

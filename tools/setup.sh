@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-apt_packages=(iproute2 util-linux libusb-1.0-0)  # open3d links libusb
+apt_packages=(iproute2 util-linux libusb-1.0-0 chromium)  # open3d links libusb; chromium: the 3D-view tests
 missing=()
 for pkg in "${apt_packages[@]}"; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
