@@ -95,8 +95,9 @@ def test_demo_serves_meshcat_and_stops_all_its_processes(lcm_sandbox, ui, monkey
         with urllib.request.urlopen(url, timeout=10) as response:
             assert response.status == 200
             assert b"meshcat" in response.read().lower()
-        children = psutil.Process(proc.pid).children(recursive=True)
-        assert len(children) == (3 if ui else 2), [c.cmdline() for c in children]
+        started = psutil.Process(proc.pid).children()
+        assert len(started) == (3 if ui else 2), [c.cmdline() for c in started]
+        children = psutil.Process(proc.pid).children(recursive=True)  # the UI's 3D view and fit worker too
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=60) == 0
         gone, alive = psutil.wait_procs(children, timeout=10)

@@ -2,7 +2,8 @@
 the teleop panel's settings are the constraint set the planner receives and
 its plan plays, is approved and executes; affordances move from the panel,
 the keyboard and Meshcat's sliders, everywhere; the console, long jobs with
-cancel, and the status bar."""
+cancel, and the status bar. The 3D view runs in its own process, as in use;
+the tests ask it what its Meshcat holds."""
 
 from __future__ import annotations
 
@@ -24,7 +25,6 @@ from drake_director.core.app import App  # noqa: E402
 from drake_director.core.plan_lifecycle import PlanState  # noqa: E402
 from drake_director.lcmtypes import planner_request_t, robot_stop_t  # noqa: E402
 from drake_director.planning.ik_messages import ik_request_from_message  # noqa: E402
-from meshcat_helpers import sent_transform  # noqa: E402
 
 
 @pytest.fixture
@@ -53,9 +53,9 @@ def pump(rig, until, sim_limit: float = 20.0, wall_limit: float = 120.0, what: s
         qapp.processEvents()
 
 
-def on_meshcat(rig, fn):
-    host = rig.ui.host
-    return host.call(lambda: fn(host.meshcat))
+def view(rig, op: str, *args):
+    """A question to the 3D view process (what its Meshcat holds)."""
+    return rig.ui.scene.query(op, *args)
 
 
 def test_the_teleop_panel_sends_its_constraint_set_and_the_plan_plays_and_executes(rig):
@@ -78,7 +78,7 @@ def test_the_teleop_panel_sends_its_constraint_set_and_the_plan_plays_and_execut
     # The ghost follows the drag at once (before any full solve): it reaches up and forward.
     ghost_hand = app.teleop.hand_pose("left", app.teleop.ghost_q).translation()
     assert ghost_hand - start.translation() == pytest.approx([0.06, 0.0, 0.06], abs=0.01)
-    pump(rig, lambda: on_meshcat(rig, lambda m: m.HasPath("/drake_director/teleop_frames/left/x")),
+    pump(rig, lambda: view(rig, "has_path", "/drake_director/teleop_frames/left/x"),
          what="teleop goal frame in Meshcat")
     # When the drag settles the full solve goes to the planner: exactly the panel's settings.
     pump(rig, lambda: any(r.kind == "ik" for r in requests), what="teleop request")
@@ -95,11 +95,11 @@ def test_the_teleop_panel_sends_its_constraint_set_and_the_plan_plays_and_execut
     # The playback panel picks the candidate; scrubbing moves the plan ghost's hand.
     playback = window.playback
     pump(rig, lambda: playback.plan is plan, what="plan in the playback panel")
-    rig.ui.host.flush()
-    hand_at_start = on_meshcat(rig, lambda m: sent_transform(m, "/drake_director/plan/atlas/l_hand"))[:3, 3]
+    rig.ui.scene.flush()
+    hand_at_start = view(rig, "transform", "/drake_director/plan/atlas/l_hand")[:3, 3]
     playback.seek(plan.duration())
-    rig.ui.host.flush()
-    hand_at_end = on_meshcat(rig, lambda m: sent_transform(m, "/drake_director/plan/atlas/l_hand"))[:3, 3]
+    rig.ui.scene.flush()
+    hand_at_end = view(rig, "transform", "/drake_director/plan/atlas/l_hand")[:3, 3]
     assert np.linalg.norm(hand_at_end - hand_at_start) > 0.05
     # Execute before approval is refused in words; approve, then execute.
     assert not playback.execute_button.isEnabled()
@@ -133,12 +133,17 @@ def test_affordances_move_from_the_keyboard_and_meshcat_sliders_in_every_instanc
         assert valve.pose().translation() == pytest.approx([1.01, 0.2, 1.11], abs=1e-9)
         assert window.nudge_selected((0.0, 0.0, 0.0), np.radians(10))
         # Meshcat's sliders show the selection; moving one moves the affordance.
-        pump(rig, lambda: rig.ui.scene.slider_target is valve and on_meshcat(
-            rig, lambda m: abs(m.GetSliderValue("affordance x") - 1.01) < 1e-3), what="sliders")
-        on_meshcat(rig, lambda m: m.SetSliderValue("affordance y", -0.4))
+        def slider(name):
+            try:
+                return view(rig, "slider", f"affordance {name}")
+            except RuntimeError:  # not there yet
+                return float("nan")
+        pump(rig, lambda: abs(slider("x") - 1.01) < 1e-3, what="sliders")
+        view(rig, "set_slider", "affordance y", -0.4)
         pump(rig, lambda: abs(valve.pose().translation()[1] + 0.4) < 1e-6, what="slider move")
-        rig.ui.host.flush()
-        drawn = on_meshcat(rig, lambda m: sent_transform(m, f"/drake_director/affordances/{valve.id}"))
+        pump(rig, lambda: np.allclose(view(rig, "transform", f"/drake_director/affordances/{valve.id}"),
+                                      valve.pose().GetAsMatrix4(), atol=1e-9), what="view following")
+        drawn = view(rig, "transform", f"/drake_director/affordances/{valve.id}")
         np.testing.assert_allclose(drawn, valve.pose().GetAsMatrix4(), atol=1e-9)
         # ... and the other instance has it too.
         twin = next(a for a in peer.affordances.affordances() if a.name == "valve")
@@ -146,8 +151,7 @@ def test_affordances_move_from_the_keyboard_and_meshcat_sliders_in_every_instanc
              np.allclose(twin.pose().GetAsMatrix4(), valve.pose().GetAsMatrix4(), atol=1e-9), what="peer update")
         # Moved elsewhere (the peer), the sliders follow.
         twin.set_pose(RigidTransform([0.8, 0.0, 1.0]))
-        pump(rig, lambda: peer.sync.process_pending() or on_meshcat(
-            rig, lambda m: abs(m.GetSliderValue("affordance x") - 0.8) < 1e-3), what="sliders following")
+        pump(rig, lambda: peer.sync.process_pending() or abs(slider("x") - 0.8) < 1e-3, what="sliders following")
         # Nothing selected: a nudge says what to do.
         window.browser.tree.setCurrentItem(None)
         assert not window.nudge_selected((0.01, 0, 0))

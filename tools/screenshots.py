@@ -2,10 +2,11 @@
 """Writes PNGs of the UI's panels (offscreen Qt) to docs/screenshots/.
 
 Usage: python tools/screenshots.py [--out DIR]
-Today: the task panel (the reach_and_grasp sequence asking its first
-question), the scene browser with a fitted valve selected, and the head
-camera view with two clicks. The main window and the Meshcat view join
-them with issue 7.
+The task panel (the reach_and_grasp sequence asking its first question),
+the scene browser with a valve selected, the head camera view with two
+clicks, and, on the valve scenario simulated in this process, the main
+window with a teleop plan in review and the Meshcat 3D view of it in
+headless Chromium (the robot translucent, the teleop goal opaque).
 """
 
 from __future__ import annotations
@@ -96,9 +97,62 @@ def main() -> int:
         view.grab().save(str(written[-1]))
     finally:
         app.close()
+    written += main_window_and_3d_view(qapp, args.out)
     for path in written:
         print(f"wrote {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
     return 0
+
+
+def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
+    import numpy as np
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from drake_director.in_process import InProcessSystem
+    from drake_director.ui.headless_browser import meshcat_page, wait_for_node
+    from drake_director.ui.operator_ui import OperatorUi
+
+    system = InProcessSystem("valve", sensors=True)
+    ui = None
+    try:
+        ui = OperatorUi(system.app)
+        ui.load_sequence("reach_and_grasp")
+        ui.show()
+        plant = system.sim.plant
+        context = plant.GetMyContextFromRoot(system.simulator.get_context())
+        center = plant.GetFrameByName("valve_center").CalcPoseInWorld(context).translation()
+        valve = system.app.affordances.create("ring", "valve", RigidTransform(RotationMatrix.MakeYRotation(-np.pi / 2),
+                                                                              center), radius=0.18)
+        for _ in range(75):  # a camera frame and the first sweep (a half turn takes 6 s)
+            system.advance(0.1)
+            qapp.processEvents()
+        ui.window.browser.select(valve)
+        teleop = ui.window.teleop
+        teleop.hand.setCurrentText("left")
+        for name in ("+x", "+x", "+z", "+z", "+z", "+y"):
+            teleop.nudge(name)
+        teleop.solve()
+        while system.app.teleop.last_plan is None:
+            system.advance(0.02)
+            qapp.processEvents()
+        settle(qapp, 0.3)
+        ui.window.docks["Plan playback"].raise_()
+        ui.window.playback.seek(ui.window.playback.duration() / 2)
+        settle(qapp, 0.3)
+        written = [out / "main_window.png"]
+        ui.window.grab().save(str(written[-1]))
+        ui.scene.query("set_camera", [-0.6, 2.4, 2.1], [0.55, 0.0, 0.9])
+        ui.scene.flush()
+        with meshcat_page(ui.scene.url, width=1200, height=800) as page:
+            wait_for_node(page, f"/drake_director/affordances/{valve.id}")
+            wait_for_node(page, "/drake_director/teleop_goal/atlas/pelvis")
+            page.wait_for_timeout(2000)
+            written.append(out / "meshcat_view.png")
+            page.screenshot(path=str(written[-1]))
+        return written
+    finally:
+        if ui is not None:
+            ui.close()
+        system.close()
 
 
 if __name__ == "__main__":

@@ -15,12 +15,13 @@ import select
 import threading
 import uuid
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Callable, Iterable
 
 import lcm
 
 from drake_director.core.affordance_manager import AffordanceManager
 from drake_director.core.affordance_sync import AffordanceSync
+from drake_director.core.compute import inline
 from drake_director.core.fitting import FitterRegistry
 from drake_director.core.object_model import ObjectModel
 from drake_director.core.plan_lifecycle import PlanManager
@@ -57,6 +58,8 @@ class App:
         self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state)
         self.sensors = SensorLink(self.lcm, robot)
         self.fitters: FitterRegistry = {}
+        self.compute: Callable[..., Any] = inline
+        """Runs the fits' heavy geometry: inline, or a ProcessCompute (the UI's)."""
         if fitters:
             from drake_director.perception.fitters import register
             register(self)

@@ -1,5 +1,7 @@
 """The fits as App fitters: ``app.fitters[name](app, hints) -> FitResult``,
-the form FitAffordance tasks call (off the task loop's thread).
+the form FitAffordance tasks call (off the task loop's thread). The
+geometry itself goes through ``app.compute`` (inline, or in a worker
+process where a UI must not feel open3d holding the GIL).
 
 Each takes the latest LIDAR sweep and camera frame from ``app.sensors`` and
 the operator's hints, and answers with an affordance the scene can hold, or
@@ -54,8 +56,8 @@ def valve(app, hints: dict[str, Any]) -> FitResult:
     clicks = hints.get("clicks")
     if not clicks or len(clicks) != 2:
         raise FitError("click twice on the camera image, on either side of the valve")
-    fit = fit_valve(_cloud(app, hints), _camera(app, hints), _pair(clicks[0], "a click"),
-                    _pair(clicks[1], "a click"))
+    fit = app.compute(fit_valve, _cloud(app, hints), _camera(app, hints), _pair(clicks[0], "a click"),
+                      _pair(clicks[1], "a click"))
     ring = make_affordance("ring", "valve", fit.X_WV, radius=fit.radius)
     return FitResult(ring, fit.coverage, MIN_COVERAGE,
                      f"rim radius {fit.radius:.3f} m, {fit.coverage:.0%} of it seen, RMS {fit.rms * 1e3:.1f} mm",
@@ -72,7 +74,7 @@ def platform(app, hints: dict[str, Any]) -> FitResult:
             raise FitError("no robot state yet: the platform fit needs where the robot stands")
         ik = app.kinematics
         stance = ik.stance_frame(ik.q_from_state(state))
-    fit = fit_platform(_cloud(app, hints), stance)
+    fit = app.compute(fit_platform, _cloud(app, hints), stance)
     board = make_affordance("platform", "platform", fit.X_WP)
     return FitResult(board, float(fit.inliers), float(MIN_INLIERS),
                      f"edge {fit.edge_length:.2f} m seen, {fit.inliers} of {fit.candidates} edge points on it, "
@@ -82,7 +84,7 @@ def platform(app, hints: dict[str, Any]) -> FitResult:
 def door(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_door import fit_door
 
-    fit = fit_door(_cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
+    fit = app.compute(fit_door, _cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
     affordance = make_affordance("door", "door", fit.X_WD, width=fit.width, height=fit.height, hinge=fit.hinge,
                                  handle_height=fit.handle_height, handle_inset=max(fit.handle_inset, 0.0),
                                  handle_standoff=fit.handle_standoff)
@@ -94,7 +96,7 @@ def door(app, hints: dict[str, Any]) -> FitResult:
 def drill(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_drill import MIN_ON_MODEL, fit_drill
 
-    fit = fit_drill(_cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
+    fit = app.compute(fit_drill, _cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
     return FitResult(make_affordance("drill", "drill", fit.X_WD), fit.on_model, MIN_ON_MODEL,
                      f"{fit.on_model:.0%} of {fit.points} points on the model", {"fit": fit})
 
@@ -107,7 +109,7 @@ def _region(hints):
 def support_surfaces(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_surfaces import fit_support_surfaces
 
-    found = fit_support_surfaces(_cloud(app, hints), region=_region(hints))
+    found = app.compute(fit_support_surfaces, _cloud(app, hints), region=_region(hints))
     boxes = [make_affordance("box", f"surface {k + 1}", s.X_WB, size=s.size) for k, s in enumerate(found)]
     return FitResult(boxes[0], float(len(found)), 1.0, f"{len(found)} support surface(s), highest "
                      f"{found[0].top_height:.2f} m", {"surfaces": found}, others=boxes[1:])
@@ -116,7 +118,7 @@ def support_surfaces(app, hints: dict[str, Any]) -> FitResult:
 def objects(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_objects import fit_object_hulls
 
-    hulls = fit_object_hulls(_cloud(app, hints), region=_region(hints))
+    hulls = app.compute(fit_object_hulls, _cloud(app, hints), region=_region(hints))
     made = [make_affordance("convex_hull", f"object {k + 1}", h.X_WB,
                             points=tuple(tuple(map(float, v)) for v in h.vertices)) for k, h in enumerate(hulls)]
     return FitResult(made[0], float(len(hulls)), 1.0, f"{len(hulls)} object(s)", {"hulls": hulls}, others=made[1:])

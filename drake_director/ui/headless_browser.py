@@ -86,4 +86,68 @@ def wait_for_node(page, path: str, timeout_ms: int = 20_000) -> dict:
     return scene_node(page, path)
 
 
-__all__ = ["CHROMIUM_FLAGS", "chromium_path", "meshcat_page", "scene_node", "wait_for_node"]
+@contextlib.contextmanager
+def viewer_process(url: str, timeout: float = 60.0, niceness: int = 0) -> Iterator:
+    """A headless Chromium showing ``url`` in a process of its own (as an
+    operator's browser is): Playwright's event loop stays off the caller's
+    threads; ``niceness`` lowers its priority (its software WebGL renders
+    continuously). Ends when the block does."""
+    import subprocess
+    import sys
+
+    nice = ["nice", "-n", str(niceness)] if niceness else []
+    proc = subprocess.Popen([*nice, sys.executable, "-m", "drake_director.ui.headless_browser", url],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        if not line.startswith("viewing"):
+            raise RuntimeError(f"the headless viewer did not start (it said {line!r})")
+        if niceness:
+            _lower_sessions(proc.pid, niceness)
+        yield proc
+    finally:
+        proc.stdin.close()
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def _lower_sessions(pid: int, niceness: int) -> None:
+    """Chromium starts in a session of its own, and Linux schedules each
+    session's group fairly against the others whatever its processes'
+    nice values: lower the groups' priority too (/proc/PID/autogroup)."""
+    import os
+
+    import psutil
+
+    sessions = {os.getsid(0)}  # not our own session's group
+    for child in psutil.Process(pid).children(recursive=True):
+        try:
+            sid = os.getsid(child.pid)
+            if sid in sessions:
+                continue
+            sessions.add(sid)
+            with open(f"/proc/{child.pid}/autogroup", "w") as f:
+                f.write(str(niceness))
+        except (OSError, psutil.Error):
+            continue  # no autogroups on this kernel, or the process is gone
+
+
+def _main(argv: list[str]) -> int:
+    import sys
+
+    with meshcat_page(argv[0]) as page:
+        print("viewing", argv[0], flush=True)
+        sys.stdin.read()  # until the parent closes our stdin
+        page.title()
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(_main(sys.argv[1:]))
+
+
+__all__ = ["CHROMIUM_FLAGS", "chromium_path", "meshcat_page", "scene_node", "viewer_process", "wait_for_node"]

@@ -54,7 +54,7 @@ class MainWindow(QMainWindow):
         self.setWindowTitle(f"drake-director: {app.robot.name}")
 
         # -- centre: Meshcat URL and the head camera --------------------------------------
-        self.url = QLineEdit(scene.host.url)
+        self.url = QLineEdit(scene.url)
         self.url.setReadOnly(True)
         self.open_button = QPushButton("Open 3D view")
         self.open_button.clicked.connect(self.open_meshcat)
@@ -162,7 +162,7 @@ class MainWindow(QMainWindow):
         self.rates_label.setText(f"LCM: state {link.rate('state'):.0f} Hz, status {link.rate('status'):.0f} Hz")
 
     def open_meshcat(self) -> None:
-        QDesktopServices.openUrl(QUrl(self.scene.host.url))
+        QDesktopServices.openUrl(QUrl(self.scene.url))
 
     # -- camera and fits -----------------------------------------------------------------------
     def _show_new_frame(self) -> None:
@@ -223,7 +223,7 @@ class MainWindow(QMainWindow):
         return item if isinstance(item, Affordance) else None
 
     def _selection_changed(self) -> None:
-        self.scene.host.post(self.scene.edit_with_sliders, self.selected_affordance(), key="sliders")
+        self.scene.edit_with_sliders(self.selected_affordance())
 
     def nudge_selected(self, translation=(0.0, 0.0, 0.0), yaw: float = 0.0) -> bool:
         """Moves the selected affordance (world translation, yaw about its z)."""

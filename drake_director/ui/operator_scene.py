@@ -21,12 +21,14 @@ from drake_director.core.plan_lifecycle import Plan, PlanState
 from drake_director.sensor_messages import decode_cloud
 from drake_director.ui.meshcat_host import MeshcatHost
 from drake_director.ui.meshcat_scene import AffordanceDrawing
-from drake_director.ui.plan_drawing import PlanPlayback, draw_cloud, draw_footsteps
+from drake_director.ui.plan_drawing import PlanPlayback, decimate_cloud, draw_cloud, draw_footsteps
 from drake_director.ui.robot_drawing import RobotDrawing
 
 ROOT = "/drake_director"
 SLIDERS = ("x", "y", "z", "yaw")
 TELEOP_OPACITY = 0.35
+CLOUD_PIECE = 4000
+"""Points per Meshcat object of a drawn sweep."""
 
 
 class OperatorScene:
@@ -42,7 +44,9 @@ class OperatorScene:
         self.affordances = AffordanceDrawing(app.model, self.meshcat, f"{ROOT}/affordances", run=host.post)
         self.drawn_utime = -1
         self.drawn_at = 0.0
+        self.drawn_at_wall = 0.0
         self.drawn_cloud = -1
+        self._cloud_pieces = 0
         self.playback: PlanPlayback | None = None
         self.playback_plan: Plan | None = None
         self.teleop_active = False
@@ -68,14 +72,23 @@ class OperatorScene:
         self.robot.show_state(state)
         if self.teleop_active:
             self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
-        self.drawn_utime, self.drawn_at = state.utime, time.monotonic()
+        self.drawn_utime, self.drawn_at, self.drawn_at_wall = state.utime, time.monotonic(), time.time()
 
     def _draw_cloud(self) -> None:
+        """A new sweep goes to Meshcat in pieces, one job each: Meshcat packs a
+        big cloud with the GIL held, and a piece at a time keeps the UI's
+        thread from waiting for the whole of it."""
         msg = self.app.sensors.latest_cloud()
         if msg is None or msg.utime == self.drawn_cloud:
             return
-        draw_cloud(self.meshcat, decode_cloud(msg), f"{ROOT}/lidar", max_points=self.max_cloud_points)
         self.drawn_cloud = msg.utime
+        points = decimate_cloud(decode_cloud(msg), self.max_cloud_points)
+        pieces = max(1, -(-len(points) // CLOUD_PIECE))
+        for k, piece in enumerate(np.array_split(points, pieces)):
+            self.host.post(draw_cloud, self.meshcat, piece, f"{ROOT}/lidar/{k}", key=("cloud", k))
+        for k in range(pieces, self._cloud_pieces):
+            self.host.post(self.meshcat.Delete, f"{ROOT}/lidar/{k}", key=("cloud", k))
+        self._cloud_pieces = pieces
 
     # -- teleop -------------------------------------------------------------------------------
     def _on_teleop(self, kind: str, value) -> None:
@@ -110,12 +123,42 @@ class OperatorScene:
     # -- plans ----------------------------------------------------------------------------------
     def _on_plan(self, plan: Plan) -> None:
         if plan.state is PlanState.CANDIDATE:
-            self.load_plan(plan)
-        elif plan.state.terminal and plan is self.playback_plan:
+            self._load_plan(plan)
+        elif plan.state.terminal and self.playback_plan is not None and plan.plan_id == self.playback_plan.plan_id:
             self.plan_ghost.show_hidden(True)
+
+    # -- the view's interface (any thread: each posts to Meshcat's) -------------------------
+    @property
+    def url(self) -> str:
+        return self.host.url
 
     def load_plan(self, plan: Plan) -> None:
         """Shows a plan: footsteps drawn, or a joint plan ready to play on the ghost."""
+        self.host.post(self._load_plan, plan, key="plan")
+
+    def show_plan_at(self, t: float) -> None:
+        self.host.post(self._show_plan_at, t, key="plan_time")
+
+    def hide_plan(self) -> None:
+        self.host.post(self._hide_plan, key="plan_time")
+
+    def edit_with_sliders(self, affordance: Affordance | None) -> None:
+        """Puts x, y, z and yaw sliders for ``affordance`` in Meshcat's panel
+        (None removes them); moving one moves the affordance everywhere."""
+        self.host.post(self._edit_with_sliders, affordance, key="sliders")
+
+    def query(self, op: str, *args):
+        """What Meshcat holds (for tests and tools): "has_path" path,
+        "transform" path (the 4x4 last sent), "slider" name, "set_slider"
+        name value, "drawn" (the last drawn state's utime), "set_camera"
+        position target, "errors"."""
+        return self.host.call(run_query, self, op, *args)
+
+    def flush(self) -> None:
+        self.host.flush()
+
+    # -- on Meshcat's thread ----------------------------------------------------------------
+    def _load_plan(self, plan: Plan) -> None:
         self.playback_plan = plan
         if plan.kind == "footsteps" and plan.footsteps is not None:
             draw_footsteps(self.meshcat, plan.footsteps, f"{ROOT}/footsteps")
@@ -129,19 +172,17 @@ class OperatorScene:
         self.plan_ghost.show_hidden(False)
         self.playback.show_at(0.0)
 
-    def show_plan_at(self, t: float) -> None:
+    def _show_plan_at(self, t: float) -> None:
         if self.playback is not None:
             self.plan_ghost.show_hidden(False)
             self.playback.show_at(t)
 
-    def hide_plan(self) -> None:
+    def _hide_plan(self) -> None:
         self.plan_ghost.show_hidden(True)
         self.meshcat.Delete(f"{ROOT}/footsteps")
 
     # -- Meshcat sliders for the selected affordance -----------------------------------------
-    def edit_with_sliders(self, affordance: Affordance | None) -> None:
-        """Puts x, y, z and yaw sliders for ``affordance`` in Meshcat's panel
-        (None removes them); moving one moves the affordance everywhere."""
+    def _edit_with_sliders(self, affordance: Affordance | None) -> None:
         for name in self._slider_values:
             self.meshcat.DeleteSlider(f"affordance {name}")
         self._slider_values = {}
@@ -161,7 +202,7 @@ class OperatorScene:
         if target is None or not self._slider_values:
             return
         if target.model is None:  # removed meanwhile
-            self.edit_with_sliders(None)
+            self._edit_with_sliders(None)
             return
         now = {name: self.meshcat.GetSliderValue(f"affordance {name}") for name in self._slider_values}
         if all(abs(now[n] - self._slider_values[n]) < 1e-9 for n in now):
@@ -185,4 +226,35 @@ class OperatorScene:
                 self._slider_values[name] = self.meshcat.GetSliderValue(f"affordance {name}")
 
 
-__all__ = ["OperatorScene", "SLIDERS"]
+def run_query(scene: "OperatorScene", op: str, *args):
+    """One of OperatorScene.query's questions, on Meshcat's thread."""
+    meshcat = scene.meshcat
+    if op == "has_path":
+        return meshcat.HasPath(*args)
+    if op == "transform":
+        return packed_transform_matrix(meshcat._GetPackedTransform(*args))
+    if op == "slider":
+        return meshcat.GetSliderValue(*args)
+    if op == "set_slider":
+        return meshcat.SetSliderValue(*args)
+    if op == "drawn":
+        return scene.drawn_utime
+    if op == "set_camera":
+        return meshcat.SetCameraPose(*args)
+    if op == "errors":
+        return list(scene.host.errors)
+    raise ValueError(f"unknown query '{op}'")
+
+
+def packed_transform_matrix(packed: bytes) -> np.ndarray:
+    """The 4x4 of a packed Meshcat set_transform message (msgpack: 16 float64)."""
+    import struct
+    marker = b"matrix\xdc\x00\x10"
+    start = packed.index(marker) + len(marker)
+    if any(packed[start + 9 * k] != 0xCB for k in range(16)):
+        raise ValueError("not a set_transform message of 16 doubles")
+    values = [struct.unpack(">d", packed[start + 9 * k + 1:start + 9 * k + 9])[0] for k in range(16)]
+    return np.array(values).reshape(4, 4).T  # column-major
+
+
+__all__ = ["OperatorScene", "SLIDERS", "packed_transform_matrix", "run_query"]

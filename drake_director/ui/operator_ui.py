@@ -8,13 +8,19 @@ Qt until the windows close, SIGINT/SIGTERM, or ``duration``.
 
 from __future__ import annotations
 
+import gc
+import importlib
 import os
 import signal
 import sys
 import time
 from dataclasses import dataclass, field
 
+from drake_director.core.compute import ProcessCompute, inline
 from drake_director.robot_config import RobotConfig
+
+FIT_MODULES = tuple(f"drake_director.perception.{m}" for m in
+                    ("fit_valve", "fit_platform", "fit_door", "fit_drill", "fit_surfaces", "fit_objects"))
 
 
 @dataclass
@@ -34,9 +40,12 @@ def has_display() -> bool:
 
 
 class OperatorUi:
-    """The views of one App. Build it on the Qt thread; ``close`` ends them."""
+    """The views of one App. Build it on the Qt thread; ``close`` ends them.
+    The 3D view runs in a process of its own (ViewProcess); ``view_in_process``
+    draws it on a thread of this process instead (a quicker start, for tests
+    that read Meshcat directly)."""
 
-    def __init__(self, app, *, meshcat_port: int | None = None, host=None):
+    def __init__(self, app, *, meshcat_port: int | None = None, view_in_process: bool = False):
         from drake_director.planning.joint_plans import load_postures
         from drake_director.ui.main_window import MainWindow
         from drake_director.ui.meshcat_host import MeshcatHost
@@ -44,14 +53,30 @@ class OperatorUi:
         from drake_director.ui.task_panel import TaskPanel
 
         self.app = app
-        self.host = host or MeshcatHost(meshcat_port)
-        self.scene = OperatorScene(app, self.host)
+        # The fits' geometry runs in a worker process (open3d holds the GIL while it
+        # works, which would freeze this UI); their modules load here, before any window.
+        for module in FIT_MODULES:
+            importlib.import_module(module)
+        self.compute = ProcessCompute(preload=FIT_MODULES)
+        app.compute = self.compute
+        if view_in_process:
+            self.host = MeshcatHost(meshcat_port)
+            self.scene = OperatorScene(app, self.host)
+        else:
+            from drake_director.ui.view_process import ViewProcess
+            self.host = None
+            self.scene = ViewProcess(app, meshcat_port)
         self.task_panel = TaskPanel(app)
         path = app.robot.postures_path()
         postures = list(load_postures(path, app.robot.joint_names)) if path is not None else []
         self.window = MainWindow(app, self.scene, task_panel=self.task_panel, postures=postures)
         self.window.resize(1400, 900)
         self.task_panel.resize(1100, 650)
+        # Everything built so far lives as long as the UI: leave it out of the
+        # cyclic collector, whose full passes over pydrake, open3d and Qt's
+        # objects would otherwise stop every thread for tens of milliseconds.
+        gc.collect()
+        gc.freeze()
 
     def load_sequence(self, name: str):
         queue = self.app.load_task_sequence(name)
@@ -66,7 +91,10 @@ class OperatorUi:
         self.task_panel.close()
         self.window.close()
         self.scene.close()
-        self.host.close()
+        if self.host is not None:
+            self.host.close()
+        self.app.compute = inline
+        self.compute.close()
 
 
 def robot_of_scenario(scenario: str) -> RobotConfig:
@@ -96,7 +124,7 @@ def run_ui(options: UiOptions) -> int:
         for name in options.sequences:
             ui.load_sequence(name)
         ui.show()
-        print(f"drake-director ui: {robot.name}, instance {app.instance_id}; meshcat: {ui.host.url}", flush=True)
+        print(f"drake-director ui: {robot.name}, instance {app.instance_id}; meshcat: {ui.scene.url}", flush=True)
         for s in (signal.SIGINT, signal.SIGTERM):
             signal.signal(s, lambda *_: qapp.quit())
         wake = QTimer()  # lets Python run its signal handlers while Qt waits

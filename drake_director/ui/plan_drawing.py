@@ -59,15 +59,22 @@ def draw_footsteps(meshcat: Meshcat, msg, path: str = "/drake_director/footsteps
         meshcat.SetTransform(f"{path}/{k}", X @ RigidTransform([0.04, 0.0, FOOT_SIZE[2] / 2]))
 
 
-def draw_cloud(meshcat: Meshcat, points: np.ndarray, path: str = "/drake_director/lidar", *,
-               max_points: int = 60_000, seed: int = 0, rgba: Rgba = Rgba(0.2, 0.8, 0.3, 1.0)) -> int:
-    """A sweep (N x 3, world) drawn with at most ``max_points`` points (an even
-    random subset: the browser stays responsive). Returns how many were drawn."""
+def decimate_cloud(points: np.ndarray, max_points: int = 60_000, seed: int = 0) -> np.ndarray:
+    """The finite points of a sweep (N x 3), at most ``max_points`` of them
+    (an even random subset, so the browser stays responsive)."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     points = points[np.all(np.isfinite(points), axis=1)]
     if len(points) > max_points:
         keep = np.random.default_rng(seed).choice(len(points), max_points, replace=False)
         points = points[np.sort(keep)]
+    return points
+
+
+def draw_cloud(meshcat: Meshcat, points: np.ndarray, path: str = "/drake_director/lidar", *,
+               max_points: int = 60_000, seed: int = 0, rgba: Rgba = Rgba(0.2, 0.8, 0.3, 1.0)) -> int:
+    """A sweep (N x 3, world) drawn with at most ``max_points`` points (see
+    decimate_cloud). Returns how many were drawn."""
+    points = decimate_cloud(points, max_points, seed)
     cloud = PointCloud(len(points), Fields(BaseField.kXYZs))
     cloud.mutable_xyzs()[:] = points.T
     meshcat.SetObject(path, cloud, point_size=0.01, rgba=rgba)

@@ -29,8 +29,8 @@ SPEEDS = ("0.25x", "0.5x", "1x", "2x", "4x")
 
 
 class PlaybackPanel(QWidget):
-    """``scene``: the OperatorScene (draws on Meshcat's thread); ``by``: who
-    approves, for the plan's record."""
+    """``scene``: the 3D view (an OperatorScene or a ViewProcess); ``by``:
+    who approves, for the plan's record."""
 
     def __init__(self, app, scene, parent: QWidget | None = None, by: str = "operator"):
         super().__init__(parent)
@@ -109,7 +109,7 @@ class PlaybackPanel(QWidget):
         self.scrub.setValue(0)
         self.scrub.blockSignals(False)
         if self.plan is not None:
-            self.scene.host.post(self.scene.load_plan, self.plan)
+            self.scene.load_plan(self.plan)
         self._refresh()
 
     def _refresh(self) -> None:
@@ -140,7 +140,7 @@ class PlaybackPanel(QWidget):
     def _scrubbed(self, _value: int) -> None:
         t = self.plan_time()
         self.time_label.setText(f"{t:.2f} s")
-        self.scene.host.post(self.scene.show_plan_at, t, key="plan_time")
+        self.scene.show_plan_at(t)
 
     def toggle_play(self) -> None:
         (self.pause if self._timer.isActive() else self.play)()

@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""UI responsiveness: the longest UI-thread stall while the planner and the
+fits work, and the latency from a robot state's publication to its drawing
+in Meshcat. Runs inside the LCM sandbox (it enters it by itself).
+
+Stall: the sim (valve, sensors on) and the planner run as their own
+processes, as in the demo; this process is the operator: the main window
+and task panel (offscreen Qt) with a Chromium page on its 3D view. For
+``duration`` seconds an operator script nudges the teleop goal (drag
+worker), asks for full teleop solves and reach and footstep plans, plays
+the newest plan on the ghost, and runs a support-surface fit as a job,
+while camera frames and LIDAR sweeps arrive and are drawn. A 2 ms Qt timer
+measures how late the UI thread serves it; its worst lateness is the stall.
+
+Latency: a stand-in robot in this process publishes robot states at 250 Hz
+(utime = the wall clock, arm joints moving) over the sandbox's multicast;
+each state the 3D view reports drawn gives one sample: the wall time of its
+drawing minus its utime (LCM, the App's pump, the stream to the view
+process at 60 Hz, and the draw).
+
+JSON keys: max_ui_stall_ms, ui_stall_p99_ms, state_to_meshcat_ms (median),
+state_to_meshcat_p95_ms, and the counts of what ran.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+def start_robot_side() -> list[subprocess.Popen]:
+    sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", "valve"]
+    planner = [sys.executable, "-m", "drake_director", "planner"]
+    return [subprocess.Popen(["nice", "-n", "10", *argv], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+            for argv in (sim, planner)]
+
+
+def stall_phase(qapp, duration: float) -> dict:
+    import numpy as np
+    from PySide6.QtCore import QTimer
+
+    from drake_director.core.app import App
+    from drake_director.ui.headless_browser import viewer_process
+    from drake_director.ui.operator_ui import OperatorUi, robot_of_scenario
+
+    processes = start_robot_side()
+    app = App(robot_of_scenario("valve"))
+    ui = OperatorUi(app)
+    counts = {"teleop_nudges": 0, "teleop_solves": 0, "reach_plans": 0, "footstep_plans": 0, "fits": 0,
+              "plans_answered": 0}
+    try:
+        ui.load_sequence("reach_and_grasp")
+        ui.show()
+        app.robot_link.wait_for_state(120.0)
+        with viewer_process(ui.scene.url, niceness=10):
+            lateness: list[float] = []
+            last = [time.perf_counter()]
+            period = 0.002
+
+            big: list[tuple[float, float]] = []
+
+            def tick():
+                now = time.perf_counter()
+                lateness.append(max(0.0, now - last[0] - period) * 1000.0)
+                if lateness[-1] > 20.0:
+                    big.append((round(now - started[0], 2), round(lateness[-1], 1)))
+                last[0] = now
+            started = [time.perf_counter()]
+            probe = QTimer()
+            probe.setInterval(int(period * 1000))
+            probe.timeout.connect(tick)
+            window = ui.window
+            futures = []
+
+            def operator_step(k: int):
+                state = app.robot_link.state()
+                window.teleop.nudge("+z" if (k // 4) % 2 == 0 else "-z")
+                counts["teleop_nudges"] += 1
+                if k % 4 == 3:
+                    window.teleop.solve()
+                    counts["teleop_solves"] += 1
+                if k % 4 == 1:
+                    X = app.teleop.hand_pose("right")
+                    from pydrake.math import RigidTransform
+                    futures.append(app.planner.reach(state, "right", RigidTransform(
+                        X.rotation(), X.translation() + [0.1, 0.0, 0.15])))
+                    counts["reach_plans"] += 1
+                if k % 8 == 5:
+                    futures.append(app.planner.footsteps(state, [1.5, 0.0], 0.0))
+                    counts["footstep_plans"] += 1
+                if k % 6 == 2 and app.sensors.latest_cloud() is not None:
+                    window.jobs.start("surfaces", lambda cancel: app.fitters["support_surfaces"](app, {}),
+                                      lambda result, error: counts.__setitem__("fits", counts["fits"] + 1))
+                if not window.playback._timer.isActive() and window.playback.plan is not None:
+                    window.playback.loop.setChecked(True)
+                    window.playback.play()
+
+            operator = QTimer()
+            operator.setInterval(250)
+            step = [0]
+            operator.timeout.connect(lambda: (operator_step(step[0]), step.__setitem__(0, step[0] + 1)))
+            # Let the first camera frame and sweep arrive before measuring; then
+            # measure in Qt's own event loop, as the UI runs.
+            QTimer.singleShot(7000, lambda: qapp.exit(0))  # exit, not quit: quit closes the windows
+            qapp.exec()
+            last[0] = started[0] = time.perf_counter()
+            probe.start()
+            operator.start()
+            QTimer.singleShot(int(1000 * duration), lambda: qapp.exit(0))
+            qapp.exec()
+            probe.stop()
+            operator.stop()
+            counts["plans_answered"] = sum(1 for f in futures if f.done())
+            counts["view_errors"] = len(ui.scene.errors)
+        print(f"bench_ui: UI stalls over 20 ms (s into the run, ms): {big}", file=sys.stderr)
+        lateness.sort()
+        return {"max_ui_stall_ms": round(lateness[-1], 2),
+                "ui_stall_p99_ms": round(float(np.percentile(lateness, 99)), 2), **counts}
+    finally:
+        ui.close()
+        app.close()
+        for proc in processes:
+            proc.terminate()
+        for proc in processes:
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
+def latency_phase(qapp, duration: float) -> dict:
+    import numpy as np
+
+    from drake_director.core.app import App
+    from drake_director.lcm_handle import make_lcm
+    from drake_director.lcmtypes import robot_state_t
+    from drake_director.ui.headless_browser import viewer_process
+    from drake_director.ui.view_process import ViewProcess
+    from drake_director.ui.operator_ui import robot_of_scenario
+
+    robot = robot_of_scenario("valve")
+    app = App(robot, fitters=False)
+    view = ViewProcess(app)
+    stop = threading.Event()
+    samples: list[float] = []
+    q0 = app.kinematics.plant.GetDefaultPositions()
+
+    def robot_loop():
+        handle = make_lcm()
+        names = list(robot.joint_names)
+        positions = [float(q0[app.kinematics.q_index(n)]) for n in names]
+        elbow = names.index(robot.joint_groups["left_arm"][3])
+        k = 0
+        while not stop.is_set():
+            msg = robot_state_t()
+            msg.utime = int(time.time() * 1e6)
+            msg.base_position = list(q0[4:7])
+            msg.base_quaternion = list(q0[:4])
+            msg.num_joints = len(names)
+            msg.joint_name = names
+            positions[elbow] = 0.5 + 0.4 * np.sin(0.01 * k)
+            msg.joint_position = list(positions)
+            msg.joint_velocity = [0.0] * len(names)
+            msg.joint_effort = [0.0] * len(names)
+            handle.publish(robot.channels.state, msg.encode())
+            k += 1
+            time.sleep(0.004)
+
+    def sampler():
+        last = -1
+        while not stop.is_set():
+            utime, at = view.drawn_utime, view.drawn_at_wall
+            if utime > 0 and utime != last:
+                last = utime
+                samples.append((at - utime / 1e6) * 1000.0)
+            time.sleep(0.001)
+    try:
+        with viewer_process(view.url, niceness=10):
+            publisher = threading.Thread(target=robot_loop, daemon=True)
+            publisher.start()
+            time.sleep(1.0)
+            watcher = threading.Thread(target=sampler, daemon=True)
+            watcher.start()
+            time.sleep(duration)
+            stop.set()
+            publisher.join(timeout=5)
+            watcher.join(timeout=5)
+    finally:
+        view.close()
+        app.close()
+    return {"state_to_meshcat_ms": round(statistics.median(samples), 2),
+            "state_to_meshcat_p95_ms": round(float(np.percentile(samples, 95)), 2), "states_drawn": len(samples)}
+
+
+def main() -> int:
+    if os.environ.get("DRAKE_DIRECTOR_LCM_SANDBOX") != "1":
+        sandbox = ROOT / "tools" / "lcm_sandbox.py"
+        return subprocess.call([sys.executable, str(sandbox), sys.executable, str(Path(__file__).resolve()),
+                                *sys.argv[1:]])
+    import argparse
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0, help="seconds of each phase (default 20)")
+    args = parser.parse_args()
+    from PySide6.QtWidgets import QApplication
+    qapp = QApplication.instance() or QApplication([])
+    out = {**stall_phase(qapp, args.duration), **latency_phase(qapp, min(args.duration, 10.0))}
+    out["notes"] = ("stall: worst lateness of a 2 ms UI-thread timer while the planner (own process) and a fit "
+                    "(worker thread) work and sensors arrive; latency: state publication (wall utime) to its "
+                    "drawing in Meshcat, with a Chromium client connected")
+    print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
