@@ -71,6 +71,17 @@ def test_the_browser_scene_has_the_robot_an_affordance_and_a_playing_plan(view):
             q_end[app.kinematics.q_index(name)] = value
         np.testing.assert_allclose(end["position"], app.kinematics.frame_pose(q_end, "l_hand").translation(),
                                    atol=2e-3)
+        # Teleop (Fig. 4): the goal drawn opaque, the robot translucent, the goal frame shown.
+        app.teleop.nudge("left", translation=(0.1, 0.0, 0.1))
+        assert app.teleop.idle()
+        scene.flush()
+        page.wait_for_function("""(() => { let o = viewer.scene.getObjectByName('drake_director').getObjectByName('robot');
+            let m = 1; o.traverse(c => { if (c.material) m = Math.min(m, c.material.opacity); }); return m < 0.5; })()""",
+                               timeout=20_000)
+        goal = wait_for_node(page, "/drake_director/teleop_goal/atlas/l_hand")
+        assert goal["visible"] and goal["opacity"] == 1.0
+        assert scene_node(page, "/drake_director/robot/atlas/l_hand")["opacity"] < 0.5
+        wait_for_node(page, "/drake_director/teleop_frames/left/x")
         # A finished plan's ghost is hidden again.
         scene.hide_plan()
         scene.flush()

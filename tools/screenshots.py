@@ -128,7 +128,8 @@ def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
         ui.window.browser.select(valve)
         teleop = ui.window.teleop
         teleop.hand.setCurrentText("left")
-        for name in ("+x", "+x", "+z", "+z", "+z", "+y"):
+        teleop.step.setValue(0.05)
+        for name in ("+x", "+x", "+z", "+z", "+z", "+z", "+y"):
             teleop.nudge(name)
         teleop.solve()
         while system.app.teleop.last_plan is None:

@@ -10,7 +10,7 @@ where they are called, for scripts and tests that have no UI to keep alive.
 
 from __future__ import annotations
 
-import multiprocessing
+import subprocess
 import threading
 from typing import Any, Callable
 
@@ -58,15 +58,12 @@ class ProcessCompute:
     def __init__(self, preload: tuple[str, ...] = (), niceness: int = 5):
         self._preload, self._niceness = preload, niceness
         self._lock = threading.Lock()
-        self._ctx = multiprocessing.get_context("spawn")  # a fresh interpreter: no threads or Qt inherited
         self._start()
 
     def _start(self) -> None:
-        self._conn, child = self._ctx.Pipe()
-        self._proc = self._ctx.Process(target=_worker, args=(child, self._niceness, self._preload),
-                                       name="drake-director compute", daemon=True)
-        self._proc.start()
-        child.close()
+        from drake_director.child_process import start_child  # a fresh interpreter: no threads or Qt inherited
+        self._proc, self._conn = start_child("drake_director.core.compute:_worker", self._niceness, self._preload,
+                                             name="compute")
 
     def __call__(self, fn: Callable, *args: Any, **kwargs: Any) -> Any:
         with self._lock:
@@ -74,7 +71,7 @@ class ProcessCompute:
                 self._conn.send((fn, args, kwargs))
                 ok, value = self._conn.recv()
             except (EOFError, OSError, BrokenPipeError):
-                self._proc.join(timeout=5)
+                self._proc.wait(timeout=5)
                 self._conn.close()
                 self._start()
                 raise RuntimeError("the fit's worker process died; it has been restarted: run the fit again") \
@@ -84,11 +81,12 @@ class ProcessCompute:
         return value
 
     def close(self) -> None:
-        self._conn.close()
-        self._proc.join(timeout=5)
-        if self._proc.is_alive():
+        self._conn.close()  # the worker's recv ends: it exits
+        try:
+            self._proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
             self._proc.kill()
-            self._proc.join()
+            self._proc.wait()
 
 
 __all__ = ["ProcessCompute", "inline"]

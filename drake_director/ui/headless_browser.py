@@ -20,7 +20,8 @@ CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-
                   "--disable-component-update", "--disable-sync", "--disable-quic"]
 
 # A node of the three.js scene by its Meshcat path: how many things it draws,
-# whether it and every parent are visible, its world matrix (three.js, Y up).
+# whether it and every parent are visible, its least material opacity, its
+# world matrix (three.js, Y up).
 _NODE_JS = """(path) => {
   let o = viewer.scene;
   for (const name of path.split('/').filter(Boolean)) {
@@ -28,11 +29,14 @@ _NODE_JS = """(path) => {
     if (!o) return null;
   }
   o.updateMatrixWorld(true);
-  let drawables = 0;
-  o.traverse(c => { if (c.isMesh || c.isPoints || c.isLine) drawables++; });
+  let drawables = 0, opacity = 1.0;
+  o.traverse(c => {
+    if (c.isMesh || c.isPoints || c.isLine) drawables++;
+    if (c.material && c.material.opacity !== undefined) opacity = Math.min(opacity, c.material.opacity);
+  });
   let visible = true;
   for (let p = o; p; p = p.parent) visible = visible && p.visible;
-  return {drawables: drawables, visible: visible, world: Array.from(o.matrixWorld.elements)};
+  return {drawables: drawables, visible: visible, opacity: opacity, world: Array.from(o.matrixWorld.elements)};
 }"""
 
 
@@ -68,8 +72,8 @@ def meshcat_page(url: str, *, width: int = 1280, height: int = 800, timeout_ms: 
 
 
 def scene_node(page, path: str) -> dict | None:
-    """The node at a Meshcat path, or None: ``drawables``, ``visible`` and
-    ``position`` (Drake's world frame, Z up)."""
+    """The node at a Meshcat path, or None: ``drawables``, ``visible``,
+    ``opacity`` and ``position`` (Drake's world frame, Z up)."""
     node = page.evaluate(_NODE_JS, path)
     if node is None:
         return None

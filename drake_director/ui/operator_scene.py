@@ -58,6 +58,7 @@ class OperatorScene:
         host.every(1.0 / state_rate, self._draw_state)
         host.every(0.5, self._draw_cloud)
         host.every(0.1, self._poll_sliders)
+        host.every(1.0, self._resend_opacity)
 
     def close(self) -> None:
         for disconnect in self._disconnects:
@@ -73,6 +74,12 @@ class OperatorScene:
         if self.teleop_active:
             self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
         self.drawn_utime, self.drawn_at, self.drawn_at_wall = state.utime, time.monotonic(), time.time()
+
+    def _resend_opacity(self) -> None:
+        """A browser that connects later is sent the scene, but not the
+        opacity of meshes drawn before it came: send it again now and then."""
+        self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY if self.teleop_active else 1.0)
+        self.meshcat.SetProperty(self.plan_ghost.prefix, "modulated_opacity", self.plan_ghost.alpha)
 
     def _draw_cloud(self) -> None:
         """A new sweep goes to Meshcat in pieces, one job each: Meshcat packs a

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import copy
 import itertools
-import multiprocessing
+import subprocess
 import threading
 import time
 from concurrent.futures import Future
@@ -185,18 +185,18 @@ class ViewProcess:
     def __init__(self, app, port: int | None = None, *, max_cloud_points: int = 60_000, timeout: float = 120.0,
                  niceness: int = 5):
         self.app = app
-        ctx = multiprocessing.get_context("spawn")
-        self._conn, child = ctx.Pipe()
-        self._proc = ctx.Process(target=_serve, args=(child, app.robot, port, max_cloud_points, niceness),
-                                 name="drake-director 3D view", daemon=True)
-        self._proc.start()
-        child.close()
+        from drake_director.child_process import start_child
+        self._proc, self._conn = start_child("drake_director.ui.view_process:_serve", app.robot, port,
+                                             max_cloud_points, niceness, name="3D view")
         if not self._conn.poll(timeout):
             self._proc.kill()
             raise RuntimeError(f"the 3D view process did not start within {timeout:g} s")
-        first = self._conn.recv()
+        try:
+            first = self._conn.recv()
+        except EOFError:
+            first = ("failed", f"it exited with code {self._proc.wait(timeout=10)}")
         if first[0] != "ready":
-            self._proc.join(timeout=5)
+            self._proc.wait(timeout=10)
             raise RuntimeError(f"the 3D view could not start: {first[1]}")
         self.url: str = first[1]
         self.drawn_utime, self.drawn_at_wall = -1, 0.0
@@ -335,7 +335,7 @@ class ViewProcess:
 
     @property
     def alive(self) -> bool:
-        return self._proc.is_alive()
+        return self._proc.poll() is None
 
     def close(self, timeout: float = 10.0) -> None:
         for disconnect in self._disconnects:
@@ -345,10 +345,11 @@ class ViewProcess:
             self._closed = True
             self._cv.notify()
         self._threads[0].join(timeout=timeout)
-        self._proc.join(timeout=timeout)
-        if self._proc.is_alive():
+        try:
+            self._proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
             self._proc.kill()
-            self._proc.join()
+            self._proc.wait()
         self._conn.close()
 
 
