@@ -41,7 +41,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 def start_robot_side() -> list[subprocess.Popen]:
     sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", "valve"]
     planner = [sys.executable, "-m", "drake_director", "planner"]
-    return [subprocess.Popen(["nice", "-n", "10", *argv], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+    return [subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
             for argv in (sim, planner)]
 
 
@@ -214,9 +214,10 @@ def main() -> int:
     from PySide6.QtWidgets import QApplication
     qapp = QApplication.instance() or QApplication([])
     out = {**stall_phase(qapp, args.duration), **latency_phase(qapp, min(args.duration, 10.0))}
-    out["notes"] = ("stall: worst lateness of a 2 ms UI-thread timer while the planner (own process) and a fit "
-                    "(worker thread) work and sensors arrive; latency: state publication (wall utime) to its "
-                    "drawing in Meshcat, with a Chromium client connected")
+    out["notes"] = ("stall: worst lateness of a 2 ms UI-thread timer while the planner (own process), a fit (the "
+                    "UI's worker process) and teleop work and sensors arrive; latency: state publication (wall "
+                    "utime) to its drawing by the 3D view process, Chromium connected. Headless Chromium's session "
+                    "(software WebGL here, a GPU on an operator's machine) runs at autogroup nice 10")
     print(json.dumps(out))
     return 0
 

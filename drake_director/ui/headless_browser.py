@@ -100,12 +100,19 @@ def viewer_process(url: str, timeout: float = 60.0, niceness: int = 0) -> Iterat
     import sys
 
     nice = ["nice", "-n", str(niceness)] if niceness else []
-    proc = subprocess.Popen([*nice, sys.executable, "-m", "drake_director.ui.headless_browser", url],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-    try:
+    for attempt in range(2):  # Chromium's first start on a loaded machine can time out
+        log = tempfile.TemporaryFile(mode="w+")  # a file, not a pipe: a chatty browser never blocks on it
+        proc = subprocess.Popen([*nice, sys.executable, "-m", "drake_director.ui.headless_browser", url],
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log, text=True)
         line = proc.stdout.readline()
-        if not line.startswith("viewing"):
-            raise RuntimeError(f"the headless viewer did not start (it said {line!r})")
+        if line.startswith("viewing"):
+            break
+        proc.wait(timeout=timeout)
+        log.seek(0)
+        error = log.read().strip().splitlines()
+        if attempt == 1:
+            raise RuntimeError(f"the headless viewer did not start: {error[-1] if error else 'no output'}")
+    try:
         if niceness:
             _lower_sessions(proc.pid, niceness)
         yield proc
