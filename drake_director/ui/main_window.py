@@ -64,7 +64,8 @@ class MainWindow(QMainWindow):
         if "valve" in app.fitters:
             self.fitter.setCurrentText("valve")
         self.fit_name = QLineEdit("valve")
-        self.fit_name.setMaximumWidth(140)
+        self.fit_name.setMinimumWidth(90)
+        self.fit_name.setMaximumWidth(160)
         self.request_button = QPushButton("Request frame")
         self.request_button.clicked.connect(self.request_frame)
         self.fit_button = QPushButton("Fit")
