@@ -30,6 +30,9 @@ def _add_sim(sub) -> None:
     p.add_argument("--meshcat", action="store_true", help="also draw the sim in Meshcat on 127.0.0.1")
     p.add_argument("--meshcat-port", type=int, help="Meshcat port (default: first free from 7000)")
     p.add_argument("--duration", type=_positive_or_zero, help="stop after this many sim seconds")
+    p.add_argument("--valve-trial", type=int, metavar="SEED",
+                   help="place the valve scenario's wall and valve as this randomized trial (height, distance, "
+                   "yaw, sensor noise)")
     p.add_argument("--lcm-url", help="LCM URL (default: $LCM_DEFAULT_URL)")
     p.set_defaults(run=_run_sim)
 
@@ -46,6 +49,7 @@ def _run_sim(args) -> int:
             meshcat_port=args.meshcat_port,
             duration=args.duration,
             lcm_url=args.lcm_url,
+            valve_trial=args.valve_trial,
         )
     )
 

@@ -36,6 +36,8 @@ class SimOptions:
     """Sim seconds to run; None runs until stopped."""
     lcm_url: str | None = None
     """None uses LCM_DEFAULT_URL (or LCM's default)."""
+    valve_trial: int | None = None
+    """A seed: the scenario's wall and valve placed as that randomized trial (valve_scenarios)."""
 
 
 class _StopFlag:
@@ -49,7 +51,12 @@ class _StopFlag:
 def run_sim(options: SimOptions, out=None) -> int:
     """Runs until stopped or ``duration``; returns a process exit code."""
     out = out or sys.stdout
-    scenario = load_scenario(options.scenario, base=options.base)
+    if options.valve_trial is not None:
+        from drake_director.valve_scenarios import randomize_valve
+        scenario, trial = randomize_valve(options.valve_trial, base=options.base, scenario=options.scenario)
+        print(f"drake-director sim: {scenario.description}", file=out, flush=True)
+    else:
+        scenario = load_scenario(options.scenario, base=options.base)
     url = lcm_url(options.lcm_url)
     handle = make_lcm(url)
     meshcat = None
