@@ -116,6 +116,37 @@ def _run_ui(args) -> int:
                             lcm_url=args.lcm_url, duration=args.duration, instance_id=args.instance_id))
 
 
+def _add_report(sub) -> None:
+    p = sub.add_parser(
+        "report",
+        help="per-task timing of a run: robot time versus waiting for the operator",
+        description="Read a run's task-event record (JSON, written by the core: core/task_record.py), print "
+        "per task the time the robot and autonomy worked and the time its prompts waited for the operator, "
+        "and write the timing plot (PNG).",
+    )
+    p.add_argument("record", help="task record file (JSON)")
+    p.add_argument("--plot", help="PNG to write (default: the record's name with .png)")
+    p.set_defaults(run=_run_report)
+
+
+def _run_report(args) -> int:
+    from pathlib import Path
+
+    from drake_director.core.task_record import RecordError, format_report, read_record, task_timing
+    from drake_director.ui.timing_plot import plot_timing
+
+    try:
+        name, records = read_record(args.record)
+    except RecordError as e:
+        print(f"drake-director report: {e}", file=sys.stderr)
+        return 2
+    print(format_report(name, task_timing(records)))
+    if records:
+        plot = Path(args.plot) if args.plot else Path(args.record).with_suffix(".png")
+        print(f"plot: {plot_timing(records, plot, f'task timing of {name}')}")
+    return 0
+
+
 def _add_demo(sub) -> None:
     p = sub.add_parser(
         "demo",
@@ -155,6 +186,7 @@ def make_parser() -> argparse.ArgumentParser:
     _add_sim(sub)
     _add_planner(sub)
     _add_ui(sub)
+    _add_report(sub)
     _add_demo(sub)
     return parser
 

@@ -17,7 +17,7 @@ from drake_director.cli import make_parser, main
 
 
 @pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["planner", "--help"], ["ui", "--help"],
-                                  ["demo", "--help"]])
+                                  ["report", "--help"], ["demo", "--help"]])
 def test_every_subcommand_has_help(argv, capsys):
     with pytest.raises(SystemExit) as info:
         main(argv)

@@ -1,0 +1,70 @@
+"""A run's task-event record: written by the core, read back, and reported
+per task (robot time versus waiting for the operator) with its plot."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import pytest
+
+from drake_director.cli import main
+from drake_director.core.task_library import Delay, UserPrompt
+from drake_director.core.task_loop import TaskLoop
+from drake_director.core.task_queue import TaskQueue
+from drake_director.core.task_record import read_record, task_timing, write_record
+
+
+class Clock:
+    """The queue's clock, moved by the test: timings are exact."""
+
+    def __init__(self):
+        self.now = 1000.0
+
+    def __call__(self):
+        return self.now
+
+
+def test_a_run_is_recorded_and_reported(tmp_path, capsys):
+    clock = Clock()
+    loop = TaskLoop()
+    try:
+        queue = TaskQueue("valve", [UserPrompt(name="approve fit", message="Fit ok?"), Delay(name="walk", seconds=0.0)],
+                          loop, clock=clock)
+        queue.start()
+        deadline = time.monotonic() + 5
+        while queue.prompt is None:
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+        clock.now += 7.5  # the operator thinks for 7.5 s
+        queue.answer("accept", by="operator", prompt_id=queue.prompt.id)
+        while queue.state != "finished":
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+    finally:
+        loop.close()
+    path = write_record(queue, tmp_path / "run.json")
+    name, records = read_record(path)
+    assert name == "valve" and [r.path for r in records] == ["approve fit", "walk"]
+    first, second = task_timing(records)
+    assert first.operator == pytest.approx(7.5) and first.robot == pytest.approx(0.0)
+    assert second.outcome == "succeeded" and second.start == pytest.approx(7.5)
+    assert records[0].prompts[0].resolved_by == "operator"
+    assert main(["report", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "approve fit" in out and "7.50" in out and "waiting for the operator: 100% of the task time" in out
+    plot = tmp_path / "run.png"
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and plot.stat().st_size > 2000
+
+
+@pytest.mark.parametrize("content, error", [
+    ("not json", "not a task record"),
+    (json.dumps({"format": "something else"}), "expected format"),
+    (json.dumps({"format": "drake-director task record 1", "records": [{"path": "x"}]}), "malformed"),
+])
+def test_a_bad_record_is_refused_in_one_line(tmp_path, capsys, content, error):
+    bad = tmp_path / "bad.json"
+    bad.write_text(content)
+    assert main(["report", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and error in err[0]
