@@ -68,3 +68,22 @@ def test_a_bad_record_is_refused_in_one_line(tmp_path, capsys, content, error):
     assert main(["report", str(bad)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and error in err[0]
+
+
+def test_the_run_log_holds_every_message_in_lcm_loggers_format(tmp_path):
+    from drake_director.core.run_log import RunLog, read_log
+    from drake_director.lcm_handle import handle_pending, make_lcm
+    from drake_director.lcmtypes import robot_stop_t
+
+    handle = make_lcm("memq://")
+    log = RunLog(handle, tmp_path / "run.lcmlog")
+    for k in range(5):
+        msg = robot_stop_t()
+        msg.utime, msg.reason = k, f"stop {k}"
+        handle.publish("STOP_COMMAND" if k % 2 else "OTHER", msg.encode())
+    handle_pending(handle)
+    path = log.close()
+    events = read_log(path)
+    assert [c for _, c, _ in events] == ["OTHER", "STOP_COMMAND", "OTHER", "STOP_COMMAND", "OTHER"]
+    assert [robot_stop_t.decode(d).reason for _, _, d in events] == [f"stop {k}" for k in range(5)]
+    assert all(a <= b for (a, _, _), (b, _, _) in zip(events, events[1:])) and log.count == 5
