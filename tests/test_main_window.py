@@ -196,5 +196,6 @@ def test_console_jobs_and_camera_hints(rig, qtbot):
     pump(rig, lambda: app.robot_link.rate("state") > 50, what="state rate")
     window.refresh_status()
     assert window.controller_label.text().startswith("robot: t=")
+    assert "floating" in window.controller_label.text() and "x real time" in window.controller_label.text()
     assert "LCM: state" in window.rates_label.text()
     assert window.url.text().startswith("http://127.0.0.1:")

@@ -10,7 +10,7 @@ import time
 import lcm
 
 from drake_director.lcm_handle import subscribe
-from drake_director.lcmtypes import gripper_command_t, plan_status_t, robot_state_t, robot_stop_t
+from drake_director.lcmtypes import gripper_command_t, plan_status_t, robot_state_t, robot_stop_t, sim_status_t
 from drake_director.robot_config import Channels, RobotConfig
 
 
@@ -22,9 +22,11 @@ class RobotLink:
         self._lock = threading.Lock()
         self._state: robot_state_t | None = None
         self._status: plan_status_t | None = None
+        self._sim_status: sim_status_t | None = None
         self._arrivals: dict[str, collections.deque] = {c: collections.deque(maxlen=200) for c in ("state", "status")}
         subscribe(handle, self._channels.state, self._on_state)
         subscribe(handle, self._channels.plan_status, self._on_status)
+        subscribe(handle, self._channels.sim_status, self._on_sim_status)
 
     def _on_state(self, data: bytes) -> None:
         try:
@@ -43,6 +45,16 @@ class RobotLink:
         with self._lock:
             self._status = msg
             self._arrivals["status"].append(time.monotonic())
+
+    def _on_sim_status(self, data: bytes) -> None:
+        try:
+            self._sim_status = sim_status_t.decode(data)
+        except (ValueError, IndexError):
+            return
+
+    def sim_status(self) -> sim_status_t | None:
+        """The robot side's health (real-time rate, refused commands), or None."""
+        return self._sim_status
 
     def state(self) -> robot_state_t | None:
         """The latest robot state (None until the first arrives)."""

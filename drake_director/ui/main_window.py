@@ -149,8 +149,15 @@ class MainWindow(QMainWindow):
             self.controller_label.setText("robot: no state (is the sim running?)")
             self.controller_label.setStyleSheet("color: #c0392b")
         else:
-            self.controller_label.setText(f"robot: t={state.utime / 1e6:.1f} s")
-            self.controller_label.setStyleSheet("")
+            text = f"robot: t={state.utime / 1e6:.1f} s"
+            sim = link.sim_status()
+            if sim is not None:
+                text += f", {sim.base_mode}, {sim.realtime_rate:.2f}x real time"
+                if sim.commands_rejected:
+                    text += f", {sim.commands_rejected} command(s) refused: {sim.last_rejection}"
+            self.controller_label.setText(text)
+            self.controller_label.setStyleSheet("color: #c0392b" if sim is not None and sim.commands_rejected
+                                                else "")
         if status is None:
             self.plan_label.setText("plan: no status")
         else:
