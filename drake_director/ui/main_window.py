@@ -109,6 +109,7 @@ class MainWindow(QMainWindow):
             self.addDockWidget(area, dock)
             self.docks[name] = dock
         self.tabifyDockWidget(self.docks["Teleop"], self.docks["Plan playback"])
+        self.browser.setMinimumWidth(330)  # room for the property editors' values
         self.docks["Teleop"].raise_()
         view = self.menuBar().addMenu("&View")
         for dock in self.docks.values():
