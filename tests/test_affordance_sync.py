@@ -111,6 +111,17 @@ def test_a_removal_is_versioned_and_a_stale_update_does_not_bring_it_back(peers)
     assert a.affordances() == [] and b.affordances() == []
 
 
+def test_a_removed_frame_is_removed_at_the_peer_too(peers):
+    a, b = peers.join("a"), peers.join("b")
+    valve = a.create("ring", "valve")
+    look = valve.add_frame("look", RigidTransform([0.0, 0.0, 0.5]))
+    peers.settle()
+    assert "look" in b.get("valve").frames()
+    a.model.remove(look)
+    peers.settle()
+    assert "look" not in b.get("valve").frames() and "grasp" in b.get("valve").frames()
+
+
 def test_edits_are_coalesced_to_one_message_per_period(peers):
     a, _ = peers.join("a"), peers.join("b")
     valve = a.create("ring", "valve")

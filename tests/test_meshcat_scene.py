@@ -40,8 +40,10 @@ def test_affordances_are_drawn_moved_resized_hidden_and_removed(meshcat):
     valve.properties.set("radius", 0.25)
     assert meshcat.HasPath(f"{path}/geometry/15") and meshcat.HasPath(f"{path}/frames/pregrasp/z")
     # An operator's frame appears with the affordance.
-    valve.add_frame("look", RigidTransform([0.0, 0.0, 0.5]))
+    look = valve.add_frame("look", RigidTransform([0.0, 0.0, 0.5]))
     assert meshcat.HasPath(f"{path}/frames/look/x")
+    model.remove(look)  # ... and goes with it
+    assert not meshcat.HasPath(f"{path}/frames/look") and meshcat.HasPath(f"{path}/frames/grasp/x")
     # Hidden and shown (msgpack false / true in the property message).
     valve.properties.set("visible", False)
     assert meshcat._GetPackedProperty(path, "visible").endswith(b"value\xc2")

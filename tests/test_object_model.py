@@ -86,6 +86,8 @@ def test_items_are_found_by_id_and_path_and_events_fire():
     model.connect("added", lambda item: events.append(("added", item.name)))
     model.connect("removed", lambda item: events.append(("removed", item.name)))
     model.connect("changed", lambda item, name, old, new: events.append(("changed", item.name, name, new)))
+    was_in = {}
+    model.connect("removed", lambda item: was_in.__setitem__(item.name, item.parent and item.parent.name))
     manager = AffordanceManager(model)
     valve = manager.create("ring", "valve", RigidTransform([1.0, 0.0, 1.0]))
     assert model.find(valve.id) is valve
@@ -96,8 +98,12 @@ def test_items_are_found_by_id_and_path_and_events_fire():
     assert ("changed", "valve", "radius", 0.2) in events
     # The derived frames followed the new radius, and said so.
     assert ("changed", "grasp", "position", pytest.approx((0.2, 0.0, 0.0))) in events
+    look = valve.add_frame("look", RigidTransform([0.0, 0.0, 0.5]))
+    model.remove(look)  # a listener still sees where a removed item was; afterwards it is cut loose
+    assert was_in["look"] == "valve" and look.parent is None and "look" not in valve.frames()
     model.remove(valve)
     assert events[-1] == ("removed", "valve") and ("removed", "grasp") in events
+    assert was_in["valve"] == "affordances" and valve.parent is None
     with pytest.raises(ObjectModelError, match="no item has id"):
         model.find(valve.id)
     with pytest.raises(ObjectModelError, match="'affordances' has no child 'valve'; it has: none"):

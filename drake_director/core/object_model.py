@@ -145,9 +145,10 @@ class ObjectModel:
             for node in removed:
                 self._by_id.pop(node.id, None)
                 node.model = None
-            item.parent = None
+        # Listeners still see where the item was (its parent); it is cut loose after.
         for node in removed:
             self._notify("removed", node)
+        item.parent = None
         return item
 
     def clear(self) -> None:

@@ -29,10 +29,9 @@ class AffordanceDrawing:
     def __init__(self, model: ObjectModel, meshcat: Meshcat, prefix: str = PREFIX,
                  run: Callable[..., None] | None = None):
         self.model, self.meshcat, self.prefix = model, meshcat, prefix
-        self._frame_owner: dict[str, Affordance] = {}  # a removed frame no longer knows its affordance
         self._run = run or (lambda fn, *args, key=None: fn(*args))
         self._disconnects = [model.connect("added", lambda item: self._run(self._on_added, item)),
-                             model.connect("removed", lambda item: self._run(self._on_removed, item)),
+                             model.connect("removed", lambda item: self._run(self._on_removed, item, item.parent)),
                              model.connect("changed", lambda item, name, old, new:
                                            self._run(self._on_changed, item, name, new))]
         for item in model.items(Affordance):
@@ -70,7 +69,6 @@ class AffordanceDrawing:
         path = self.path(affordance)
         self.meshcat.Delete(f"{path}/frames")
         for name, frame in affordance.frames().items():
-            self._frame_owner[frame.id] = affordance
             X = frame.local_pose()
             for axis, rgba in _AXES:
                 end = X.translation() + TRIAD_LENGTH * X.rotation().col(axis)
@@ -84,11 +82,13 @@ class AffordanceDrawing:
         elif isinstance(item, FrameItem) and isinstance(item.parent, Affordance):
             self.draw_frames(item.parent)
 
-    def _on_removed(self, item: Item) -> None:
+    def _on_removed(self, item: Item, parent: Item | None) -> None:
+        """``parent``: where the item was when it was removed (taken at the event:
+        this runs later, on Meshcat's thread)."""
         if isinstance(item, Affordance):
             self.meshcat.Delete(self.path(item))
-        elif isinstance(item, FrameItem) and item.id in self._frame_owner:
-            self.draw_frames(self._frame_owner.pop(item.id))
+        elif isinstance(item, FrameItem) and isinstance(parent, Affordance) and parent.model is not None:
+            self.draw_frames(parent)
 
     def _on_changed(self, item: Item, name: str, new) -> None:
         if isinstance(item, FrameItem):

@@ -245,6 +245,8 @@ class ViewProcess:
         from drake_director.core.affordances import Affordance
         if isinstance(item, Affordance):
             self._post(("remove", item.id), key=("affordance", item.id))
+        else:  # a frame: its affordance, without it
+            self._on_item(item)
 
     def _on_teleop(self, kind: str, value) -> None:
         if kind == "ghost":  # the goal frames moved with it
