@@ -19,19 +19,19 @@ import itertools
 import threading
 import time
 from concurrent.futures import Future
-from typing import Any, Callable, Hashable
+from typing import Callable, Hashable
 
 from pydrake.geometry import Meshcat, MeshcatParams
+
+from drake_director.ui.latest_queue import LatestQueue
 
 
 class MeshcatHost:
     def __init__(self, port: int | None = None, host: str = "127.0.0.1"):
-        self._jobs: dict[Any, tuple[Callable, tuple]] = {}
-        self._order: list[Any] = []
+        self._jobs = LatestQueue()
         self._periodic: list[tuple[float, int, float, Callable]] = []
+        self._periodic_lock = threading.Lock()
         self._counter = itertools.count()
-        self._cv = threading.Condition()
-        self._closed = False
         self.errors: list[str] = []
         ready: Future = Future()
         self._thread = threading.Thread(target=self._run, args=(port, host, ready), name="meshcat", daemon=True)
@@ -44,14 +44,7 @@ class MeshcatHost:
     def post(self, fn: Callable, *args, key: Hashable | None = None) -> None:
         """Runs fn(*args) on the Meshcat thread, in order; with ``key``, a job
         still queued under the same key is replaced by this one."""
-        with self._cv:
-            if self._closed:
-                return
-            slot = key if key is not None else ("job", next(self._counter))
-            if slot not in self._jobs:
-                self._order.append(slot)
-            self._jobs[slot] = (fn, args)
-            self._cv.notify()
+        self._jobs.put((fn, args), key)
 
     def call(self, fn: Callable, *args, timeout: float = 30.0):
         """fn(*args) on the Meshcat thread; waits for and returns its result."""
@@ -69,9 +62,9 @@ class MeshcatHost:
 
     def every(self, period: float, fn: Callable[[], None]) -> None:
         """Runs fn on the Meshcat thread every ``period`` seconds."""
-        with self._cv:
+        with self._periodic_lock:
             heapq.heappush(self._periodic, (time.monotonic() + period, next(self._counter), period, fn))
-            self._cv.notify()
+        self.post(lambda: None)  # wakes the thread to schedule it
 
     def flush(self, timeout: float = 10.0) -> None:
         """Waits until every job posted before now has run."""
@@ -80,9 +73,7 @@ class MeshcatHost:
     def close(self) -> None:
         """Stops the jobs. Meshcat itself goes when the last drawing holding
         it is gone (it must die on its own thread)."""
-        with self._cv:
-            self._closed = True
-            self._cv.notify()
+        self._jobs.close()
 
     # -- the Meshcat thread --------------------------------------------------------------------
     def _run(self, port: int | None, host: str, ready: Future) -> None:
@@ -92,17 +83,15 @@ class MeshcatHost:
             ready.set_exception(RuntimeError(f"Meshcat could not start on {host}:{port}: {e}"))
             return
         ready.set_result((meshcat, meshcat.web_url()))
-        while True:
-            with self._cv:
-                while not self._closed and not self._order and not self._due():
-                    wait = self._periodic[0][0] - time.monotonic() if self._periodic else None
-                    self._cv.wait(timeout=wait)
-                if self._closed:
-                    break
-                jobs = [self._jobs.pop(slot) for slot in self._order]
-                self._order.clear()
-                due = []
-                now = time.monotonic()
+        while not self._jobs.closed:
+            with self._periodic_lock:
+                wait = max(0.0, self._periodic[0][0] - time.monotonic()) if self._periodic else None
+            jobs = self._jobs.take(timeout=wait)
+            if self._jobs.closed:
+                break
+            due = []
+            now = time.monotonic()
+            with self._periodic_lock:
                 while self._periodic and self._periodic[0][0] <= now:
                     _, n, period, fn = heapq.heappop(self._periodic)
                     due.append(fn)
@@ -124,9 +113,6 @@ class MeshcatHost:
                 gc.collect()
             time.sleep(0.1)
         del meshcat
-
-    def _due(self) -> bool:
-        return bool(self._periodic) and self._periodic[0][0] <= time.monotonic()
 
 
 __all__ = ["MeshcatHost"]

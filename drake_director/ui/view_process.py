@@ -24,6 +24,8 @@ from typing import Any, Hashable
 
 import numpy as np
 
+from drake_director.ui.latest_queue import LatestQueue
+
 STATE_RATE = 60.0
 
 
@@ -203,10 +205,7 @@ class ViewProcess:
         self.errors: list[str] = []
         self._answers: dict[int, Future] = {}
         self._ids = itertools.count()
-        self._jobs: dict[Hashable, tuple] = {}
-        self._order: list[Hashable] = []
-        self._cv = threading.Condition()
-        self._closed = False
+        self._queue = LatestQueue()
         self._sent_state, self._sent_cloud = -1, -1
         self._threads = [threading.Thread(target=self._send_loop, name="view send", daemon=True),
                          threading.Thread(target=self._receive_loop, name="view receive", daemon=True),
@@ -226,14 +225,7 @@ class ViewProcess:
 
     # -- streaming the UI's state ---------------------------------------------------------
     def _post(self, message: tuple, key: Hashable | None = None) -> None:
-        with self._cv:
-            if self._closed:
-                return
-            slot = key if key is not None else ("once", next(self._ids))
-            if slot not in self._jobs:
-                self._order.append(slot)
-            self._jobs[slot] = message
-            self._cv.notify()
+        self._queue.put(message, key)
 
     def _on_item(self, item) -> None:
         from drake_director.core.affordances import Affordance, to_data
@@ -256,7 +248,7 @@ class ViewProcess:
 
     def _stream_loop(self) -> None:
         """The robot state at up to 60 Hz and each new sweep, newest only."""
-        while not self._closed:
+        while not self._queue.closed:
             state = self.app.robot_link.state()
             if state is not None and state.utime != self._sent_state:
                 self._sent_state = state.utime
@@ -269,13 +261,9 @@ class ViewProcess:
 
     def _send_loop(self) -> None:
         while True:
-            with self._cv:
-                while not self._order and not self._closed:
-                    self._cv.wait()
-                if self._closed and not self._order:
-                    return
-                messages = [self._jobs.pop(slot) for slot in self._order]
-                self._order.clear()
+            messages = self._queue.take()
+            if not messages and self._queue.closed:
+                return
             for message in messages:
                 try:
                     self._conn.send(message)
@@ -343,9 +331,7 @@ class ViewProcess:
         for disconnect in self._disconnects:
             disconnect()
         self._post(("close",))
-        with self._cv:
-            self._closed = True
-            self._cv.notify()
+        self._queue.close()
         self._threads[0].join(timeout=timeout)
         try:
             self._proc.wait(timeout=timeout)
