@@ -124,7 +124,7 @@ def _add_report(sub) -> None:
         "per task the time the robot and autonomy worked and the time its prompts waited for the operator, "
         "and write the timing plot (PNG).",
     )
-    p.add_argument("record", help="task record file (JSON)")
+    p.add_argument("record", help="a run's LCM log (the record travels in it) or its task record file (JSON)")
     p.add_argument("--plot", help="PNG to write (default: the record's name with .png)")
     p.set_defaults(run=_run_report)
 
@@ -145,6 +145,55 @@ def _run_report(args) -> int:
         plot = Path(args.plot) if args.plot else Path(args.record).with_suffix(".png")
         print(f"plot: {plot_timing(records, plot, f'task timing of {name}')}")
     return 0
+
+
+def _add_run(sub) -> None:
+    p = sub.add_parser(
+        "run",
+        help="run a task sequence headless with a scripted operator (sim, planner and core in one process)",
+        description="Run a task sequence on the simulated robot with no UI: a scripted operator (an operator file: "
+        "prompt answers, clicks, nudges, parameters) drives the task queue, the planner answers between sim "
+        "steps, and the run repeats step for step. Writes the task-event record and an LCM log "
+        "(lcm-logger format) into --out; `drake-director report` reads either.",
+    )
+    p.add_argument("sequence", help="task sequence name in task_sequences/ (e.g. valve)")
+    p.add_argument("--operator", required=True, metavar="FILE", help="operator file (YAML; see "
+                   "drake_director/operator_script.py)")
+    p.add_argument("--scenario", help="scenario name or file (default: the sequence's name)")
+    p.add_argument("--valve-trial", type=int, metavar="SEED",
+                   help="the valve scenario as this randomized trial (height, distance, yaw, sensor noise)")
+    p.add_argument("--out", default="runs/latest", help="directory for record.json and run.lcmlog "
+                   "(default: runs/latest)")
+    p.add_argument("--sim-limit", type=_positive_or_zero, default=300.0,
+                   help="give up after this much robot time [s] (default 300)")
+    p.set_defaults(run=_run_run)
+
+
+def _run_run(args) -> int:
+    from drake_director.headless_run import HeadlessRun
+    from drake_director.operator_script import load_operator_script
+    from drake_director.scenario import load_scenario
+    from drake_director.valve_scenarios import randomize_valve
+
+    script = load_operator_script(args.operator)
+    if args.valve_trial is not None:
+        scenario, trial = randomize_valve(args.valve_trial, scenario=args.scenario or "valve")
+        print(scenario.description)
+    else:
+        scenario = load_scenario(args.scenario or args.sequence)
+    run = HeadlessRun(scenario, script, out_dir=args.out)
+    try:
+        result = run.run(args.sequence, sim_limit=args.sim_limit)
+    finally:
+        run.close()
+    print(f"{args.sequence}: {result.state}{': ' + result.message if result.message else ''}")
+    print(f"robot time {result.sim_time:.1f} s (wall {result.wall_time:.1f} s); operator actions "
+          f"{result.action_count} ({', '.join(f'{k} {n}' for k, n in result.actions.items() if n)}), "
+          f"modelled operator time {result.operator_time:.0f} s")
+    if result.valve_turned_deg is not None:
+        print(f"valve turned {result.valve_turned_deg:+.1f} deg (read from the simulation)")
+    print(f"record: {result.record}\nlog: {result.log}")
+    return 0 if result.state == "finished" else 1
 
 
 def _add_demo(sub) -> None:
@@ -187,6 +236,7 @@ def make_parser() -> argparse.ArgumentParser:
     _add_planner(sub)
     _add_ui(sub)
     _add_report(sub)
+    _add_run(sub)
     _add_demo(sub)
     return parser
 

@@ -122,6 +122,16 @@ class BalanceSettings:
     posture: TaskGains = field(default_factory=lambda: TaskGains(kp=100.0, kd=20.0, weight=1.0))
     plan_posture_weight: float = 10.0
     """Posture weight of the joints a running plan moves."""
+    plan_posture_kp: float = 900.0
+    """Posture kp [1/s^2] of the joints a plan moves (kd scales with its root):
+    inverse dynamics is only as stiff as kp times a joint's inertia, and a
+    wrist's is tiny, so a held valve rim would push a soft wrist aside."""
+    plan_posture_ki: float = 3000.0
+    """Integral gain [1/s^3] on the plan joints' error: unmodelled loads (a
+    valve's drag, a held object) leave no standing error. Stable below
+    plan_posture_kp x its kd."""
+    plan_posture_bias_limit: float = 2000.0
+    """Largest integral acceleration [rad/s^2] (anti-windup)."""
     foot_damping: float = 20.0
     """Stance feet: commanded acceleration -foot_damping * velocity."""
     regularization: float = 1e-4

@@ -115,6 +115,7 @@ class WholeBodyController(LeafSystem):
             subscribe(handle, robot.channels.plan, lambda d: self._inbox.append(("plan", d)))
             subscribe(handle, robot.channels.stop, lambda d: self._inbox.append(("stop", d)))
             subscribe(handle, robot.channels.footsteps, lambda d: self._inbox.append(("footsteps", d)))
+            subscribe(handle, robot.channels.gripper, lambda d: self._inbox.append(("gripper", d)))
             self.DeclarePeriodicPublishEvent(0.05, 0.0, self._publish_status)
         self._refs: BalanceReferences | None = None
         self._plan: JointTrajectoryPlan | None = None
@@ -126,6 +127,8 @@ class WholeBodyController(LeafSystem):
         torso = robot.torso_link or robot.base_link
         self._back_joints = set(self._joint_indices_to(torso))
         self._plan_start = 0.0
+        self._integral = np.zeros(0)
+        self._held = None
         self._failures = 0
         self._t = 0.0
         self._standing_height: float | None = None
@@ -172,6 +175,8 @@ class WholeBodyController(LeafSystem):
                     self._start_plan(joint_trajectory_t.decode(data), t, q_joints)
                 elif kind == "footsteps":
                     self._start_walking(footstep_plan_t.decode(data), t)
+                elif kind == "gripper":
+                    self._load_changes()
                 else:
                     self._stop(robot_stop_t.decode(data), q_joints)
             except (ValueError, IndexError) as e:  # undecodable bytes
@@ -209,7 +214,28 @@ class WholeBodyController(LeafSystem):
         plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
+            self._stiffen(plan.joints)
             self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
+
+    def _stiffen(self, joints) -> None:
+        """The plan's joints held stiffer, their integral action reset; the
+        others back to the balance posture gains."""
+        refs, settings = self._refs, self.robot.balance
+        n = len(refs.q_posture)
+        refs.posture_kp_scale = np.ones(n)
+        refs.posture_bias = np.zeros(n)
+        self._held = joints
+        if joints is not None:
+            refs.posture_kp_scale[joints] = max(1.0, settings.plan_posture_kp / settings.posture.kp)
+        self._integral = np.zeros(n)
+
+    def _load_changes(self) -> None:
+        """A gripper opens or closes: what the arms carry changes, so the
+        integral action learnt against the old load would now push (a hand
+        letting go of a wheel would lunge). It starts again from zero."""
+        if self._refs is not None and self._refs.posture_bias is not None:
+            self._integral[:] = 0.0
+            self._refs.posture_bias[:] = 0.0
 
     def _soles(self) -> dict:
         qp = self.qp
@@ -230,6 +256,7 @@ class WholeBodyController(LeafSystem):
         walk = self._accept(plan_id, "footsteps", t, make)
         if walk is not None:
             self._walk = walk
+            self._stiffen(None)
 
     def _joint_indices_to(self, link: str) -> list[int]:
         """Robot-file indices of the joints between the base and ``link``."""
@@ -238,6 +265,7 @@ class WholeBodyController(LeafSystem):
 
     def _stop(self, msg: robot_stop_t, q_joints: np.ndarray) -> None:
         refs = self._refs
+        self._stiffen(None)
         refs.q_posture = q_joints.copy()
         refs.v_posture[:] = 0.0
         refs.posture_weight[:] = 1.0
@@ -321,9 +349,23 @@ class WholeBodyController(LeafSystem):
         tau_out[:] = tau
         return EventStatus.Succeeded()
 
+    def _integrate(self, joints, q_ref: np.ndarray, q_joints: np.ndarray) -> None:
+        """The plan joints' integral action (anti-windup by its limit)."""
+        settings, refs = self.robot.balance, self._refs
+        if settings.plan_posture_ki <= 0.0 or refs.posture_bias is None:
+            return
+        limit = settings.plan_posture_bias_limit / settings.plan_posture_ki
+        i = self._integral
+        i[joints] = np.clip(i[joints] + (q_ref - q_joints[joints]) * settings.control_period, -limit, limit)
+        refs.posture_bias[joints] = settings.plan_posture_ki * i[joints]
+
     def _track_plan(self, t: float, q_joints: np.ndarray) -> None:
         plan, refs = self._plan, self._refs
         if plan is None:
+            # After a plan its joints hold where it ended, integral action and all
+            # (a frozen bias would push on; none would let a load move them).
+            if self._held is not None and self._walk is None:
+                self._integrate(self._held, refs.q_posture[self._held], q_joints)
             return
         elapsed = t - self._plan_start
         q_ref, v_ref = plan.reference(elapsed)
@@ -334,6 +376,7 @@ class WholeBodyController(LeafSystem):
         moves_back = bool(self._back_joints & set(plan.joints.tolist()))
         refs.torso_weight = 0.0 if moves_back else 1.0
         self.status.progress = min(1.0, elapsed / plan.duration)
+        self._integrate(plan.joints, q_ref, q_joints)
         if elapsed >= plan.duration:
             error = np.max(np.abs(q_joints[plan.joints] - q_ref))
             if error < 0.05 or elapsed > plan.duration + 2.0:

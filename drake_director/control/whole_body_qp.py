@@ -57,6 +57,12 @@ class BalanceReferences:
     v_posture: np.ndarray
     posture_weight: np.ndarray
     stance: dict[str, bool]
+    posture_kp_scale: np.ndarray | None = None
+    """Per joint, multiplies the posture kp (and its square root the kd): the
+    joints a plan moves are held stiffer (None: 1 for all)."""
+    posture_bias: np.ndarray | None = None
+    """Per joint, an acceleration added to the posture task: the plan's
+    integral action against loads the QP does not model (None: 0)."""
     swing: dict[str, FootTarget] = field(default_factory=dict)
     torso_weight: float = 1.0
     """Scales the torso orientation task (0 while a plan moves the back)."""
@@ -312,8 +318,15 @@ class WholeBodyQp:
         # Posture of every joint: identity rows, straight onto the diagonal.
         jr = self.joint_rows
         w_post = refs.posture_weight * s.posture.weight
-        a_post = (s.posture.kp * (refs.q_posture - q[self.joints.q_index])
-                  + s.posture.kd * (refs.v_posture - v[jr]))
+        if refs.posture_kp_scale is None:
+            a_post = (s.posture.kp * (refs.q_posture - q[self.joints.q_index])
+                      + s.posture.kd * (refs.v_posture - v[jr]))
+        else:
+            scale = refs.posture_kp_scale
+            a_post = (s.posture.kp * scale * (refs.q_posture - q[self.joints.q_index])
+                      + s.posture.kd * np.sqrt(scale) * (refs.v_posture - v[jr]))
+        if refs.posture_bias is not None:
+            a_post = a_post + refs.posture_bias
         H[jr, jr] += w_post
         g[jr] -= w_post * a_post
 

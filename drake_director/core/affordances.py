@@ -256,7 +256,7 @@ class RingAffordance(Affordance):
         ("tube_radius", 0.015, _LENGTH),
         ("grasp_angle", 0.0, dict(minimum=-180.0, maximum=180.0, step=5.0, decimals=1, unit="deg")),
         ("pregrasp_distance", 0.12, _LENGTH),
-        ("stance_distance", 0.75, _LENGTH),
+        ("stance_distance", 0.85, _LENGTH),
         ("stance_offset", 0.3, _OFFSET),
         ("stance_height", 0.9, _OFFSET),
     )

@@ -12,6 +12,7 @@ App's TaskLoop thread. Neither is the UI thread.
 from __future__ import annotations
 
 import select
+import time
 import threading
 import uuid
 from pathlib import Path
@@ -36,6 +37,23 @@ from drake_director.planning.client import PlannerClient
 from drake_director.robot_config import RobotConfig, load_robot_config
 
 
+class Busy:
+    """A thread-safe count of jobs in flight; ``with busy:`` around one."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self.count = 0
+
+    def __enter__(self) -> "Busy":
+        with self._lock:
+            self.count += 1
+        return self
+
+    def __exit__(self, *exc) -> None:
+        with self._lock:
+            self.count -= 1
+
+
 class App:
     """``App(robot_config)``; ``App.for_robot_file(path)``. Use as a context
     manager, or call ``close()``: it stops the LCM and task threads.
@@ -57,6 +75,12 @@ class App:
         self.planner = PlannerClient(self.lcm, robot.channels, pump=False)
         self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state)
         self.sensors = SensorLink(self.lcm, robot)
+        self.clock: Callable[[], float] = time.time
+        """The task queues' clock: their records, waits and timeouts (a headless
+        run that steps the sim sets the robot's time)."""
+        self.busy = Busy()
+        """Counts work in flight off the task loop (fits): a stepped run holds
+        the robot's time while it is not zero."""
         self.fitters: FitterRegistry = {}
         self.compute: Callable[..., Any] = inline
         """Runs the fits' heavy geometry: inline, or a ProcessCompute (the UI's)."""
@@ -119,10 +143,14 @@ class App:
     def load_task_sequence(self, name: str) -> TaskQueue:
         """Loads a sequence into the panel as a queue of its own; its
         parameters join the object model (and the saved scene)."""
-        sequence = load_sequence(name, self.sequence_paths)
+        return self.add_sequence(load_sequence(name, self.sequence_paths))
+
+    def add_sequence(self, sequence: TaskSequence) -> TaskQueue:
+        """A sequence built in code (not from a file) as a queue of the panel."""
         self.sequences[sequence.name] = sequence
         self.model.add(sequence.parameters, self.model.container("parameters"))
-        queue = TaskQueue(sequence.name, sequence.tasks, self.task_loop, app=self, params=sequence.params)
+        queue = TaskQueue(sequence.name, sequence.tasks, self.task_loop, app=self, params=sequence.params,
+                          clock=self.clock)
         return self.panel.add(queue)
 
     def macro_queue(self, sequence: str, macro: str) -> TaskQueue:
@@ -132,7 +160,8 @@ class App:
         if found is None:
             raise KeyError(f"sequence '{sequence}' has no macro '{macro}'; it has: "
                            f"{', '.join(m.name for m in seq.macros) or 'none'}")
-        return TaskQueue(f"{sequence}: {macro}", found.task_list(), self.task_loop, app=self, params=seq.params)
+        return TaskQueue(f"{sequence}: {macro}", found.task_list(), self.task_loop, app=self, params=seq.params,
+                         clock=self.clock)
 
     # -- scenes ----------------------------------------------------------------------
     def save_scene(self, path: str | Path) -> Path:

@@ -19,9 +19,12 @@ import lcm
 
 class RunLog:
     """``RunLog(handle, path)`` logs until ``close()``; ``channels`` is a
-    regular expression of the channels to keep (default: all)."""
+    regular expression of the channels to keep (default: all). ``clock``
+    stamps the events (seconds; default the wall clock, a headless run's
+    the robot's time)."""
 
-    def __init__(self, handle: lcm.LCM, path: str | Path, channels: str = ".*"):
+    def __init__(self, handle: lcm.LCM, path: str | Path, channels: str = ".*", clock=time.time):
+        self._clock = clock
         self.path = Path(path)
         self._log = lcm.EventLog(str(self.path), "w", overwrite=True)
         self._queue: queue.Queue = queue.Queue()
@@ -32,7 +35,7 @@ class RunLog:
         self._writer.start()
 
     def _on_message(self, channel: str, data: bytes) -> None:
-        self._queue.put((int(time.time() * 1e6), channel, data))
+        self._queue.put((int(self._clock() * 1e6), channel, data))
 
     def _write(self) -> None:
         while True:

@@ -108,11 +108,21 @@ class WaitFor(Task):
 class FitAffordance(Task):
     """Runs a registered fitter (off the loop's thread) and puts its
     affordance in the scene, replacing the pose and dimensions of an
-    affordance of that name. A fit below its quality threshold fails."""
+    affordance of that name. A fit below its quality threshold fails.
+
+    The operator's hints (clicks) are the queue's ``hints:<affordance>``,
+    used once. With ``ask`` and no hints yet, the operator is asked for them
+    first; with ``automatic`` the fitter's ``<fitter>_auto`` form runs
+    without hints. ``sweep_after`` >= 0 waits for a LIDAR sweep that ends
+    that long after the task starts (one taken from where the robot now is)."""
 
     fitter: str = ""
     affordance: str = ""
     hints: dict[str, Any] = field(default_factory=dict)
+    automatic: bool = False
+    ask: str = ""
+    sweep_after: float = number(-1.0, minimum=-1.0, unit="s", doc="-1: the latest sweep will do")
+    timeout: float = number(60.0, minimum=0.1, unit="s", doc="longest wait for the sweep")
 
     def default_name(self) -> str:
         return f"fit {self.affordance}"
@@ -120,20 +130,50 @@ class FitAffordance(Task):
     async def run(self, ctx: TaskContext) -> None:
         app = ctx.app
         name = self.value(ctx, "fitter")
+        affordance = self.value(ctx, "affordance")
+        if self.value(ctx, "automatic"):
+            name = f"{name}_auto"
         if name not in app.fitters:
             raise TaskFailed(f"no fitter '{name}'; registered: {', '.join(app.fitters) or 'none'}")
-        hints = {**self.hints, **ctx.store.get(f"hints:{self.affordance}", {})}
-        result = await asyncio.to_thread(app.fitters[name], app, hints)
+        key = f"hints:{affordance}"
+        ask = self.value(ctx, "ask")
+        if ask and not self.value(ctx, "automatic") and key not in ctx.store:
+            if await ctx.prompt(ask) != "accept":
+                raise TaskFailed(f"no hints for the fit of {affordance}: {ask}")
+        hints = {**self.hints, **ctx.store.pop(key, {})}
+        after = float(self.value(ctx, "sweep_after"))
+        if getattr(app.fitters[name], "uses_sensors", False):
+            hints.setdefault("newer_than", await _sensor_data(ctx, after, float(self.value(ctx, "timeout")),
+                                                              camera="camera" not in hints))
+        with app.busy:
+            result = await asyncio.to_thread(app.fitters[name], app, hints)
         if result.affordance is None:
-            raise TaskFailed(f"fit of {self.affordance} failed: {result.message or 'nothing found'}")
+            raise TaskFailed(f"fit of {affordance} failed: {result.message or 'nothing found'}")
         if not result.ok:
-            raise TaskFailed(f"fit of {self.affordance} failed: quality {result.quality:.3g} below "
+            raise TaskFailed(f"fit of {affordance} failed: quality {result.quality:.3g} below "
                              f"{result.threshold:.3g}. {result.message}".strip())
-        place_fit(app, self.affordance, result.affordance)
+        place_fit(app, affordance, result.affordance)
         for k, other in enumerate(result.others, start=2):
-            place_fit(app, f"{self.affordance} {k}", other)
-        ctx.store[f"fit:{self.affordance}"] = result
-        ctx.log(f"fitted {self.affordance}: quality {result.quality:.3g}. {result.message}".strip())
+            place_fit(app, f"{affordance} {k}", other)
+        ctx.store[f"fit:{affordance}"] = result
+        ctx.log(f"fitted {affordance}: quality {result.quality:.3g}. {result.message}".strip())
+
+
+async def _sensor_data(ctx: TaskContext, after: float, timeout: float, camera: bool) -> int:
+    """Waits, on the robot's time, for a LIDAR sweep (one ending ``after``
+    seconds from now when >= 0) and a camera frame; returns the sweep utime
+    a fit must be newer than."""
+    sensors = ctx.app.sensors
+    newer = _state(ctx).utime + int(after * 1e6) if after >= 0.0 else -1
+    if sensors.latest_cloud() is None:
+        sensors.request("lidar")
+    await ctx.wait_for(lambda: (c := sensors.latest_cloud()) is not None and c.utime > newer, timeout,
+                       what="a LIDAR sweep from here" if after >= 0.0 else "a LIDAR sweep")
+    if camera:
+        if sensors.latest_image() is None:
+            sensors.request("head_camera")
+        await ctx.wait_for(lambda: sensors.latest_image() is not None, timeout, what="a head camera frame")
+    return newer
 
 
 def place_fit(app, name: str, fitted) -> None:
@@ -167,6 +207,10 @@ class PlanReach(Task):
     refine: bool = False
     """Smooth the plan by trajectory optimization (not with avoid_collisions)."""
     base: str = choice("fixed", ("fixed", "free", "xyz_only", "z_only", "limited"))
+    back: str = choice("free", ("fixed", "free", "limited"))
+    turn_angle: float = number(0.0, minimum=-360.0, maximum=360.0, unit="deg",
+                               doc="non-zero: stop at the pregrasp (standoff > 0) in the arm posture from "
+                                   "which the grasp and then this turn about the affordance's axis are feasible")
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -182,10 +226,200 @@ class PlanReach(Task):
             target = app.affordances.get(affordance)
             boxes = [a.bounding_box() for a in app.affordances.affordances()
                      if a is not target and a.properties.get("visible")]
+        angle = math.radians(float(self.value(ctx, "turn_angle")))
+        turn = (*_turn_axis(ctx, affordance), angle) if angle else None
+        standoff = float(self.value(ctx, "standoff"))
         future = app.planner.reach(state, self.value(ctx, "side"), X, base=self.value(ctx, "base"), boxes=boxes,
-                                   standoff=float(self.value(ctx, "standoff")), refine=bool(self.value(ctx, "refine")))
+                                   standoff=standoff, refine=bool(self.value(ctx, "refine")), turn=turn,
+                                   back=self.value(ctx, "back"))
+        where = f"{standoff:.2f} m before {affordance} {frame}" if turn else f"{affordance} {frame}"
         await _planned(ctx, self.value(ctx, "plan"), future, state,
-                       f"reach {self.value(ctx, 'side')} hand to {affordance} {frame}", float(self.value(ctx, "timeout")))
+                       f"reach {self.value(ctx, 'side')} hand to {where}", float(self.value(ctx, "timeout")))
+
+
+@dataclass(kw_only=True)
+class PlanRetract(Task):
+    """Plans the hand straight back out of a grasp: its grasp frame moved
+    ``distance`` against the approach (out of the palm), orientation kept."""
+
+    side: str = choice("left", SIDES)
+    distance: float = number(0.12, minimum=0.0, unit="m")
+    plan: str = "retract"
+    timeout: float = number(60.0, minimum=0.1, unit="s")
+
+    def default_name(self) -> str:
+        return f"plan {self.side} hand retract"
+
+    async def run(self, ctx: TaskContext) -> None:
+        from pydrake.math import RigidTransform
+
+        app, state = ctx.app, _state(ctx)
+        side = self.value(ctx, "side")
+        if side not in app.robot.hands:
+            raise TaskFailed(f"no hand '{side}'; the robot has: {', '.join(app.robot.hands)}")
+        ik = app.kinematics
+        X = ik.frame_pose(ik.q_from_state(state), app.robot.hands[side].grasp_frame)
+        distance = float(self.value(ctx, "distance"))
+        X_back = RigidTransform(X.rotation(), X.translation() - distance * X.rotation().col(1))
+        future = app.planner.reach(state, side, X_back, base="fixed", back="fixed")
+        await _planned(ctx, self.value(ctx, "plan"), future, state, f"retract the {side} hand {distance:.2f} m",
+                       float(self.value(ctx, "timeout")))
+
+
+def _turn_axis(ctx: TaskContext, affordance: str) -> tuple[np.ndarray, np.ndarray]:
+    """An affordance's turning axis: its body z through its origin (a ring's
+    axis, pointing at the robot)."""
+    try:
+        X = ctx.app.affordances.get(affordance).pose()
+    except ObjectModelError as error:
+        raise TaskFailed(str(error)) from None
+    return X.translation(), X.rotation().col(2)
+
+
+@dataclass(kw_only=True)
+class PlanTurn(Task):
+    """Plans the grasping hand's turn about an affordance's axis (a valve's):
+    ``angle`` in degrees, positive counter-clockwise as the robot sees it
+    (the right-hand rule about the axis, which points at the robot)."""
+
+    side: str = choice("left", SIDES)
+    affordance: str = ""
+    angle: float = number(90.0, minimum=-360.0, maximum=360.0, unit="deg")
+    plan: str = "turn"
+    timeout: float = number(60.0, minimum=0.1, unit="s")
+
+    def default_name(self) -> str:
+        return f"plan turn of {self.affordance}"
+
+    async def run(self, ctx: TaskContext) -> None:
+        state = _state(ctx)
+        affordance, side, angle = self.value(ctx, "affordance"), self.value(ctx, "side"), float(self.value(ctx, "angle"))
+        center, axis = _turn_axis(ctx, affordance)
+        ctx.store[f"turn_start:{affordance}"] = _hand_about(ctx, state, side, center, axis)
+        future = ctx.app.planner.turn(state, side, center, axis, math.radians(angle))
+        await _planned(ctx, self.value(ctx, "plan"), future, state,
+                       f"turn {affordance} {angle:+.0f} deg with the {side} hand", float(self.value(ctx, "timeout")))
+
+
+def _hand_about(ctx: TaskContext, state, side: str, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Where the grasp frame is about the axis: its unit direction from the
+    axis, in the plane normal to it."""
+    ik = ctx.app.kinematics
+    p = ik.frame_pose(ik.q_from_state(state), ctx.app.robot.hands[side].grasp_frame).translation() - center
+    p = p - (p @ axis) * axis
+    return p / max(float(np.linalg.norm(p)), 1e-9)
+
+
+async def _turn_ended(ctx: TaskContext, plan: Plan, timeout: float) -> None:
+    if plan.state in (PlanState.CANDIDATE, PlanState.APPROVED):
+        raise TaskFailed(f"plan {plan.plan_id} ({plan.description}) was not committed")
+    await ctx.result(plan.done, timeout, what=f"end of {plan.description}")
+    _check_ended(ctx, plan, short_ok=True)
+
+
+@dataclass(kw_only=True)
+class FinishTurn(Task):
+    """Completes an approved turn: waits for the committed ``plan`` to end,
+    then, since the hand holds the rim, how far it has gone about the axis
+    (from the robot's joints) is how far the wheel has. A turn's posture is
+    the wheel's to decide, so a plan that ended short of its final posture
+    is no failure here; a refused, stopped or fallen one is.
+    a shortfall (the arm yielding to the wheel's drag, the grip settling on
+    the rim) over ``tolerance`` is turned in further plans of the remainder,
+    at most ``attempts`` of them. Each is the approved turn's own completion,
+    so it commits without another approval."""
+
+    side: str = choice("left", SIDES)
+    affordance: str = ""
+    angle: float = number(90.0, minimum=-360.0, maximum=360.0, unit="deg")
+    plan: str = "turn"
+    """The committed turn to wait for first (its end, however it ended)."""
+    tolerance: float = number(2.0, minimum=0.1, unit="deg")
+    attempts: int = 3
+    settle: float = number(0.5, minimum=0.0, unit="s", doc="wait before measuring")
+    timeout: float = number(60.0, minimum=0.1, unit="s")
+    autonomous: bool = True
+    commits_motion = True
+
+    def default_name(self) -> str:
+        return f"finish turn of {self.affordance}"
+
+    async def run(self, ctx: TaskContext) -> None:
+        affordance, side = self.value(ctx, "affordance"), self.value(ctx, "side")
+        start = ctx.store.get(f"turn_start:{affordance}")
+        if start is None:
+            raise TaskFailed(f"no turn of {affordance} was planned: run its PlanTurn first")
+        center, axis = _turn_axis(ctx, affordance)
+        wanted = math.radians(float(self.value(ctx, "angle")))
+        tolerance = math.radians(float(self.value(ctx, "tolerance")))
+        timeout = float(self.value(ctx, "timeout"))
+        await _turn_ended(ctx, _plan(ctx, self.value(ctx, "plan")), timeout)
+        for attempt in range(int(self.value(ctx, "attempts")) + 1):
+            await ctx.sleep(float(self.value(ctx, "settle")))
+            state = _state(ctx)
+            now = _hand_about(ctx, state, side, center, axis)
+            done = math.atan2(float(np.cross(start, now) @ axis), float(start @ now))
+            if abs(wanted) > math.pi:  # past half a turn the direction alone is ambiguous
+                done += 2 * math.pi * round((wanted - done) / (2 * math.pi))
+            remainder = wanted - done
+            if abs(remainder) <= tolerance:
+                ctx.log(f"turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}")
+                return
+            if attempt == int(self.value(ctx, "attempts")):
+                break
+            ctx.log(f"turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}: "
+                    f"turning {math.degrees(remainder):+.1f} deg more")
+            future = ctx.app.planner.turn(state, side, center, axis, remainder)
+            plan = await _planned(ctx, "turn_rest", future, state, f"the rest of the {affordance} turn "
+                                  f"({math.degrees(remainder):+.1f} deg)", float(self.value(ctx, "timeout")))
+            try:
+                ctx.app.plans.approve(plan, by="autonomy")
+                ctx.app.plans.commit(plan, by=f"task {self.name}")
+            except PlanCommitRefused as error:
+                raise TaskFailed(str(error)) from None
+            await _turn_ended(ctx, plan, timeout)
+        raise TaskFailed(f"the {affordance} turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f} "
+                         f"after {self.value(ctx, 'attempts')} corrections; check the grasp, then turn the rest "
+                         "with teleop or run the turn again")
+
+
+@dataclass(kw_only=True)
+class PlanLookAt(Task):
+    """Plans the neck so that the head camera looks at an affordance (its
+    centre on the image's middle row, as far as the neck's range allows)."""
+
+    affordance: str = ""
+    camera: str = "head_camera"
+    plan: str = "look"
+    timeout: float = number(30.0, minimum=0.1, unit="s")
+
+    def default_name(self) -> str:
+        return f"look at {self.affordance}"
+
+    async def run(self, ctx: TaskContext) -> None:
+        from drake_director.planning.constraints import IkRequest
+
+        app, state = ctx.app, _state(ctx)
+        affordance = self.value(ctx, "affordance")
+        try:
+            target = app.affordances.get(affordance).pose().translation()
+        except ObjectModelError as error:
+            raise TaskFailed(str(error)) from None
+        robot = app.robot
+        sensor = robot.sensors.get(self.value(ctx, "camera"))
+        necks = robot.joint_groups.get("neck", [])
+        if sensor is None or len(necks) != 1:
+            raise TaskFailed("looking at an affordance needs a camera sensor and a one-joint 'neck' group "
+                             "in the robot file")
+        ik = app.kinematics
+        q = ik.q_from_state(state)
+        pitch = float(ik.look_at_pitch(q, necks[0], sensor.frame, target))
+        request = IkRequest(q_seed=q, base="fixed", feet={}, balance=False,
+                            joint_locks=[n for n in robot.joint_names if n != necks[0]],
+                            joint_targets={necks[0]: pitch})
+        future = app.planner.ik(state, request)
+        await _planned(ctx, self.value(ctx, "plan"), future, state,
+                       f"point the head at {affordance} ({necks[0]} {pitch:.2f} rad)", float(self.value(ctx, "timeout")))
 
 
 @dataclass(kw_only=True)
@@ -328,6 +562,9 @@ class WaitForExecution(Task):
 
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
+    short_ok: bool = False
+    """A motion against something (a wheel, a door): ending short of the last
+    posture is no failure (the controller reports it, the task goes on)."""
 
     def default_name(self) -> str:
         return f"wait for {self.plan} execution"
@@ -353,8 +590,20 @@ class WaitForExecution(Task):
                     except PlanCommitRefused as error:
                         raise TaskFailed(str(error)) from None
                     ctx.store[f"plan:{key}"] = plan
-        if plan.state is not PlanState.SUCCEEDED:
-            raise TaskFailed(f"{plan.description} {plan.state.value}: {plan.reason or 'no reason given'}")
+        _check_ended(ctx, plan, bool(self.value(ctx, "short_ok")))
+
+
+def _check_ended(ctx: TaskContext, plan: Plan, short_ok: bool) -> None:
+    if plan.state is PlanState.SUCCEEDED:
+        return
+    if short_ok and plan.state is PlanState.FAILED and plan.reason.startswith(SHORT_OF_POSTURE):
+        ctx.log(f"{plan.description} ended short of its posture ({plan.reason})")
+        return
+    raise TaskFailed(f"{plan.description} {plan.state.value}: {plan.reason or 'no reason given'}")
+
+
+SHORT_OF_POSTURE = "did not reach the final posture"
+"""The controller's reason for a plan that ended short of its last posture."""
 
 
 @dataclass(kw_only=True)
@@ -434,5 +683,5 @@ class RunSequence(Task):
             await child.run(task)
 
 
-__all__ = ["ApprovePlan", "CommitPlan", "Delay", "FitAffordance", "Gripper", "PlanFootsteps", "PlanPosture",
-           "PlanReach", "RunSequence", "SetParameter", "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution"]
+__all__ = ["ApprovePlan", "CommitPlan", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps", "PlanLookAt",
+           "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution"]

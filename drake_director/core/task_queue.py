@@ -117,20 +117,37 @@ class TaskContext:
         default answers when no one does (no default: the task fails)."""
         return await self.queue._ask(message, tuple(choices), timeout, default)
 
+    # Waits run on the queue's clock: the wall clock by default, the robot's
+    # (sim) time when a headless run steps the sim faster or slower than that.
     async def sleep(self, seconds: float) -> None:
-        await asyncio.sleep(seconds)
+        clock = self.queue.clock
+        if clock is time.time:
+            await asyncio.sleep(seconds)
+            return
+        end = clock() + seconds
+        while clock() < end:
+            await asyncio.sleep(0.002)
 
     async def wait_for(self, condition: Callable[[], bool], timeout: float, *, poll: float = 0.01,
                        what: str = "the condition") -> None:
-        deadline = time.monotonic() + timeout
+        clock = self.queue.clock
+        deadline = clock() + timeout
         while not condition():
-            if time.monotonic() > deadline:
+            if clock() > deadline:
                 raise TaskFailed(f"timed out after {timeout:g} s waiting for {what}")
-            await asyncio.sleep(poll)
+            await asyncio.sleep(poll if clock is time.time else 0.002)
 
     async def result(self, future: concurrent.futures.Future | asyncio.Future, timeout: float | None = None,
                      *, what: str = "the answer") -> Any:
         wrapped = asyncio.wrap_future(future) if isinstance(future, concurrent.futures.Future) else future
+        clock = self.queue.clock
+        if clock is not time.time and timeout is not None:
+            deadline = clock() + timeout
+            while not wrapped.done():
+                if clock() > deadline:
+                    raise TaskFailed(f"no {what} within {timeout:g} s")
+                await asyncio.wait({wrapped}, timeout=0.002)
+            return wrapped.result()
         try:
             return await asyncio.wait_for(asyncio.shield(wrapped), timeout)
         except TimeoutError:

@@ -17,6 +17,8 @@ from pathlib import Path
 from drake_director.core.task_queue import PromptRecord, TaskQueue, TaskRecord
 
 FORMAT = "drake-director task record 1"
+CHANNEL = "DRAKE_DIRECTOR_TASK_RECORD"
+"""A run's LCM log carries its record on this channel (JSON text, the last one counts)."""
 
 
 class RecordError(ValueError):
@@ -33,11 +35,24 @@ def write_record(queue: TaskQueue, path: str | Path) -> Path:
     return path
 
 
+def _record_text(path: Path) -> str:
+    """The record's JSON: the file itself, or the last record in an LCM log."""
+    head = path.read_bytes()[:4]
+    if head != b"\xed\xa1\xda\x01":  # not lcm-logger's sync word: a JSON file
+        return path.read_text()
+    from drake_director.core.run_log import read_log
+    found = [data for _, channel, data in read_log(path) if channel == CHANNEL]
+    if not found:
+        raise RecordError(f"{path}: an LCM log with no task record on {CHANNEL} (was it written by "
+                          "`drake-director run`?)")
+    return found[-1].decode()
+
+
 def read_record(path: str | Path) -> tuple[str, list[TaskRecord]]:
-    """The queue name and the task runs of a record file."""
+    """The queue name and the task runs of a record file, or of a run's LCM log."""
     try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as e:
+        data = json.loads(_record_text(Path(path)))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
         raise RecordError(f"{path}: not a task record ({e})") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise RecordError(f"{path}: not a task record (expected format '{FORMAT}')")

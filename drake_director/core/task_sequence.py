@@ -96,7 +96,7 @@ class Finding:
 
 
 _APPROVALS = ("ApprovePlan", "UserPrompt")
-_PLANNERS = ("PlanReach", "PlanPosture", "PlanFootsteps")
+_PLANNERS = ("PlanReach", "PlanPosture", "PlanFootsteps", "PlanTurn", "PlanLookAt", "PlanRetract")
 
 
 def check_tasks(tasks: list[tuple[str, Task]]) -> list[Finding]:

@@ -40,6 +40,17 @@ class Param:
         return "{" + self.name + "}"
 
 
+@dataclass(frozen=True)
+class Template:
+    """Text built from task-sequence parameters at run time, e.g.
+    ``Template("stance_{hand}")``: a frame name that follows the chosen hand."""
+
+    text: str
+
+    def __str__(self) -> str:
+        return self.text
+
+
 @dataclass(kw_only=True)
 class Task:
     """Base of the task library. ``commits_motion`` marks tasks that move the
@@ -67,6 +78,12 @@ class Task:
             if ctx.params is None or value.name not in ctx.params:
                 raise TaskFailed(f"{self.name}: the sequence has no parameter '{value.name}'")
             return ctx.params.get(value.name)
+        if isinstance(value, Template):
+            try:
+                return value.text.format_map(ctx.params.values() if ctx.params is not None else {})
+            except (KeyError, IndexError, ValueError) as error:
+                raise TaskFailed(f"{self.name}: '{value.text}' names a parameter the sequence does not "
+                                 f"have ({error})") from None
         return value
 
     def parameters(self) -> PropertySet:
@@ -77,7 +94,7 @@ class Task:
             if f.name in ("name",) or not f.init:
                 continue
             value = getattr(self, f.name)
-            if isinstance(value, Param):
+            if isinstance(value, (Param, Template)):
                 props.add(f.name, str(value), kind="str", read_only=True)
             elif isinstance(value, (bool, int, float, str)):
                 props.add(f.name, value, **f.metadata.get("property", {}))
@@ -185,4 +202,4 @@ async def _await(yielded: Any, ctx: "TaskContext") -> Any:
     raise TaskFailed(f"a task yielded {yielded!r}; yield None, seconds, a task or a future")
 
 
-__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "as_task", "choice", "execute", "number"]
+__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "Template", "as_task", "choice", "execute", "number"]

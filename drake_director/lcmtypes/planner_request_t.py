@@ -20,17 +20,20 @@ class planner_request_t(object):
     goal_position[0..1] facing goal_yaw (rad); or, with a `pattern` of the
     robot's footstep patterns, steps placed on support surfaces: one frame
     per surface (its edge frame: x y z qw qx qy qz, then its height), in order.
+    kind "turn": carry hand `side`'s grasp frame, from where it is now, about
+    the axis through turn_center along turn_axis (world) by turn_angle (rad,
+    right-hand rule): a valve or crank turn, solved knot by knot.
     kind "ik": the teleop panel's whole-body goal, every body part in its mode
     (base_mode, back_mode, foot and hand modes, joint locks and targets,
     balance); `posture`, when set, is the posture the cost pulls toward. The
     answer's trajectory goes from the request's state to the solution.
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -57,13 +60,22 @@ class planner_request_t(object):
         LCM Type: double
         """
 
-        self.refine = False
+        self.turn_center = [ 0.0 for dim0 in range(3) ]
         """
         > 0: "reach" goes via a pregrasp this far back along the
         grasp frame's +y (the approach axis), then straight in
-        LCM Type: boolean
+        "turn", and "reach" with turn_angle != 0: the reach goes to the pregrasp
+        (standoff > 0) in an arm posture from which the approach and then this
+        turn are feasible (the grasp posture is chosen with the turn in view).
+        LCM Type: double[3]
         """
 
+        self.turn_axis = [ 0.0 for dim0 in range(3) ]
+        """ LCM Type: double[3] """
+        self.turn_angle = 0.0
+        """ LCM Type: double """
+        self.refine = False
+        """ LCM Type: boolean """
         self.avoid_collisions = False
         """
         "reach", "posture": smooth the per-knot plan with Drake's
@@ -99,7 +111,7 @@ class planner_request_t(object):
 
         self.num_feet = 0
         """
-        "fixed", "free" or "limited"
+        "fixed", "free" or "limited" ("ik", "reach"; empty: free)
         LCM Type: int32_t
         """
 
@@ -200,7 +212,10 @@ class planner_request_t(object):
         buf.write(struct.pack('>I', len(__base_mode_encoded)+1))
         buf.write(__base_mode_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">dbbdi", self.standoff, self.refine, self.avoid_collisions, self.min_distance, self.num_boxes))
+        buf.write(struct.pack(">d", self.standoff))
+        buf.write(struct.pack('>3d', *self.turn_center[:3]))
+        buf.write(struct.pack('>3d', *self.turn_axis[:3]))
+        buf.write(struct.pack(">dbbdi", self.turn_angle, self.refine, self.avoid_collisions, self.min_distance, self.num_boxes))
         for i0 in range(self.num_boxes):
             buf.write(struct.pack('>7d', *self.box_pose[i0][:7]))
         for i0 in range(self.num_boxes):
@@ -293,6 +308,9 @@ class planner_request_t(object):
         __base_mode_len = struct.unpack('>I', buf.read(4))[0]
         self.base_mode = buf.read(__base_mode_len)[:-1].decode('utf-8', 'replace')
         self.standoff = struct.unpack(">d", buf.read(8))[0]
+        self.turn_center = struct.unpack('>3d', buf.read(24))
+        self.turn_axis = struct.unpack('>3d', buf.read(24))
+        self.turn_angle = struct.unpack(">d", buf.read(8))[0]
         self.refine = bool(struct.unpack('b', buf.read(1))[0])
         self.avoid_collisions = bool(struct.unpack('b', buf.read(1))[0])
         self.min_distance, self.num_boxes = struct.unpack(">di", buf.read(12))
@@ -361,7 +379,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x4027f4616705420f) & 0xffffffffffffffff
+        tmphash = (0x8afc00603fac0a93) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -130,6 +130,66 @@ def fit_valve(points: np.ndarray, camera: CameraModel, click_a: tuple[float, flo
     return fit
 
 
+def valve_clicks(points: np.ndarray, camera: CameraModel, *, max_depth: float = 5.0,
+                 radius_range: tuple[float, float] = (0.06, 0.5)) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Where an operator would click to bracket the valve, found without one
+    (the automatic fit): in the camera's view, the large planes (floor,
+    wall) are removed; what stands a few centimetres to half a metre in
+    front of a wall and forms a flat, round object of a valve's size is the
+    candidate, the one nearest the image centre if several. Raises FitError
+    when nothing in view looks like a valve."""
+    points = check_cloud(points)
+    uv, z = camera.project(points)
+    seen = (z > 0.1) & (z < max_depth) & (uv[:, 0] >= 0) & (uv[:, 0] < camera.width) \
+        & (uv[:, 1] >= 0) & (uv[:, 1] < camera.height)
+    rest = np.asarray(to_o3d(points[seen]).voxel_down_sample(VOXEL).points)
+    if len(rest) < 100:
+        raise FitError(f"only {len(rest)} LIDAR points in the camera's view; take a sweep facing the valve")
+    sensor = camera.X_WC.translation()
+    walls = []
+    seen_count = len(rest)
+    for _ in range(3):  # floor and wall(s): planes holding a large share of all that is seen
+        if len(rest) < 0.15 * seen_count:
+            break
+        plane, on = dominant_plane(rest, 0.02)
+        if on.sum() < 0.15 * seen_count:
+            break
+        if abs(plane[2]) < 0.3:
+            walls.append(plane * np.sign(sensor @ plane[:3] + plane[3]))  # positive toward the sensor
+        rest = rest[~on]
+    if not walls:
+        raise FitError("no wall in the camera's view; face the valve's wall, or click on either side "
+                       "of the valve")
+    offsets = np.stack([rest @ w[:3] + w[3] for w in walls], axis=1)
+    front = rest[np.any((offsets > 0.03) & (offsets < 0.5), axis=1)]
+    candidates = []
+    for idx in clusters(front, eps=0.05, min_points=30)[:8]:
+        part = front[idx]
+        mean = part.mean(axis=0)
+        spread = np.linalg.svd(part - mean, compute_uv=False) / np.sqrt(len(part))
+        rim = np.sqrt(2.0) * spread[0]  # a ring's standard deviation along a diameter is R / sqrt(2)
+        if not radius_range[0] <= rim <= radius_range[1]:
+            continue
+        if spread[2] > 0.35 * spread[1] or spread[1] < 0.6 * spread[0]:
+            continue  # not flat and round
+        uv, depth = camera.project(mean[None, :])
+        u, v = uv[0]
+        candidates.append((float(np.hypot(u - camera.cx, v - camera.cy)), float(u), float(v), float(depth[0]), rim))
+    if not candidates:
+        raise FitError("nothing in front of the wall looks like a valve; click on either side of it")
+    _, u, v, depth, rim = min(candidates)
+    half = 1.15 * rim * 0.5 * (camera.fx + camera.fy) / depth
+    clamp = (lambda x, n: float(np.clip(x, 0.0, n - 1.0)))
+    return ((clamp(u - half, camera.width), clamp(v - half, camera.height)),
+            (clamp(u + half, camera.width), clamp(v + half, camera.height)))
+
+
+def fit_valve_automatically(points: np.ndarray, camera: CameraModel, **kwargs) -> tuple[ValveFit, tuple]:
+    """The fit from the clicks valve_clicks finds; returns the fit and them."""
+    clicks = valve_clicks(points, camera)
+    return fit_valve(points, camera, *clicks, **kwargs), clicks
+
+
 def _in_plane(q: np.ndarray, n: np.ndarray) -> np.ndarray:
     return q - np.outer(q @ n, n)
 

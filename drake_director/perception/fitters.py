@@ -8,6 +8,7 @@ the operator's hints, and answers with an affordance the scene can hold, or
 with the fit's own message when it refuses. Hints:
 
 - ``valve``: ``clicks`` [[u, v], [u, v]] bracketing the valve on the camera image;
+- ``valve_auto``: nothing (it finds the valve in the camera's view itself);
 - ``door``, ``drill``: ``click`` [u, v] on it;
 - ``platform``: nothing (the robot's stance is read from its state), or
   ``stance`` (a RigidTransform);
@@ -62,6 +63,17 @@ def valve(app, hints: dict[str, Any]) -> FitResult:
     return FitResult(ring, fit.coverage, MIN_COVERAGE,
                      f"rim radius {fit.radius:.3f} m, {fit.coverage:.0%} of it seen, RMS {fit.rms * 1e3:.1f} mm",
                      {"fit": fit})
+
+
+def valve_auto(app, hints: dict[str, Any]) -> FitResult:
+    """The valve without clicks: valve_clicks finds where they would go."""
+    from drake_director.perception.fit_valve import MIN_COVERAGE, fit_valve_automatically
+
+    fit, clicks = app.compute(fit_valve_automatically, _cloud(app, hints), _camera(app, hints))
+    ring = make_affordance("ring", "valve", fit.X_WV, radius=fit.radius)
+    return FitResult(ring, fit.coverage, MIN_COVERAGE,
+                     f"found in view; rim radius {fit.radius:.3f} m, {fit.coverage:.0%} of it seen, "
+                     f"RMS {fit.rms * 1e3:.1f} mm", {"fit": fit, "clicks": clicks})
 
 
 def platform(app, hints: dict[str, Any]) -> FitResult:
@@ -135,10 +147,11 @@ def _refusals_as_results(fitter):
 
     run.__name__ = fitter.__name__
     run.__doc__ = fitter.__doc__
+    run.uses_sensors = True  # FitAffordance waits for a sweep and a frame first
     return run
 
 
-FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, platform, door, drill, support_surfaces, objects)}
+FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, drill, support_surfaces, objects)}
 
 
 def register(app) -> None:

@@ -70,23 +70,43 @@ class PlannerClient:
         return msg
 
     def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed",
-              boxes=None, min_distance: float = 0.03, standoff: float = 0.0, refine: bool = False) -> Future:
+              boxes=None, min_distance: float = 0.03, standoff: float = 0.0, refine: bool = False,
+              turn: tuple | None = None, back: str = "free") -> Future:
         """``boxes``: (RigidTransform, size) pairs to keep min_distance from;
         given, the reach is collision-aware (the robot avoids itself too).
-        ``standoff`` > 0 reaches via a pregrasp that far back along the approach."""
+        ``standoff`` > 0 reaches via a pregrasp that far back along the approach.
+        ``turn`` (centre, axis, angle [rad]): the reach stops at that pregrasp, in
+        the arm posture from which the grasp and then this turn are feasible."""
         msg = self._from_state(state, "reach")
+        if turn is not None:
+            self._set_turn(msg, *turn)
         msg.side = side
         msg.standoff = standoff
         msg.refine = refine
         msg.goal_position = list(X_WG.translation())
         msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
         msg.base_mode = base
+        msg.back_mode = back
         if boxes is not None:
             msg.avoid_collisions = True
             msg.min_distance = min_distance
             msg.num_boxes = len(boxes)
             msg.box_pose = [[*X.translation(), *X.rotation().ToQuaternion().wxyz()] for X, _ in boxes]
             msg.box_size = [list(map(float, size)) for _, size in boxes]
+        return self.request(msg)
+
+    @staticmethod
+    def _set_turn(msg: planner_request_t, center, axis, angle: float) -> None:
+        msg.turn_center = [float(x) for x in center]
+        msg.turn_axis = [float(x) for x in axis]
+        msg.turn_angle = float(angle)
+
+    def turn(self, state: robot_state_t, side: str, center, axis, angle: float) -> Future:
+        """Hand ``side`` carried from where it is about the axis through
+        ``center`` along ``axis`` by ``angle`` (rad, right-hand rule)."""
+        msg = self._from_state(state, "turn")
+        msg.side = side
+        self._set_turn(msg, center, axis, angle)
         return self.request(msg)
 
     def posture(self, state: robot_state_t, name: str, refine: bool = False) -> Future:

@@ -110,6 +110,29 @@ class IkSolver:
         position = np.mean([X.translation() for X in soles], axis=0)
         return RigidTransform(RotationMatrix.MakeZRotation(yaw), position)
 
+    def look_at_pitch(self, q: np.ndarray, joint: str, camera_frame: str, target: np.ndarray) -> float:
+        """The position of the pitch ``joint`` that puts ``target`` (world) on
+        the middle row of the camera whose optical frame (z forward, y down)
+        is ``camera_frame``; clamped to the joint's range (Newton steps on
+        the target's elevation in the image)."""
+        index = self.q_index(joint)
+        low, high = self.plant.GetPositionLowerLimits()[index], self.plant.GetPositionUpperLimits()[index]
+        q = np.array(q, dtype=float)
+
+        def elevation(value: float) -> float:
+            q[index] = value
+            p = self.frame_pose(q, camera_frame).inverse() @ np.asarray(target, dtype=float)
+            return float(np.arctan2(p[1], p[2]))
+
+        value = float(q[index])
+        for _ in range(6):
+            e = elevation(value)
+            slope = (elevation(value + 1e-4) - e) / 1e-4
+            if abs(e) < 1e-4 or abs(slope) < 1e-6:
+                break
+            value = float(np.clip(value - e / slope, low, high))
+        return value
+
     def _clean(self, q: np.ndarray) -> np.ndarray:
         q = np.array(q, dtype=float)
         if self.joints.floating_base:

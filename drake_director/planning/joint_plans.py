@@ -19,6 +19,7 @@ from pydrake.trajectories import PiecewiseQuaternionSlerp
 from drake_director.joint_map import joints_between
 from drake_director.lcmtypes import joint_trajectory_t
 from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.planning.hand_paths import arc_poses, solve_hand_path
 from drake_director.planning.ik import IkResult, IkSolver
 from drake_director.typed_yaml import ConfigError, load_yaml_file
 
@@ -62,6 +63,14 @@ def _time_knots(qs: np.ndarray, velocity_limit: np.ndarray, speed_fraction: floa
     return np.array(times)
 
 
+class PlanningFailed(ValueError):
+    """No plan meets the request; the message says which part broke and why."""
+
+
+TURN_STEP = np.radians(10.0)
+"""A turn's knots are this far apart about its axis."""
+
+
 class JointPlanner:
     """Plans for the joints above the legs: with the feet fixed and the pelvis
     held, the legs are the balance controller's to move (it keeps the CoM
@@ -83,9 +92,10 @@ class JointPlanner:
         return JointPlan(self.joint_names, times, qs, reports)
 
     def reach(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, *, knots: int = 5,
-              base="fixed", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
+              base="fixed", back="free", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
               speed_fraction: float = 0.2, min_segment: float = 0.3) -> JointPlan:
-        """The hand's grasp frame from where it is to X_goal."""
+        """The hand's grasp frame from where it is to X_goal (``back`` fixed:
+        the torso stays, e.g. going in to a grasp chosen with the arm alone)."""
         frame = self.ik.robot.hands[side].grasp_frame
         X0 = self.ik.frame_pose(q_now, frame)
         slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_goal.rotation()])
@@ -94,7 +104,7 @@ class JointPlanner:
         for s in np.linspace(0.0, 1.0, knots + 1)[1:]:
             p = (1 - s) * X0.translation() + s * X_goal.translation()
             X = RigidTransform(slerp.orientation(s), p)
-            result = self.ik.solve(IkRequest(q_seed=seed, base=base, hands={
+            result = self.ik.solve(IkRequest(q_seed=seed, base=base, back=back, hands={
                 side: HandGoal("pose", X, position_tolerance, angle_tolerance)}))
             out.append(result.q)
             reports.append(result)
@@ -114,6 +124,78 @@ class JointPlanner:
         times = np.concatenate([first.times, first.times[-1] + second.times[1:]])
         positions = np.vstack([first.positions, second.positions[1:]])
         return JointPlan(self.joint_names, times, positions, first.reports + second.reports)
+
+    # --- turns (valves, cranks) ---------------------------------------------------
+    def _arm_only(self, q_seed: np.ndarray, side: str) -> IkRequest:
+        """The arm of ``side`` alone: base and every other joint held, so the
+        feet and the grasp stay where they are while the hand turns."""
+        arm = set(self.ik.robot.joint_groups[f"{side}_arm"])
+        others = [n for n in self.ik.robot.joint_names if n not in arm]
+        return IkRequest(q_seed=q_seed, base="fixed", feet={}, joint_locks=others, balance=False)
+
+    def _turn_path(self, q_start: np.ndarray, side: str, poses: list[RigidTransform], attempts: int,
+                   what: str):
+        path = solve_hand_path(self.ik, q_start, side, poses, self._arm_only(q_start, side),
+                               position_tolerance=0.003, angle_tolerance=0.03, attempts=attempts)
+        if not path.ok:
+            raise PlanningFailed(f"{what}: {path.problem}. Stand closer to or more squarely in front of the "
+                                 f"axis, use the other hand, or turn less")
+        return path
+
+    def turn(self, q_now: np.ndarray, side: str, center, axis, angle: float, *, speed_fraction: float = 0.1,
+             min_segment: float = 0.8) -> JointPlan:
+        """The hand's grasp frame carried from where it is about the axis
+        through ``center`` along ``axis`` by ``angle`` (rad, right-hand rule),
+        the arm alone moving, every knot continuous with the one before."""
+        if not np.isfinite(angle) or abs(angle) < 1e-6:
+            raise PlanningFailed(f"a turn needs a non-zero finite angle, not {angle}")
+        X0 = self.ik.frame_pose(q_now, self.ik.robot.hands[side].grasp_frame)
+        knots = max(2, int(np.ceil(abs(angle) / TURN_STEP)))
+        poses = [X0, *arc_poses(X0, center, axis, angle, knots)]
+        path = self._turn_path(np.array(q_now, dtype=float), side, poses, 1,
+                               f"the {side} hand cannot turn {np.degrees(angle):.0f} degrees from here")
+        return self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
+
+    def reach_for_turn(self, q_now: np.ndarray, side: str, X_grasp: RigidTransform, center, axis,
+                       angle: float, *, standoff: float, knots: int = 5, speed_fraction: float = 0.2,
+                       min_segment: float = 0.3) -> JointPlan:
+        """To the pregrasp ``standoff`` back from X_grasp, in the arm posture
+        (the IK branch) from which going in to X_grasp and then turning by
+        ``angle`` about the axis are feasible: the grasp and the whole turn are
+        solved first, and the pregrasp is the one nearest that grasp posture.
+        The hand moves along a line, its posture cost pulled toward it."""
+        if not standoff > 0.0:
+            raise PlanningFailed(f"a reach for a turn goes to a pregrasp: the standoff must be > 0, not {standoff}")
+        turn_knots = max(2, int(np.ceil(abs(angle) / TURN_STEP)))
+        grasp_and_turn = [X_grasp, *arc_poses(X_grasp, center, axis, angle, turn_knots)]
+        q0 = np.array(q_now, dtype=float)
+        path = self._turn_path(q0, side, grasp_and_turn, 6, f"no grasp posture of the {side} hand turns "
+                               f"{np.degrees(angle):.0f} degrees")
+        q_grasp = path.q[0]
+        X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() - standoff * X_grasp.rotation().col(1))
+        # Seeded with the grasp posture first; random postures of the arm after.
+        pre = self._turn_path(q_grasp, side, [X_pre], 4, f"the {side} hand's pregrasp")
+        q_pre = pre.q[0]
+        arm = [n for n in self.ik.robot.joint_groups[f"{side}_arm"]]
+        arm_q = np.array([self.ik.q_index(n) for n in arm])
+        frame = self.ik.robot.hands[side].grasp_frame
+        X0 = self.ik.frame_pose(q0, frame)
+        slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_pre.rotation()])
+        out, reports, seed = [], [], q0
+        for s in np.linspace(0.0, 1.0, knots + 1)[1:-1]:
+            X = RigidTransform(slerp.orientation(s), (1 - s) * X0.translation() + s * X_pre.translation())
+            toward = (1 - s) * q0[arm_q] + s * q_pre[arm_q]
+            request = self._arm_only(seed, side)
+            request.hands = {side: HandGoal("pose", X, 0.03, 0.2)}  # a via point: only the pregrasp is exact
+            request.posture = dict(zip(arm, map(float, toward)))
+            request.restarts = 0
+            result = self.ik.solve(request)
+            out.append(result.q)
+            reports.append(result)
+            seed = result.q
+        out.append(q_pre)
+        reports.append(pre.reports[0])
+        return self._plan(q0, out, reports, speed_fraction, min_segment)
 
     def refine(self, plan: JointPlan, **kwargs) -> JointPlan:
         """``plan`` smoothed by trajectory optimization (see

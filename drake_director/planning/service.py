@@ -27,7 +27,7 @@ from drake_director.planning.footstep_patterns import Surface, load_patterns, pl
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
 from drake_director.planning.ik import ConstraintCheck, IkSolver
 from drake_director.planning.ik_messages import ik_request_from_message
-from drake_director.planning.joint_plans import JointPlan, JointPlanner, load_postures
+from drake_director.planning.joint_plans import JointPlan, JointPlanner, PlanningFailed, load_postures
 from drake_director.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
@@ -80,7 +80,7 @@ class PlannerService:
         start = time.perf_counter()
         try:
             q = self._q_from(msg)
-            if msg.kind in ("reach", "posture"):
+            if msg.kind in ("reach", "posture", "turn"):
                 plan = self._joint_plan(msg, q)
                 if msg.refine and plan.feasible:
                     plan = self.planner.refine(plan)
@@ -100,9 +100,10 @@ class PlannerService:
                 response.feasible = True
                 response.summary = f"{len(steps)} footsteps"
             else:
-                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, ik, footsteps")
+                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, ik, "
+                                 "footsteps")
             response.ok = True
-        except (BadRequest, PlanRefused) as e:
+        except (BadRequest, PlanRefused, PlanningFailed) as e:
             response.ok = False
             response.error = str(e)
         response.solve_time = time.perf_counter() - start
@@ -134,6 +135,10 @@ class PlannerService:
             return self.planner.posture(q, self.postures[msg.posture])
         if msg.side not in self.robot.hands:
             raise BadRequest(f"no hand '{msg.side}'; hands are {', '.join(self.robot.hands)}")
+        if msg.kind == "turn" or msg.turn_angle != 0.0:
+            center, axis = self._turn_axis(msg)
+            if msg.kind == "turn":
+                return self.planner.turn(q, msg.side, center, axis, msg.turn_angle)
         goal = np.concatenate([msg.goal_position, msg.goal_quaternion])
         if not np.all(np.isfinite(goal)) or np.linalg.norm(msg.goal_quaternion) < 1e-9:
             raise BadRequest("the goal pose is not finite or its quaternion is zero")
@@ -149,9 +154,28 @@ class PlannerService:
             return self._collision_reach(msg, q, X)
         if not np.isfinite(msg.standoff) or msg.standoff < 0.0:
             raise BadRequest(f"standoff must be >= 0, got {msg.standoff}")
+        if msg.turn_angle != 0.0:
+            return self.planner.reach_for_turn(q, msg.side, X, center, axis, msg.turn_angle, standoff=msg.standoff)
+        back = msg.back_mode or "free"
+        if back not in ("fixed", "free", "limited"):
+            raise BadRequest(f"unknown back mode '{back}'; modes are fixed, free and limited")
         if msg.standoff > 0.0:
-            return self.planner.reach_via_pregrasp(q, msg.side, X, standoff=msg.standoff, base=base)
-        return self.planner.reach(q, msg.side, X, base=base)
+            return self.planner.reach_via_pregrasp(q, msg.side, X, standoff=msg.standoff, base=base, back=back)
+        return self.planner.reach(q, msg.side, X, base=base, back=back)
+
+    @staticmethod
+    def _turn_axis(msg: planner_request_t) -> tuple[np.ndarray, np.ndarray]:
+        center, axis = np.asarray(msg.turn_center, dtype=float), np.asarray(msg.turn_axis, dtype=float)
+        if not (np.all(np.isfinite(center)) and np.all(np.isfinite(axis)) and np.isfinite(msg.turn_angle)):
+            raise BadRequest("the turn's centre, axis or angle is not finite")
+        if np.linalg.norm(axis) < 1e-9:
+            raise BadRequest("the turn axis is zero: give the direction to turn about")
+        if msg.kind == "turn" and msg.turn_angle == 0.0:
+            raise BadRequest("a turn of 0 degrees: give the angle to turn")
+        if abs(msg.turn_angle) > 2.0 * np.pi:
+            raise BadRequest(f"a turn of {np.degrees(msg.turn_angle):.0f} degrees is more than one revolution; "
+                             "turn in parts, regrasping between them")
+        return center, axis / np.linalg.norm(axis)
 
     def _collision_reach(self, msg: planner_request_t, q: np.ndarray, X: RigidTransform) -> JointPlan:
         boxes = []
@@ -197,6 +221,11 @@ class PlannerService:
         if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
             raise BadRequest("the walking goal is not finite")
         return plan_footsteps(soles, np.asarray(msg.goal_position[:2]), msg.goal_yaw, self.robot.balance.steps)
+
+    @property
+    def pending(self) -> int:
+        """Requests received and not yet answered."""
+        return self._queue.qsize()
 
     # --- the loop --------------------------------------------------------------
     def process_one(self, timeout: float) -> bool:

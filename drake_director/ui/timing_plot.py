@@ -75,3 +75,66 @@ def plot_timing(records: list[TaskRecord], path: str | Path, title: str = "") ->
 
 
 __all__ = ["plot_timing"]
+
+
+def plot_feature_sets(rows: list[dict], path: str | Path, title: str = "") -> Path:
+    """The valve experiment's figure (the paper's Fig. 10 style): per feature
+    set, a bar of the mean task time split into the robot's time (blue) and
+    the modelled operator time (orange), each trial as a dot (hollow: a
+    failed trial), and the success rate above. ``rows``: dicts with
+    feature_set, label, sim_times, operator_times, successes."""
+    _qt()
+    from PySide6.QtCore import QPointF, QRectF, Qt
+    from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen
+
+    if not rows:
+        raise ValueError("no feature sets to plot")
+    width, height, left, bottom, top = 900, 520, 80, 110, 60
+    image = QImage(width, height, QImage.Format.Format_RGB32)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setFont(QFont("Sans", 9))
+    t_max = max([max(r["sim_times"], default=0.0) for r in rows] + [1.0]) * 1.1
+    plot_h = height - top - bottom
+    y_of = lambda t: top + plot_h * (1.0 - t / t_max)  # noqa: E731
+    painter.drawText(QRectF(10, 8, width - 20, 20), Qt.AlignmentFlag.AlignLeft,
+                     title or "valve task time per feature set")
+    painter.setPen(QColor("#888"))
+    for k in range(6):
+        t = t_max * k / 5
+        painter.drawLine(QPointF(left, y_of(t)), QPointF(width - 20, y_of(t)))
+        painter.drawText(QRectF(0, y_of(t) - 8, left - 8, 16), Qt.AlignmentFlag.AlignRight, f"{t:.0f} s")
+    slot = (width - left - 20) / len(rows)
+    for k, r in enumerate(rows):
+        x0 = left + k * slot + slot * 0.25
+        w = slot * 0.5
+        n = max(len(r["sim_times"]), 1)
+        mean_total = sum(r["sim_times"]) / n
+        mean_operator = min(sum(r["operator_times"]) / n, mean_total)
+        painter.fillRect(QRectF(x0, y_of(mean_total), w, y_of(mean_operator) - y_of(mean_total)), QColor(ROBOT))
+        painter.fillRect(QRectF(x0, y_of(mean_operator), w, y_of(0.0) - y_of(mean_operator)), QColor(OPERATOR))
+        for j, (t, ok) in enumerate(zip(r["sim_times"], r["successes"])):
+            cx = x0 + w + 12 + 6 * (j % 4)
+            painter.setPen(QPen(QColor("black"), 1.2))
+            painter.setBrush(QColor("black") if ok else Qt.BrushStyle.NoBrush)
+            painter.drawEllipse(QPointF(cx, y_of(t)), 3.0, 3.0)
+        painter.setPen(QColor("black"))
+        rate = sum(r["successes"]) / n
+        painter.drawText(QRectF(x0 - 20, y_of(mean_total) - 20, w + 40, 16), Qt.AlignmentFlag.AlignCenter,
+                         f"{rate:.0%} success")
+        painter.drawText(QRectF(left + k * slot, height - bottom + 8, slot, 60),
+                         Qt.AlignmentFlag.AlignHCenter | Qt.TextFlag.TextWordWrap,
+                         f"set {r['feature_set']}\n{r['label']}")
+    painter.fillRect(QRectF(left, height - 30, 12, 12), QColor(ROBOT))
+    painter.drawText(QRectF(left + 16, height - 32, 330, 16), Qt.AlignmentFlag.AlignLeft,
+                     "robot time (simulated: walking, planning, motion)")
+    painter.fillRect(QRectF(left + 360, height - 30, 12, 12), QColor(OPERATOR))
+    painter.drawText(QRectF(left + 376, height - 32, 420, 16), Qt.AlignmentFlag.AlignLeft,
+                     "operator time (modelled: stated seconds per action)")
+    painter.end()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not image.save(str(path)):
+        raise OSError(f"could not write the plot to {path}")
+    return path

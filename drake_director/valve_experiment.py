@@ -1,0 +1,255 @@
+"""The paper's valve experiment (section 4.3, Table 2, Fig. 10) in simulation.
+
+Four feature sets, each run on randomized valve trials (valve_scenarios):
+
+1. teleoperation: the operator places the walking goal and the hand goals
+   by eye and turns the valve in teleop steps about where they judge its axis;
+2. affordances placed by hand, and the affordance-based planners (reach for
+   a turn, turn, retract), each asked for by the operator in the UI;
+3. as 2 with the automatic valve fit instead of placing it;
+4. as 3 run as the task sequence: the operator only approves.
+
+What is simulated and what is modelled: the robot, its sensors, the fits,
+the planner and every motion are simulated (robot time). The operator is a
+model: each action (answer, click, command, placement, teleop goal) costs
+the stated seconds of operator_script.OPERATOR_COSTS, and what they place
+by eye is off by the stated PLACEMENT errors (drawn per trial, seeded).
+Answers come at once in the sim and their cost is added: a trial's task
+time is its robot time plus its operator time (the robot would stand
+balancing meanwhile, which the sim need not spend its time on).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from drake_director.core.affordances import make_affordance
+from drake_director.core.object_model import ObjectModelError
+from drake_director.core.task_library import (ApprovePlan, CommitPlan, FitAffordance, Gripper,
+                                              PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract,
+                                              PlanTurn, UserPrompt, WaitForExecution)
+from drake_director.core.task_sequence import TaskSequence, load_sequence
+from drake_director.core.tasks import Task, TaskGroup
+from drake_director.operator_script import OperatorRule, OperatorScript
+
+FEATURE_SETS = {
+    1: "teleoperation (walking goal and hand goals placed by eye, turn in teleop steps)",
+    2: "affordance placed by hand, affordance-based planners",
+    3: "automatic fitting added",
+    4: "task sequencing added (approvals only)",
+}
+
+
+@dataclass(frozen=True)
+class PlacementError:
+    """How far off what an operator places by eye lands (standard deviations)."""
+
+    position: float
+    """m, per axis"""
+    angle_deg: float
+    """about each axis"""
+
+
+PLACEMENT = {
+    "valve": PlacementError(0.01, 2.0),        # the valve affordance dragged onto the cloud and nudged
+    "walk goal": PlacementError(0.05, 4.0),    # a walking goal on the floor in front of the valve
+    "hand goal": PlacementError(0.015, 3.0),   # a teleop hand goal on the rim, judged in the 3D view
+}
+TELEOP_TURN_STEP_DEG = 15.0
+"""Feature set 1 turns in steps this large, one teleop goal each."""
+RIM_RADIUS = 0.18
+"""The simulated valve's rim (the operator model sees the real wheel)."""
+
+
+def _command(name: str) -> UserPrompt:
+    return UserPrompt(name=f"operator: {name}", message=f"Operator: {name} (pick it in the UI and press it)")
+
+
+def _plan_steps(plan: str, timeout: float = 60.0) -> list[Task]:
+    return [ApprovePlan(plan=plan), CommitPlan(plan=plan), WaitForExecution(plan=plan, timeout=timeout)]
+
+
+_PLANNING = (PlanFootsteps, PlanLookAt, PlanReach, PlanTurn, PlanRetract, PlanPosture)
+
+
+def _manual(sequence: TaskSequence, place_valve: bool) -> TaskSequence:
+    """Feature sets 2 and 3: the sequence's steps, each planner and fit asked
+    for by the operator (a command), the fits replaced by hand placement."""
+    tasks: list[Task] = []
+    for _, task in sequence.tasks.leaves():
+        if isinstance(task, FitAffordance):
+            if place_valve:
+                tasks.append(UserPrompt(name=f"operator: place valve ({task.name})",
+                                        message="Operator: place the valve affordance on the valve in the cloud"))
+                continue
+            tasks.append(_command(task.name))
+        elif isinstance(task, _PLANNING):
+            tasks.append(_command(task.name))
+        tasks.append(task)
+    return TaskSequence(f"valve (feature set {3 if not place_valve else 2})", TaskGroup("valve", tasks),
+                        parameters=sequence.parameters)
+
+
+def _teleop(hand: str, angle: float) -> TaskSequence:
+    """Feature set 1: no affordance planners; goals placed by eye."""
+    steps = max(1, round(abs(angle) / TELEOP_TURN_STEP_DEG))
+    step = angle / steps
+    tasks: list[Task] = [
+        UserPrompt(name="operator: walking goal", message="Operator: place the walking goal in front of the valve"),
+        PlanFootsteps(affordance="walk goal", frame="goal", plan="walk"), *_plan_steps("walk", 120.0),
+        UserPrompt(name="operator: hand goal", message="Operator: place the hand goal before the rim"),
+        PlanReach(side=hand, affordance="hand goal", frame="pregrasp", plan="reach"), *_plan_steps("reach"),
+        UserPrompt(name="operator: hand goal on the rim", message="Operator: move the hand goal onto the rim"),
+        PlanReach(side=hand, affordance="hand goal", frame="grasp", back="fixed", plan="approach"),
+        *_plan_steps("approach"),
+        UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
+        Gripper(side=hand, action="close", settle=1.0),
+    ]
+    for k in range(steps):
+        tasks += [UserPrompt(name=f"operator: turn step {k + 1}",
+                             message=f"Operator: teleop the hand {step:+.0f} deg further round the rim"),
+                  PlanTurn(name=f"teleop turn {k + 1}", side=hand, affordance="hand goal", angle=step,
+                           plan="turn"),
+                  ApprovePlan(plan="turn"), CommitPlan(plan="turn"),
+                  WaitForExecution(plan="turn", short_ok=True)]
+    tasks += [UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
+              Gripper(side=hand, action="open", settle=1.0),
+              UserPrompt(name="operator: retract", message="Operator: teleop the hand back out of the wheel"),
+              PlanRetract(side=hand, distance=0.25, plan="retract"), *_plan_steps("retract"),
+              _command("go to the stand posture"),
+              PlanPosture(posture="hands_ready", plan="stand"), *_plan_steps("stand")]
+    return TaskSequence("valve (feature set 1)", TaskGroup("valve", tasks))
+
+
+def feature_set(number: int, hand: str, angle: float) -> tuple[TaskSequence, OperatorScript]:
+    """The queue and the operator model of a feature set."""
+    if number not in FEATURE_SETS:
+        raise ValueError(f"feature sets are {', '.join(map(str, FEATURE_SETS))}, not {number}")
+    params = {"hand": hand, "turn_angle": float(angle), "auto_fit": number >= 3}
+    commands = OperatorRule(match="^Operator: (?!place)", cost="command")
+    if number == 4:
+        return load_sequence("valve"), OperatorScript(name="operator model (set 4)", params=params)
+    if number == 1:
+        script = OperatorScript(name="operator model (set 1)", params={}, prompts=[
+            OperatorRule(match="walking goal", place="walk goal", cost="teleop"),
+            OperatorRule(match="hand goal", place="hand goal", cost="teleop"),
+            OperatorRule(match="teleop the hand", cost="teleop"), commands])
+        return _teleop(hand, angle), script
+    sequence = _manual(load_sequence("valve"), place_valve=number == 2)
+    for key, value in params.items():
+        sequence.params.set(key, value)
+    script = OperatorScript(name=f"operator model (set {number})", params=params, prompts=[
+        OperatorRule(match="^Operator: place the valve", place="valve"), commands])
+    return sequence, script
+
+
+def _noisy(X: RigidTransform, error: PlacementError, rng: np.random.Generator) -> RigidTransform:
+    rpy = np.radians(rng.normal(0.0, error.angle_deg, 3))
+    R = RotationMatrix.MakeZRotation(rpy[2]) @ RotationMatrix.MakeYRotation(rpy[1]) @ \
+        RotationMatrix.MakeXRotation(rpy[0])
+    return RigidTransform(R @ X.rotation(), X.translation() + rng.normal(0.0, error.position, 3))
+
+
+def _put(app, name: str, affordance) -> None:
+    try:
+        app.model.remove(app.affordances.get(name))
+    except ObjectModelError:
+        pass
+    app.affordances.add(affordance)
+
+
+def install_placements(run, hand: str, seed: int) -> None:
+    """What the operator model places by eye in ``run`` (a HeadlessRun): the
+    valve affordance, a walking goal and a hand goal, each at the truth
+    (the sim's valve) off by its PLACEMENT error."""
+    from drake_director.valve_scenarios import valve_truth
+
+    rng = np.random.default_rng(10_000 + seed)
+
+    def truth_ring():
+        X_WV = valve_truth(run.system.sim.plant, run.plant_context()).X_WV
+        # The sim's wheel frame has z along the axis toward the robot; the ring
+        # affordance's x is "up" on the wheel: turn it so.
+        z = X_WV.rotation().col(2)
+        x = np.array([0.0, 0.0, 1.0]) - z[2] * z
+        x /= np.linalg.norm(x)
+        R = RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
+        return make_affordance("ring", "valve", RigidTransform(R, X_WV.translation()), radius=RIM_RADIUS - 0.01)
+
+    def place_valve(_run) -> None:
+        ring = truth_ring()
+        ring.set_pose(_noisy(ring.pose(), PLACEMENT["valve"], rng))
+        _put(run.system.app, "valve", ring)
+
+    def place_walk_goal(_run) -> None:
+        stance = truth_ring().frame_pose(f"stance_{hand}")
+        goal = make_affordance("box", "walk goal", _noisy(stance, PLACEMENT["walk goal"], rng), size=(0.2, 0.1, 0.01))
+        goal.add_frame("goal", RigidTransform())
+        _put(run.system.app, "walk goal", goal)
+
+    def place_hand_goal(_run) -> None:
+        # The goal ring: where the operator judges the rim; its frames give the
+        # hand's goal before the rim and on it, and the axis the teleop turns about.
+        ring = truth_ring()
+        ring.set_pose(_noisy(ring.pose(), PLACEMENT["hand goal"], rng))
+        ring.properties.set("name", "hand goal")
+        _put(run.system.app, "hand goal", ring)
+
+    run.placements.update({"valve": place_valve, "walk goal": place_walk_goal, "hand goal": place_hand_goal})
+
+
+@dataclass
+class TrialResult:
+    feature_set: int
+    seed: int
+    hand: str
+    requested_deg: float
+    turned_deg: float | None
+    state: str
+    message: str
+    sim_time: float
+    operator_time: float
+    actions: int
+    wall_time: float
+    log: list[str]
+    """The queue's log lines and failures, for the per-trial file."""
+
+    @property
+    def task_time(self) -> float:
+        """Robot time plus the operator's modelled time (the robot stands meanwhile)."""
+        return self.sim_time + self.operator_time
+
+    @property
+    def success(self) -> bool:
+        return (self.state == "finished" and self.turned_deg is not None
+                and abs(self.turned_deg - self.requested_deg) <= SUCCESS_TOLERANCE_DEG)
+
+
+SUCCESS_TOLERANCE_DEG = 5.0
+"""A trial succeeds when its queue finished with the valve within this of the requested turn."""
+
+
+def run_trial(number: int, seed: int, *, angle: float = 90.0, out_dir=None) -> TrialResult:
+    from drake_director.headless_run import HeadlessRun
+    from drake_director.valve_scenarios import randomize_valve
+
+    hand = "left" if seed % 2 == 0 else "right"
+    scenario, _ = randomize_valve(seed)
+    sequence, script = feature_set(number, hand, angle)
+    run = HeadlessRun(scenario, script, out_dir=out_dir, log=out_dir is not None, hold_for_operator=False)
+    install_placements(run, hand, seed)
+    try:
+        result = run.run(sequence, sim_limit=300.0)
+    finally:
+        run.close()
+    events = [f"{e.time:7.2f} {e.path}: {e.message}" for e in result.events
+              if e.kind == "log" or (e.kind == "task_ended" and e.message.startswith("failed"))]
+    return TrialResult(number, seed, hand, angle, result.valve_turned_deg, result.state, result.message,
+                       result.sim_time, result.operator_time, result.action_count, result.wall_time, events)
+
+
+__all__ = ["FEATURE_SETS", "PLACEMENT", "SUCCESS_TOLERANCE_DEG", "TrialResult", "feature_set",
+           "install_placements", "run_trial"]

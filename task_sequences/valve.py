@@ -1,0 +1,101 @@
+"""Turn the valve: fit it, walk to it, refit, reach, grasp, turn, let go, stand.
+
+The paper's valve task (sections 3.2 and 4.3). The robot starts standing a
+few metres from the valve wall. Every motion is planned from the fitted
+valve, shown as a ghost and approved before it is committed; the head
+follows the valve on its own, so the refit sees it from the new stance.
+"""
+
+from drake_director.core.task_library import (ApprovePlan, CommitPlan, FinishTurn, FitAffordance, Gripper, PlanFootsteps,
+                                              PlanLookAt, PlanPosture, PlanReach, PlanRetract, PlanTurn, StopRobot,
+                                              UserPrompt, WaitForExecution)
+from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.tasks import Param, TaskGroup, Template
+
+CLICK_HINT = ("Click just outside the valve's rim on either side in the camera view, press 'Clicks to tasks', "
+              "then accept.")
+
+
+def _fit(name: str, sweep_after) -> list:
+    return [
+        FitAffordance(name=name, fitter="valve", affordance="valve", automatic=Param("auto_fit"), ask=CLICK_HINT,
+                      sweep_after=sweep_after),
+        UserPrompt(name=f"approve {name}",
+                   message="Is the valve fit on the valve? Nudge it (Alt+arrows) if not, then accept."),
+    ]
+
+
+def _execute(plan: str, timeout: float = 60.0) -> list:
+    return [ApprovePlan(plan=plan), CommitPlan(plan=plan), WaitForExecution(plan=plan, timeout=timeout)]
+
+
+def make_sequence() -> TaskSequence:
+    hand = Param("hand")
+    tasks = TaskGroup("valve", [
+        TaskGroup("fit from afar", _fit("fit valve", -1.0)),
+        TaskGroup("walk to the valve", [
+            PlanFootsteps(affordance="valve", frame=Template("stance_{hand}"), plan="walk"),
+            *_execute("walk", timeout=120.0),
+        ]),
+        TaskGroup("refit from the stance", [
+            PlanLookAt(affordance="valve", plan="look"),
+            CommitPlan(plan="look", autonomous=True),  # the head only: the operator's view, not the robot's pose
+            WaitForExecution(plan="look", timeout=30.0),
+            *_fit("refit valve", Param("sweep_wait")),
+        ]),
+        TaskGroup("reach", [
+            PlanReach(side=hand, affordance="valve", frame="grasp", standoff=Param("standoff"),
+                      turn_angle=Param("turn_angle"), plan="reach"),
+            *_execute("reach"),
+        ]),
+        TaskGroup("grasp", [
+            # Straight in with the arm alone: the grasp posture was chosen for the turn.
+            PlanReach(name="plan approach", side=hand, affordance="valve", frame="grasp", back="fixed",
+                      plan="approach"),
+            *_execute("approach"),
+            UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
+            Gripper(side=hand, action="close", settle=1.0),
+        ]),
+        TaskGroup("turn", [
+            PlanTurn(side=hand, affordance="valve", angle=Param("turn_angle"), plan="turn"),
+            ApprovePlan(plan="turn"),
+            CommitPlan(plan="turn"),
+            # Waits for the turn, measures it from the hand and turns any shortfall.
+            FinishTurn(side=hand, affordance="valve", angle=Param("turn_angle"), plan="turn"),
+        ]),
+        TaskGroup("release", [
+            UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
+            Gripper(side=hand, action="open", settle=1.0),
+            PlanRetract(side=hand, distance=Param("retreat"), plan="retract"),
+            *_execute("retract"),
+        ]),
+        TaskGroup("stand", [
+            PlanPosture(posture=Param("stand_posture"), plan="stand"),
+            *_execute("stand"),
+        ]),
+    ])
+    sequence = TaskSequence("valve", tasks, description=__doc__.splitlines()[0])
+    params = sequence.params
+    params.add("hand", "left", choices=("left", "right"), doc="the hand that turns the valve")
+    params.add("turn_angle", 90.0, minimum=-180.0, maximum=180.0, step=5.0, decimals=0, unit="deg",
+               doc="how far to turn; positive is counter-clockwise as the robot sees the valve")
+    params.add("auto_fit", False, doc="fit the valve without clicks (it is found in the camera's view)")
+    params.add("standoff", 0.12, minimum=0.05, maximum=0.3, step=0.01, decimals=2, unit="m",
+               doc="pregrasp and retreat distance from the rim, along the approach")
+    params.add("retreat", 0.25, minimum=0.05, maximum=0.4, step=0.01, decimals=2, unit="m",
+               doc="how far the hand backs out of the wheel before the arms go to the stand posture")
+    params.add("sweep_wait", 6.0, minimum=0.0, maximum=30.0, step=0.5, decimals=1, unit="s",
+               doc="the refit waits for a LIDAR sweep ending this long after the head moved (one sweep)")
+    params.add("stand_posture", "hands_ready", doc="the posture to end in")
+    # A button press is the operator's decision, hence autonomous.
+    sequence.macros += [
+        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
+        Macro("refit", [FitAffordance(fitter="valve", affordance="valve", automatic=Param("auto_fit"),
+                                      ask=CLICK_HINT, autonomous=True)],
+              doc="fit the valve again from the latest sweep"),
+        Macro("open hand", [Gripper(side=hand, action="open", autonomous=True)]),
+        Macro("stand", [PlanPosture(posture=Param("stand_posture"), plan="macro"),
+                        CommitPlan(plan="macro", autonomous=True), WaitForExecution(plan="macro")],
+              doc="go to the stand posture"),
+    ]
+    return sequence

@@ -1,0 +1,123 @@
+"""The valve task end to end, headless: sim with sensors, planner and core in
+one process in lock step, a scripted operator answering the prompts. Each
+run fits the valve, walks to it, refits, reaches, grasps, turns, lets go and
+stands; the valve's turn is read from the simulation."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+
+from drake_director.cli import main
+from drake_director.core.task_record import read_record
+from drake_director.headless_run import HeadlessRun
+from drake_director.lcmtypes import planner_response_t
+from drake_director.operator_script import OperatorRule, OperatorScript, load_operator_script
+from drake_director.typed_yaml import ConfigError
+from drake_director.valve_scenarios import randomize_valve
+
+TURN_TOLERANCE_DEG = 5.0
+
+
+def _run(seed: int, script: OperatorScript, out_dir, inject=None):
+    scenario, trial = randomize_valve(seed)
+    run = HeadlessRun(scenario, script, out_dir=out_dir)
+    if inject is not None:
+        inject(run)
+    try:
+        return run.run("valve", sim_limit=240.0), trial
+    finally:
+        run.close()
+
+
+def _paused_messages(result) -> list[str]:
+    return [e.message for e in result.events if e.kind == "state" and e.state == "paused"]
+
+
+@pytest.mark.slow
+def test_left_hand_from_clicks_with_a_rejected_fit_nudged_then_accepted(tmp_path):
+    script = OperatorScript(
+        name="test operator", params={"hand": "left", "turn_angle": 90.0, "auto_fit": False},
+        prompts=[OperatorRule(match="Click just outside the valve", clicks="valve"),
+                 OperatorRule(match="Is the valve fit on the valve", answer="reject", times=1)],
+        pauses=[OperatorRule(match="rejected: Is the valve fit", nudge={"affordance": "valve",
+                                                                          "xyz": [0.0, 0.0, 0.004]}, resume=True)])
+    result, trial = _run(11, script, tmp_path / "left")
+    assert result.state == "finished", result.message
+    assert abs(result.valve_turned_deg - 90.0) <= TURN_TOLERANCE_DEG, result.valve_turned_deg
+    # The rejection paused the queue; the operator nudged the fit and went on.
+    assert any(m.startswith("rejected: Is the valve fit") for m in _paused_messages(result))
+    assert result.actions["nudge"] == 1 and result.actions["resume"] == 1
+    assert result.actions["click"] == 4  # two clicks for the fit from afar, two for the refit
+    name, records = read_record(result.record)
+    approvals = [r for r in records if r.path.endswith("approve fit valve")]
+    assert [r.outcome for r in approvals] == ["failed", "succeeded"]
+    # The log holds the run's traffic and its record: `report LOG` reads it.
+    assert read_record(result.log)[1] == records
+    assert main(["report", str(result.log), "--plot", str(tmp_path / "timing.png")]) == 0
+    assert (tmp_path / "timing.png").stat().st_size > 1000
+
+
+@pytest.mark.slow
+def test_right_hand_automatic_fit_recovers_from_a_planner_failure(tmp_path):
+    def fail_first_reach(run):
+        planner, plan = run.system.planner, run.system.planner.plan
+        failed = []
+
+        def plan_or_fail(msg):
+            if msg.kind == "reach" and msg.turn_angle != 0.0 and not failed:
+                failed.append(msg.request_id)
+                response = planner_response_t()
+                response.request_id, response.kind = msg.request_id, msg.kind
+                response.error = "the planner is restarting (injected failure)"
+                return response
+            return plan(msg)
+
+        planner.plan = plan_or_fail
+        run.failed = failed
+
+    script = OperatorScript(name="test operator", params={"hand": "right", "turn_angle": -90.0, "auto_fit": True},
+                            pauses=[OperatorRule(match="could not plan", resume=True)])
+    result, trial = _run(12, script, tmp_path / "right", inject=fail_first_reach)
+    assert result.state == "finished", result.message
+    assert abs(result.valve_turned_deg + 90.0) <= TURN_TOLERANCE_DEG, result.valve_turned_deg
+    failures = [e.message for e in result.events if e.kind == "task_ended" and e.message.startswith("failed")]
+    assert len(failures) == 1 and "the planner is restarting (injected failure)" in failures[0]
+    assert any("injected failure" in m for m in _paused_messages(result))
+    assert result.actions["resume"] == 1 and result.actions["click"] == 0 and result.actions["nudge"] == 0
+    _, records = read_record(result.record)
+    reach = [r.outcome for r in records if r.path == "valve/reach/plan reach to valve grasp"]
+    assert reach == ["failed", "succeeded"]  # resume retried the planning task
+
+
+def test_operator_files_are_read_and_checked(tmp_path):
+    good = tmp_path / "good.yaml"
+    good.write_text("name: me\nparams: {hand: right}\nprompts:\n  - {match: 'Click', clicks: valve}\n"
+                    "pauses:\n  - {match: 'rejected', nudge: {affordance: valve, xyz: [0, 0, 0.01]}, resume: true}\n")
+    script = load_operator_script(good)
+    assert script.name == "me" and script.params == {"hand": "right"}
+    assert script.rule_for_prompt("Click just outside").clicks == "valve"
+    assert script.rule_for_pause("rejected: fit").nudge["xyz"] == [0, 0, 0.01]
+    for text, problem in [("prompts: [{answer: accept}]", "'match'"),
+                          ("prompts: [{match: '(', answer: accept}]", "not a regular expression"),
+                          ("prompts: [{match: a, times: 0}]", "whole number"),
+                          ("pauses: [{match: a, nudge: {xyz: [1, 2]}}]", "affordance"),
+                          ("pauses: [{match: a, nudge: {affordance: v, xyz: [1, 2]}}]", "three numbers"),
+                          ("prompt: []", "unknown key"),
+                          ("prompts: [{match: a, click: valve}]", "unknown key(s) click")]:
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(text)
+        with pytest.raises(ConfigError, match=r"bad\.yaml.*" + re.escape(problem)):
+            load_operator_script(bad)
+
+
+def test_the_shipped_operator_files_load():
+    from conftest import ROOT
+    files = sorted((ROOT / "task_sequences" / "operators").glob("*.yaml"))
+    assert files
+    for path in files:
+        script = load_operator_script(path)
+        assert set(script.params) <= {"hand", "turn_angle", "auto_fit", "standoff", "retreat", "sweep_wait"}
+        assert math.isfinite(float(script.params.get("turn_angle", 0.0)))
