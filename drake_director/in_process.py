@@ -11,12 +11,14 @@ on the robot's time, so a scripted run repeats step for step.
 
 from __future__ import annotations
 
+import asyncio
 import threading
 import time
 
 from pydrake.systems.analysis import Simulator
 
 from drake_director.lcm_handle import handle_pending, make_lcm
+from drake_director.core.stepped_clock import SteppedClock
 from drake_director.scenario import Scenario, load_scenario
 
 
@@ -39,8 +41,10 @@ class InProcessSystem:
         self.lockstep = lockstep
         self.planner = None
         self._planner_thread = None
+        self.clock = None
         if lockstep:
-            self.app.clock = lambda: self.simulator.get_context().get_time()
+            self.clock = SteppedClock(lambda: self.simulator.get_context().get_time())
+            self.app.clock = self.clock
         if planner:
             self.planner = PlannerService(self.robot, self.lcm)
         if planner and not lockstep:
@@ -63,30 +67,44 @@ class InProcessSystem:
                 handle_pending(self.lcm)
                 self.app.sync.process_pending()
 
-    def settle(self, rounds: int = 3) -> None:
-        """Lockstep: delivers messages, answers every planner request, waits
-        out the fits and lets the task loop run what became ready, until
-        nothing more happens without the robot's time moving on."""
+    def settle(self) -> None:
+        """Lockstep: delivers messages, answers every planner request, wakes
+        the task waits that came due, waits out the fits and lets the task
+        loop run until nothing more happens without the robot's time
+        moving on."""
+        self.clock.advanced(self.app.task_loop.loop)
         while True:
-            handle_pending(self.lcm)
+            moved = handle_pending(self.lcm)
             self.app.sync.process_pending()
-            answered = 0
             while self.planner is not None and self.planner.process_one(0.0):
-                answered += 1
-            handle_pending(self.lcm)
-            for _ in range(rounds):  # each round lets woken tasks take one more step
-                self.app.task_loop.call(lambda: None)
+                moved += 1
+            moved += handle_pending(self.lcm)
+            moved += self._run_ready()
             if self.app.busy.count:
                 time.sleep(0.001)
                 continue
-            if not answered and (self.planner is None or self.planner.pending == 0):
+            if not moved and (self.planner is None or self.planner.pending == 0):
                 return
+
+    def _run_ready(self, limit: int = 10_000) -> int:
+        """Lets the task loop run everything it has ready; how many rounds it took."""
+        for rounds in range(limit):
+            if not self.app.task_loop.call(_ready_count):
+                return rounds
+        raise RuntimeError("the task loop never settles: a task is spinning without waiting")
 
     def close(self) -> None:
         self._stop.set()
         if self._planner_thread is not None:
             self._planner_thread.join(timeout=10)
         self.app.close()
+
+
+def _ready_count() -> int:
+    """Callbacks the running loop has ready after this one (CPython's loop),
+    but for its own wake-up reader, which is always there after a call."""
+    return sum(1 for h in asyncio.get_running_loop()._ready
+               if not h._cancelled and getattr(h._callback, "__name__", "") != "_read_from_self")
 
 
 __all__ = ["InProcessSystem"]

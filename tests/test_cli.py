@@ -17,7 +17,7 @@ from drake_director.cli import make_parser, main
 
 
 @pytest.mark.parametrize("argv", [["--help"], ["sim", "--help"], ["planner", "--help"], ["ui", "--help"],
-                                  ["report", "--help"], ["demo", "--help"]])
+                                  ["report", "--help"], ["run", "--help"], ["demo", "--help"]])
 def test_every_subcommand_has_help(argv, capsys):
     with pytest.raises(SystemExit) as info:
         main(argv)
@@ -31,7 +31,25 @@ def test_every_subcommand_has_help(argv, capsys):
 def test_subcommands_are_listed():
     parser = make_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
-    assert {"sim", "planner", "ui", "demo"} <= set(sub.choices)
+    assert {"sim", "planner", "ui", "run", "report", "demo"} <= set(sub.choices)
+
+
+def test_run_writes_its_record_and_log_and_a_bad_operator_file_is_one_clear_line(tmp_path, capsys):
+    operator = tmp_path / "op.yaml"
+    operator.write_text("name: tester\nparams: {auto_fit: true}\n")
+    out = tmp_path / "run"
+    # Cut short after the first fit: not finished, so exit 1, with both files written.
+    assert main(["run", "valve", "--operator", str(operator), "--valve-trial", "3", "--out", str(out),
+                 "--sim-limit", "7"]) == 1
+    printed = capsys.readouterr().out
+    assert "valve trial 3:" in printed and "valve: running" in printed and "valve turned +0.0 deg" in printed
+    assert (out / "record.json").exists() and (out / "run.lcmlog").stat().st_size > 10_000
+    assert main(["report", str(out / "run.lcmlog"), "--plot", str(tmp_path / "plot.png")]) == 0
+    assert "valve/fit from afar/fit valve" in capsys.readouterr().out
+    operator.write_text("name: tester\nprompt: []\n")
+    assert main(["run", "valve", "--operator", str(operator), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "op.yaml" in err[0] and "unknown key" in err[0]
 
 
 def test_a_bad_scenario_exits_2_with_one_clear_line(tmp_path, capsys):

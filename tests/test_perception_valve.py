@@ -121,3 +121,39 @@ def test_sweeps_cover_half_a_turn_and_interleave_and_returns_lie_on_the_surfaces
     assert 0.75 < len(sparse) / len(points) < 0.85  # a fifth dropped
     on_ground = sparse[np.abs(sparse[:, 2]) < 0.05]
     assert 0.003 < np.std(on_ground[:, 2]) < 0.02  # range noise shows up as scatter
+
+
+def test_the_automatic_fit_finds_the_valve_without_clicks_in_random_scenes():
+    from drake_director.perception.fit_valve import fit_valve_automatically
+    rng = np.random.default_rng(31)
+    failures = []
+    for k in range(12):
+        scene = random_valve_scene(rng)
+        points = sweep(scene, LidarSettings(seed=k, range_noise=0.003 + 0.005 * rng.random()))
+        try:
+            fit, clicks = fit_valve_automatically(points, scene.camera)
+        except FitError as error:
+            failures.append(f"scene {k}: {error}")
+            continue
+        position, angle = valve_error(fit, scene)
+        if position > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE_DEG:
+            failures.append(f"scene {k}: off by {position * 1e3:.1f} mm, {angle:.2f} deg")
+        # Its clicks bracket the valve's image as an operator's would.
+        uv, _ = scene.camera.project(np.array([scene.centre]))
+        u, v = uv[0]
+        assert min(clicks[0][0], clicks[1][0]) < u < max(clicks[0][0], clicks[1][0])
+        assert min(clicks[0][1], clicks[1][1]) < v < max(clicks[0][1], clicks[1][1])
+    assert len(failures) <= 1, "\n".join(failures)
+
+
+def test_the_automatic_fit_says_when_no_valve_is_in_view(scene_and_cloud):
+    from drake_director.perception.fit_valve import valve_clicks
+    scene, points, _ = scene_and_cloud
+    near = np.linalg.norm(points - scene.centre, axis=1) < 0.35
+    with pytest.raises(FitError, match="nothing in front of the wall looks like a valve"):
+        valve_clicks(points[~near], scene.camera)
+    # Only the valve's own points: no wall behind it to stand in front of.
+    with pytest.raises(FitError, match="no wall in the camera's view|LIDAR points in the camera's view"):
+        valve_clicks(points[near], scene.camera)
+    with pytest.raises(FitError, match="take a LIDAR sweep"):
+        valve_clicks(np.zeros((0, 3)), scene.camera)

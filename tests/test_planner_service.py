@@ -84,6 +84,11 @@ def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process)
     (lambda m: setattr(m, "standoff", -0.1), "standoff must be >= 0"),
     (lambda m: (setattr(m, "refine", True), setattr(m, "avoid_collisions", True)), "cannot be combined"),
     (lambda m: (setattr(m, "kind", "footsteps"), setattr(m, "pattern", "moonwalk")), "no footstep pattern 'moonwalk'"),
+    (lambda m: (setattr(m, "kind", "turn"), setattr(m, "turn_angle", 1.0)), "the turn axis is zero"),
+    (lambda m: (setattr(m, "kind", "turn"), setattr(m, "turn_axis", [1.0, 0.0, 0.0])), "a turn of 0 degrees"),
+    (lambda m: (setattr(m, "turn_axis", [1.0, 0.0, 0.0]), setattr(m, "turn_angle", 7.0)), "more than one revolution"),
+    (lambda m: (setattr(m, "turn_axis", [1.0, 0.0, 0.0]), setattr(m, "turn_angle", 0.5)), "standoff must be > 0"),
+    (lambda m: setattr(m, "back_mode", "twisted"), "unknown back mode 'twisted'"),
 ])
 def test_bad_requests_get_error_responses(in_process, edit, error):
     _, client, _ = in_process
@@ -137,3 +142,50 @@ def test_the_planner_process_answers_a_second_request_while_one_is_in_flight(lcm
         proc.terminate()
         out = proc.communicate(timeout=30)[0]
     assert "2 responses (1 undecodable requests ignored)" in out
+
+
+def _hand_at_end(service, state, response, side="left"):
+    """The grasp frame at a plan's last knot (the joints it leaves out as in state)."""
+    ik = service.ik
+    q = ik.q_from_state(state)
+    for name, value in zip(response.trajectory.joint_name, response.trajectory.positions[-1]):
+        q[ik.q_index(name)] = value
+    return ik.frame_pose(q, service.robot.hands[side].grasp_frame)
+
+
+def test_a_turn_carries_the_hand_round_the_axis(in_process):
+    from pydrake.common.eigen_geometry import AngleAxis
+    from pydrake.math import RotationMatrix
+    service, client, _ = in_process
+    state, X = standing_state()
+    # The arms hang at the sides: a wheel beside the left hand, its axis pointing back.
+    center, axis, angle = X.translation() - [0.0, 0.15, 0.0], np.array([-1.0, 0.0, 0.0]), np.radians(-40.0)
+    response = client.turn(state, "left", center, axis, angle).result(timeout=120)
+    assert response.ok and response.feasible, response.error or response.summary
+    assert response.trajectory.num_knots == 5  # a knot per 10 degrees after the start
+    end = _hand_at_end(service, state, response)
+    R = RotationMatrix(AngleAxis(angle, axis)).matrix()
+    np.testing.assert_allclose(end.translation(), center + R @ (X.translation() - center), atol=0.004)
+    np.testing.assert_allclose(end.rotation().matrix(), R @ X.rotation().matrix(), atol=0.04)
+    # The other way round, the arm runs out of range: refused with where and why.
+    refused = client.turn(state, "left", center, axis, -angle).result(timeout=120)
+    assert not refused.ok and "the left hand cannot turn 40 degrees from here" in refused.error
+    # Only the arm moves: every other joint of the plan stays where it was.
+    arm = set(service.robot.joint_groups["left_arm"])
+    names = list(response.trajectory.joint_name)
+    for name, first, last in zip(names, response.trajectory.positions[0], response.trajectory.positions[-1]):
+        if name not in arm:
+            assert abs(first - last) < 1e-9, name
+
+
+def test_a_reach_for_a_turn_stops_at_the_pregrasp(in_process):
+    service, client, _ = in_process
+    state, X = standing_state()
+    grasp = RigidTransform(X.rotation(), X.translation() + [0.1, 0.0, 0.1])
+    center, axis = grasp.translation() + [0.0, 0.15, 0.0], np.array([-1.0, 0.0, 0.0])
+    response = client.reach(state, "left", grasp, standoff=0.08, turn=(center, axis, np.radians(30.0))
+                            ).result(timeout=120)
+    assert response.ok and response.feasible, response.error or response.summary
+    end = _hand_at_end(service, state, response)
+    pregrasp = grasp.translation() - 0.08 * grasp.rotation().col(1)
+    np.testing.assert_allclose(end.translation(), pregrasp, atol=0.004)

@@ -250,3 +250,55 @@ def test_task_parameters_are_properties_the_panel_can_edit():
     assert task.name == "close {side} gripper"  # the name was made when the task was
     prompt = UserPrompt(message="Go?", timeout=2.0)
     assert prompt.parameters().property("timeout").unit == "s"
+
+
+def test_templates_follow_the_parameters_and_waits_run_on_the_queue_clock(desk):
+    from drake_director.core.scene_file import ParameterItem
+    from drake_director.core.tasks import Template
+    params = ParameterItem("p").properties
+    params.add("hand", "left", choices=("left", "right"))
+    box = desk.app.affordances.create("box", "crate")
+    now = [100.0]
+    tasks = [SetParameter(parameter=Template("{hand}_note"), value_to_set="x", target="affordances/crate"),
+             Delay(seconds=5.0)]
+    box.properties.add("left_note", "")
+    queue = TaskQueue("clocked", tasks, desk.app.task_loop, app=desk.app, params=params, clock=lambda: now[0])
+    queue.start()
+    time.sleep(0.3)  # wall time passes, the queue's clock does not: the delay waits
+    assert queue.state == "running" and box.properties.get("left_note") == "x"
+    now[0] += 5.0
+    assert queue.wait(5) == "finished", queue.message
+    assert queue.records[-1].ended - queue.records[-1].started == pytest.approx(5.0)
+    missing = desk.queue([SetParameter(parameter=Template("{arm}_note"), value_to_set="y",
+                                       target="affordances/crate")], params)
+    missing.start()
+    assert missing.wait(5) == "paused" and "'{arm}_note' names a parameter the sequence does not have" in \
+        missing.message
+    stuck = TaskQueue("stuck", [WaitFor(condition=lambda ctx: False, what="a door", timeout=2.0)], desk.app.task_loop,
+                      app=desk.app, clock=lambda: now[0])
+    stuck.start()
+    time.sleep(0.2)
+    assert stuck.state == "running"  # 2 s on its clock have not passed
+    now[0] += 2.5
+    assert stuck.wait(5) == "paused" and "timed out after 2 s waiting for a door" in stuck.message
+
+
+def test_the_head_is_pointed_at_an_affordance(desk):
+    from drake_director.core.task_library import PlanLookAt
+    from drake_director.planning.ik import IkSolver
+    stance = IkSolver(desk.robot).stance_frame(desk.app.kinematics.q_from_state(desk.state))
+    target = stance.translation() + [0.9, 0.2, 1.0]
+    desk.app.affordances.add(make_affordance("ring", "valve", RigidTransform(target)))
+    queue = desk.queue([PlanLookAt(affordance="valve", plan="look")])
+    queue.start()
+    assert queue.wait(60) == "finished", queue.message
+    plan = queue.context.store["plan:look"]
+    assert plan.feasible, plan.summary
+    names = list(plan.trajectory.joint_name)
+    moved = [n for n, a, b in zip(names, plan.trajectory.positions[0], plan.trajectory.positions[-1]) if abs(a - b) > 1e-9]
+    assert moved == ["neck_ay"]
+    ik = desk.app.kinematics
+    q = ik.q_from_state(desk.state)
+    q[ik.q_index("neck_ay")] = plan.trajectory.positions[-1][names.index("neck_ay")]
+    p_C = ik.frame_pose(q, desk.robot.sensors["head_camera"].frame).inverse() @ target
+    assert p_C[2] > 0.5 and abs(math.atan2(p_C[1], p_C[2])) < math.radians(1.0)  # on the middle row

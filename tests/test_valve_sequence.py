@@ -121,3 +121,25 @@ def test_the_shipped_operator_files_load():
         script = load_operator_script(path)
         assert set(script.params) <= {"hand", "turn_angle", "auto_fit", "standoff", "retreat", "sweep_wait"}
         assert math.isfinite(float(script.params.get("turn_angle", 0.0)))
+
+
+def test_the_same_run_repeats_step_for_step():
+    """Lock step: the planner answers between sim steps and the operator acts
+    on the robot's clock, so two runs of one trial are the same run."""
+    script = lambda: OperatorScript(params={"hand": "left", "auto_fit": True})  # noqa: E731
+    runs = []
+    for _ in range(2):
+        scenario, _ = randomize_valve(21)
+        run = HeadlessRun(scenario, script(), log=False)
+        try:
+            result = run.run("valve", sim_limit=12.0)
+            runs.append((result.events, run.system.app.robot_link.state()))
+        finally:
+            run.close()
+    (events_a, state_a), (events_b, state_b) = runs
+    # Plan ids are unique per run (several operator instances share a robot); all else repeats.
+    timeline = lambda events: [(e.kind, e.path, re.sub(r"plan \d+", "plan N", e.message), e.time)  # noqa: E731
+                               for e in events]
+    assert timeline(events_a) == timeline(events_b)
+    assert any(e.kind == "task_started" and "wait for walk execution" in e.path for e in events_a)
+    assert state_a.utime == state_b.utime and list(state_a.joint_position) == list(state_b.joint_position)

@@ -10,9 +10,10 @@ process of its own, ``--jobs`` at a time. Prints the table, writes the
 figure (docs/valve_experiment.png) and the per-trial results
 (docs/valve_experiment.json), and prints one JSON object as its last line.
 
-Robot time is simulated (walking, planning, fitting, motion, and the robot
-standing while it waits); operator time is the operator model's stated
-seconds per action. A run's sim time includes its operator time.
+Robot time is simulated (walking, fitting, planning, motion: the sim time
+of the run, in which the operator's answers come at once); operator time is
+the operator model's stated seconds per action, added (the robot would
+stand balancing meanwhile). Task time is their sum. Medians over trials.
 """
 
 from __future__ import annotations
@@ -71,6 +72,8 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
     parser.add_argument("--out", default=str(ROOT / "docs"), help="where the figure and per-trial JSON go")
+    parser.add_argument("--summarize", metavar="JSON", help="no runs: the table, figure and JSON from a "
+                        "previous run's per-trial file (e.g. docs/valve_experiment.json)")
     parser.add_argument("--one", nargs=2, type=int, metavar=("SET", "SEED"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
@@ -83,37 +86,44 @@ def main() -> int:
     bad = [s for s in sets if s not in FEATURE_SETS]
     if bad or args.trials < 1:
         parser.error(f"feature sets are 1..4 (got {bad}) and --trials must be >= 1")
-    jobs = [(fs, seed) for seed in range(1, args.trials + 1) for fs in sets]
     started = time.monotonic()
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        results = list(pool.map(lambda job: _spawn(job[0], job[1], args.angle, args.timeout), jobs))
+    if args.summarize:
+        results = [r for r in json.loads(Path(args.summarize).read_text())["trials"] if r["feature_set"] in sets]
+        args.trials = len({r["seed"] for r in results})
+    else:
+        jobs = [(fs, seed) for seed in range(1, args.trials + 1) for fs in sets]
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            results = list(pool.map(lambda job: _spawn(job[0], job[1], args.angle, args.timeout), jobs))
     rows, summary = [], {}
+    source = f"summarized from {args.summarize}" if args.summarize else f"{time.monotonic() - started:.0f} s wall"
     print(f"valve experiment: {args.trials} trials per feature set, turn {args.angle:+.0f} deg, success within "
-          f"{SUCCESS_TOLERANCE_DEG:g} deg; {time.monotonic() - started:.0f} s wall")
-    print("robot time is simulated; operator time is modelled (seconds per action: "
+          f"{SUCCESS_TOLERANCE_DEG:g} deg; {source}")
+    print("robot time is simulated (sim time, answers at once); operator time is modelled and added (seconds per action: "
           + ", ".join(f"{k} {v:g}" for k, v in OPERATOR_COSTS.items()) + "; placed by eye off by "
           + ", ".join(f"{k} {e.position * 100:g} cm/{e.angle_deg:g} deg" for k, e in PLACEMENT.items()) + ")")
-    print(f"{'set':<4}{'success':>9}{'sim time s':>12}{'robot s':>9}{'operator s':>12}{'actions':>9}  feature set")
+    print(f"{'set':<4}{'success':>9}{'robot s':>9}{'operator s':>12}{'task s':>8}{'actions':>9}  feature set")
     for fs in sets:
         mine = [r for r in results if r["feature_set"] == fs]
         done = [r for r in mine if r["sim_time"] is not None]
         rate = sum(r["success"] for r in mine) / len(mine)
-        sim = _median([r["sim_time"] for r in done])
+        robot = _median([r["sim_time"] for r in done])
         operator = _median([r["operator_time"] for r in done])
+        total = _median([r["sim_time"] + r["operator_time"] for r in done])
         actions = _median([r["actions"] for r in done])
-        robot = _median([r["sim_time"] - r["operator_time"] for r in done])
-        print(f"{fs:<4}{rate:>9.0%}{sim or 0:>12.1f}{robot or 0:>9.1f}{operator or 0:>12.1f}{actions or 0:>9.0f}  "
+        print(f"{fs:<4}{rate:>9.0%}{robot or 0:>9.1f}{operator or 0:>12.1f}{total or 0:>8.1f}{actions or 0:>9.0f}  "
               f"{FEATURE_SETS[fs]}")
         for r in mine:
             if not r["success"]:
                 turned = f"{r['turned_deg']:+.1f} deg" if r.get("turned_deg") is not None else "no turn"
-                print(f"      trial {r['seed']} failed ({r['state']}, {turned}): {r['message'][:160]}")
+                why = r["message"][:150] or "finished, but off by more than the tolerance"
+                print(f"      trial {r['seed']} ({r.get('hand', '?')} hand) failed ({r['state']}, {turned}): {why}")
         summary[f"fs{fs}_success_rate"] = rate
-        summary[f"fs{fs}_sim_time_s"] = sim
+        summary[f"fs{fs}_sim_time_s"] = robot
         summary[f"fs{fs}_operator_time_s"] = operator
+        summary[f"fs{fs}_task_time_s"] = total
         summary[f"fs{fs}_operator_actions"] = actions
         rows.append({"feature_set": fs, "label": FEATURE_SETS[fs].split(" (")[0],
-                     "sim_times": [r["sim_time"] for r in done], "operator_times": [r["operator_time"] for r in done],
+                     "robot_times": [r["sim_time"] for r in done], "operator_times": [r["operator_time"] for r in done],
                      "successes": [bool(r["success"]) for r in done]})
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -650,14 +650,15 @@ class SetParameter(Task):
         return f"set {self.target + '.' if self.target else ''}{self.parameter}"
 
     async def run(self, ctx: TaskContext) -> None:
+        target = self.value(ctx, "target")
         try:
-            if self.target:
-                props = ctx.app.model.find_by_path(self.target).properties
+            if target:
+                props = ctx.app.model.find_by_path(target).properties
             elif ctx.params is not None:
                 props = ctx.params
             else:
                 raise TaskFailed("this queue has no parameters; give a target item")
-            props.set(self.parameter, self.value(ctx, "value_to_set"))
+            props.set(self.value(ctx, "parameter"), self.value(ctx, "value_to_set"))
         except (PropertyError, ObjectModelError) as error:
             raise TaskFailed(str(error)) from None
 

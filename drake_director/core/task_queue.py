@@ -117,16 +117,19 @@ class TaskContext:
         default answers when no one does (no default: the task fails)."""
         return await self.queue._ask(message, tuple(choices), timeout, default)
 
-    # Waits run on the queue's clock: the wall clock by default, the robot's
-    # (sim) time when a headless run steps the sim faster or slower than that.
+    # Waits run on the queue's clock: the wall clock by default; on a stepped
+    # clock (core/stepped_clock.py, a headless run's robot time) they wake
+    # when the stepper moves the time past them, so a run repeats exactly.
     async def sleep(self, seconds: float) -> None:
         clock = self.queue.clock
-        if clock is time.time:
+        if hasattr(clock, "wait_until"):
+            await clock.wait_until(clock() + seconds)
+        elif clock is time.time:
             await asyncio.sleep(seconds)
-            return
-        end = clock() + seconds
-        while clock() < end:
-            await asyncio.sleep(0.002)
+        else:
+            end = clock() + seconds
+            while clock() < end:
+                await asyncio.sleep(0.002)
 
     async def wait_for(self, condition: Callable[[], bool], timeout: float, *, poll: float = 0.01,
                        what: str = "the condition") -> None:
@@ -135,7 +138,10 @@ class TaskContext:
         while not condition():
             if clock() > deadline:
                 raise TaskFailed(f"timed out after {timeout:g} s waiting for {what}")
-            await asyncio.sleep(poll if clock is time.time else 0.002)
+            if hasattr(clock, "next_step"):
+                await clock.next_step()
+            else:
+                await asyncio.sleep(poll if clock is time.time else 0.002)
 
     async def result(self, future: concurrent.futures.Future | asyncio.Future, timeout: float | None = None,
                      *, what: str = "the answer") -> Any:
@@ -146,7 +152,12 @@ class TaskContext:
             while not wrapped.done():
                 if clock() > deadline:
                     raise TaskFailed(f"no {what} within {timeout:g} s")
-                await asyncio.wait({wrapped}, timeout=0.002)
+                if hasattr(clock, "next_step"):
+                    step = asyncio.ensure_future(clock.next_step())
+                    await asyncio.wait({wrapped, step}, return_when=asyncio.FIRST_COMPLETED)
+                    step.cancel()
+                else:
+                    await asyncio.wait({wrapped}, timeout=0.002)
             return wrapped.result()
         try:
             return await asyncio.wait_for(asyncio.shield(wrapped), timeout)

@@ -154,6 +154,8 @@ def valve_clicks(points: np.ndarray, camera: CameraModel, *, max_depth: float = 
         plane, on = dominant_plane(rest, 0.02)
         if on.sum() < 0.15 * seen_count:
             break
+        if np.linalg.norm(np.ptp(rest[on], axis=0)) < 2.0 * radius_range[1] + 0.2:
+            break  # a plane no wider than a valve is an object's face (the valve's own), not a wall
         if abs(plane[2]) < 0.3:
             walls.append(plane * np.sign(sensor @ plane[:3] + plane[3]))  # positive toward the sensor
         rest = rest[~on]

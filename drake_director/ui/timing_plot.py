@@ -15,11 +15,13 @@ ROBOT, OPERATOR = "#2471a3", "#e67e22"
 
 
 def _qt():
-    from PySide6.QtGui import QGuiApplication
-    if QGuiApplication.instance() is None:
+    # A QApplication (not a bare QGuiApplication): the process may open
+    # widgets later (the UI, its tests), and Qt allows one application object.
+    from PySide6.QtWidgets import QApplication
+    if QApplication.instance() is None:
         if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
             os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-        _qt.app = QGuiApplication([])  # kept for the process's life, as Qt wants
+        _qt.app = QApplication([])  # kept for the process's life, as Qt wants
 
 
 def plot_timing(records: list[TaskRecord], path: str | Path, title: str = "") -> Path:
@@ -79,10 +81,10 @@ __all__ = ["plot_timing"]
 
 def plot_feature_sets(rows: list[dict], path: str | Path, title: str = "") -> Path:
     """The valve experiment's figure (the paper's Fig. 10 style): per feature
-    set, a bar of the mean task time split into the robot's time (blue) and
-    the modelled operator time (orange), each trial as a dot (hollow: a
-    failed trial), and the success rate above. ``rows``: dicts with
-    feature_set, label, sim_times, operator_times, successes."""
+    set, a bar of the mean task time, the robot's time (blue) under the
+    modelled operator time (orange), each trial's task time as a dot
+    (hollow: a failed trial), and the success rate above. ``rows``: dicts
+    with feature_set, label, robot_times, operator_times, successes."""
     _qt()
     from PySide6.QtCore import QPointF, QRectF, Qt
     from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen
@@ -95,7 +97,8 @@ def plot_feature_sets(rows: list[dict], path: str | Path, title: str = "") -> Pa
     painter = QPainter(image)
     painter.setRenderHint(QPainter.RenderHint.Antialiasing)
     painter.setFont(QFont("Sans", 9))
-    t_max = max([max(r["sim_times"], default=0.0) for r in rows] + [1.0]) * 1.1
+    totals = [[a + b for a, b in zip(r["robot_times"], r["operator_times"])] for r in rows]
+    t_max = max([max(t, default=0.0) for t in totals] + [1.0]) * 1.1
     plot_h = height - top - bottom
     y_of = lambda t: top + plot_h * (1.0 - t / t_max)  # noqa: E731
     painter.drawText(QRectF(10, 8, width - 20, 20), Qt.AlignmentFlag.AlignLeft,
@@ -109,12 +112,12 @@ def plot_feature_sets(rows: list[dict], path: str | Path, title: str = "") -> Pa
     for k, r in enumerate(rows):
         x0 = left + k * slot + slot * 0.25
         w = slot * 0.5
-        n = max(len(r["sim_times"]), 1)
-        mean_total = sum(r["sim_times"]) / n
-        mean_operator = min(sum(r["operator_times"]) / n, mean_total)
-        painter.fillRect(QRectF(x0, y_of(mean_total), w, y_of(mean_operator) - y_of(mean_total)), QColor(ROBOT))
-        painter.fillRect(QRectF(x0, y_of(mean_operator), w, y_of(0.0) - y_of(mean_operator)), QColor(OPERATOR))
-        for j, (t, ok) in enumerate(zip(r["sim_times"], r["successes"])):
+        n = max(len(r["robot_times"]), 1)
+        mean_robot = sum(r["robot_times"]) / n
+        mean_total = mean_robot + sum(r["operator_times"]) / n
+        painter.fillRect(QRectF(x0, y_of(mean_robot), w, y_of(0.0) - y_of(mean_robot)), QColor(ROBOT))
+        painter.fillRect(QRectF(x0, y_of(mean_total), w, y_of(mean_robot) - y_of(mean_total)), QColor(OPERATOR))
+        for j, (t, ok) in enumerate(zip(totals[k], r["successes"])):
             cx = x0 + w + 12 + 6 * (j % 4)
             painter.setPen(QPen(QColor("black"), 1.2))
             painter.setBrush(QColor("black") if ok else Qt.BrushStyle.NoBrush)
@@ -127,11 +130,11 @@ def plot_feature_sets(rows: list[dict], path: str | Path, title: str = "") -> Pa
                          Qt.AlignmentFlag.AlignHCenter | Qt.TextFlag.TextWordWrap,
                          f"set {r['feature_set']}\n{r['label']}")
     painter.fillRect(QRectF(left, height - 30, 12, 12), QColor(ROBOT))
-    painter.drawText(QRectF(left + 16, height - 32, 330, 16), Qt.AlignmentFlag.AlignLeft,
-                     "robot time (simulated: walking, planning, motion)")
-    painter.fillRect(QRectF(left + 360, height - 30, 12, 12), QColor(OPERATOR))
-    painter.drawText(QRectF(left + 376, height - 32, 420, 16), Qt.AlignmentFlag.AlignLeft,
-                     "operator time (modelled: stated seconds per action)")
+    painter.drawText(QRectF(left + 16, height - 32, 370, 16), Qt.AlignmentFlag.AlignLeft,
+                     "robot time (simulated: walking, fitting, planning, motion)")
+    painter.fillRect(QRectF(left + 390, height - 30, 12, 12), QColor(OPERATOR))
+    painter.drawText(QRectF(left + 406, height - 32, 400, 16), Qt.AlignmentFlag.AlignLeft,
+                     "operator time (modelled: stated seconds per action, added)")
     painter.end()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
