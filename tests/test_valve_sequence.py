@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
 import pytest
 
 from drake_director.cli import main
@@ -142,4 +143,8 @@ def test_the_same_run_repeats_step_for_step():
                                for e in events]
     assert timeline(events_a) == timeline(events_b)
     assert any(e.kind == "task_started" and "wait for walk execution" in e.path for e in events_a)
-    assert state_a.utime == state_b.utime and list(state_a.joint_position) == list(state_b.joint_position)
+    # The same robot motion; floating-point sums may differ in the last bits
+    # (multithreaded linear algebra adds in varying order).
+    assert state_a.utime == state_b.utime
+    np.testing.assert_allclose(state_a.joint_position, state_b.joint_position, rtol=0.0, atol=1e-9)
+    np.testing.assert_allclose(state_a.base_position, state_b.base_position, rtol=0.0, atol=1e-9)
