@@ -30,6 +30,10 @@ from drake_director.core.task_record import record_data, write_record
 from drake_director.in_process import InProcessSystem
 from drake_director.operator_script import OPERATOR_COSTS, OperatorScript
 from drake_director.perception.camera_model import CameraModel
+from drake_director.perception.clouds import bracket_clicks
+
+VALVE_RIM = 0.18
+"""The simulated valve's rim radius (models/world/valve.sdf)."""
 
 
 @dataclass
@@ -131,12 +135,8 @@ class HeadlessRun:
             raise RuntimeError("no camera frame to click on yet")
         camera = CameraModel.from_message(image)
         truth = valve_truth(self.system.sim.plant, self.plant_context())
-        uv, depth = camera.project(truth.X_WV.translation()[None, :])
-        (u, v), z = uv[0], float(depth[0])
-        half = 1.15 * 0.18 * 0.5 * (camera.fx + camera.fy) / z
-        clamp = (lambda x, n: float(np.clip(x, 0.0, n - 1.0)))
-        return {"clicks": [[clamp(u - half, camera.width), clamp(v - half, camera.height)],
-                           [clamp(u + half, camera.width), clamp(v + half, camera.height)]], "camera": image}
+        a, b = bracket_clicks(camera, truth.X_WV.translation(), truth.X_WV.rotation().col(2), 1.15 * VALVE_RIM)
+        return {"clicks": [list(a), list(b)], "camera": image}
 
     def place(self, name: str) -> None:
         """The operator places ``name`` by hand, as well as a person does by

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from drake_director.core.scripted_operator import Rule
 from drake_director.typed_yaml import ConfigError, load_yaml_file
 
 OPERATOR_COSTS = {
@@ -42,21 +43,20 @@ OPERATOR_COSTS = {
 
 
 @dataclass
-class OperatorRule:
-    match: str
-    answer: str | None = "accept"
-    times: int | None = None
+class OperatorRule(Rule):
+    """A scripted operator's rule (core/scripted_operator.Rule: a pattern, the
+    answer, how often) with what a headless run's operator does besides."""
+
     clicks: str = ""
+    """Click on either side of this object in the camera image first."""
     nudge: dict | None = None
+    """Move an affordance: {affordance: NAME, xyz: [dx, dy, dz], rpy_deg: [...]}."""
     resume: bool = False
+    """On a pause: continue the queue (it re-runs the failed task)."""
     place: str = ""
     """The operator places this (an affordance, a goal) by hand first (experiments)."""
     cost: str = "answer"
     """The kind of action answering is (OPERATOR_COSTS), e.g. command or teleop."""
-    used: int = 0
-
-    def fits(self, message: str) -> bool:
-        return (self.times is None or self.used < self.times) and re.search(self.match, message) is not None
 
 
 @dataclass
@@ -76,7 +76,7 @@ class OperatorScript:
 
 def _first(rules: list[OperatorRule], message: str) -> OperatorRule | None:
     for rule in rules:
-        if rule.fits(message):
+        if rule.matches(message):
             rule.used += 1
             return rule
     return None
@@ -113,7 +113,7 @@ def _rules(path, where: str, items) -> list[OperatorRule]:
             xyz = nudge.get("xyz", [0.0, 0.0, 0.0])
             if not (isinstance(xyz, list) and len(xyz) == 3 and all(isinstance(v, (int, float)) for v in xyz)):
                 raise ConfigError(path, f"{at}.nudge.xyz", f"expected three numbers (m), got {xyz!r}")
-        out.append(OperatorRule(match=str(item["match"]), answer=item.get("answer", "accept"), times=times,
+        out.append(OperatorRule(pattern=str(item["match"]), answer=item.get("answer", "accept"), times=times,
                                 clicks=str(item.get("clicks", "") or ""), nudge=nudge,
                                 resume=bool(item.get("resume", False))))
     return out

@@ -28,12 +28,13 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_director.core.affordances import make_affordance
 from drake_director.core.object_model import ObjectModelError
-from drake_director.core.task_library import (ApprovePlan, CommitPlan, FitAffordance, Gripper,
-                                              PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract,
-                                              PlanTurn, UserPrompt, WaitForExecution)
+from drake_director.core.task_library import (FitAffordance, Gripper, PlanFootsteps, PlanLookAt, PlanPosture,
+                                              PlanReach, PlanRetract, PlanTurn, UserPrompt, approve_and_execute)
 from drake_director.core.task_sequence import TaskSequence, load_sequence
 from drake_director.core.tasks import Task, TaskGroup
+from drake_director.headless_run import VALVE_RIM
 from drake_director.operator_script import OperatorRule, OperatorScript
+from drake_director.perception.clouds import plane_frame
 
 FEATURE_SETS = {
     1: "teleoperation (walking goal and hand goals placed by eye, turn in teleop steps)",
@@ -60,16 +61,10 @@ PLACEMENT = {
 }
 TELEOP_TURN_STEP_DEG = 15.0
 """Feature set 1 turns in steps this large, one teleop goal each."""
-RIM_RADIUS = 0.18
-"""The simulated valve's rim (the operator model sees the real wheel)."""
 
 
 def _command(name: str) -> UserPrompt:
     return UserPrompt(name=f"operator: {name}", message=f"Operator: {name} (pick it in the UI and press it)")
-
-
-def _plan_steps(plan: str, timeout: float = 60.0) -> list[Task]:
-    return [ApprovePlan(plan=plan), CommitPlan(plan=plan), WaitForExecution(plan=plan, timeout=timeout)]
 
 
 _PLANNING = (PlanFootsteps, PlanLookAt, PlanReach, PlanTurn, PlanRetract, PlanPosture)
@@ -99,12 +94,12 @@ def _teleop(hand: str, angle: float) -> TaskSequence:
     step = angle / steps
     tasks: list[Task] = [
         UserPrompt(name="operator: walking goal", message="Operator: place the walking goal in front of the valve"),
-        PlanFootsteps(affordance="walk goal", frame="goal", plan="walk"), *_plan_steps("walk", 120.0),
+        PlanFootsteps(affordance="walk goal", frame="goal", plan="walk"), *approve_and_execute("walk", 120.0),
         UserPrompt(name="operator: hand goal", message="Operator: place the hand goal before the rim"),
-        PlanReach(side=hand, affordance="hand goal", frame="pregrasp", plan="reach"), *_plan_steps("reach"),
+        PlanReach(side=hand, affordance="hand goal", frame="pregrasp", plan="reach"), *approve_and_execute("reach"),
         UserPrompt(name="operator: hand goal on the rim", message="Operator: move the hand goal onto the rim"),
         PlanReach(side=hand, affordance="hand goal", frame="grasp", back="fixed", plan="approach"),
-        *_plan_steps("approach"),
+        *approve_and_execute("approach"),
         UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
         Gripper(side=hand, action="close", settle=1.0),
     ]
@@ -113,14 +108,13 @@ def _teleop(hand: str, angle: float) -> TaskSequence:
                              message=f"Operator: teleop the hand {step:+.0f} deg further round the rim"),
                   PlanTurn(name=f"teleop turn {k + 1}", side=hand, affordance="hand goal", angle=step,
                            plan="turn"),
-                  ApprovePlan(plan="turn"), CommitPlan(plan="turn"),
-                  WaitForExecution(plan="turn", short_ok=True)]
+                  *approve_and_execute("turn", short_ok=True)]
     tasks += [UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
               Gripper(side=hand, action="open", settle=1.0),
               UserPrompt(name="operator: retract", message="Operator: teleop the hand back out of the wheel"),
-              PlanRetract(side=hand, distance=0.25, plan="retract"), *_plan_steps("retract"),
+              PlanRetract(side=hand, distance=0.25, plan="retract"), *approve_and_execute("retract"),
               _command("go to the stand posture"),
-              PlanPosture(posture="hands_ready", plan="stand"), *_plan_steps("stand")]
+              PlanPosture(posture="hands_ready", plan="stand"), *approve_and_execute("stand")]
     return TaskSequence("valve (feature set 1)", TaskGroup("valve", tasks))
 
 
@@ -129,20 +123,20 @@ def feature_set(number: int, hand: str, angle: float) -> tuple[TaskSequence, Ope
     if number not in FEATURE_SETS:
         raise ValueError(f"feature sets are {', '.join(map(str, FEATURE_SETS))}, not {number}")
     params = {"hand": hand, "turn_angle": float(angle), "auto_fit": number >= 3}
-    commands = OperatorRule(match="^Operator: (?!place)", cost="command")
+    commands = OperatorRule(pattern="^Operator: (?!place)", cost="command")
     if number == 4:
         return load_sequence("valve"), OperatorScript(name="operator model (set 4)", params=params)
     if number == 1:
         script = OperatorScript(name="operator model (set 1)", params={}, prompts=[
-            OperatorRule(match="walking goal", place="walk goal", cost="teleop"),
-            OperatorRule(match="hand goal", place="hand goal", cost="teleop"),
-            OperatorRule(match="teleop the hand", cost="teleop"), commands])
+            OperatorRule(pattern="walking goal", place="walk goal", cost="teleop"),
+            OperatorRule(pattern="hand goal", place="hand goal", cost="teleop"),
+            OperatorRule(pattern="teleop the hand", cost="teleop"), commands])
         return _teleop(hand, angle), script
     sequence = _manual(load_sequence("valve"), place_valve=number == 2)
     for key, value in params.items():
         sequence.params.set(key, value)
     script = OperatorScript(name=f"operator model (set {number})", params=params, prompts=[
-        OperatorRule(match="^Operator: place the valve", place="valve"), commands])
+        OperatorRule(pattern="^Operator: place the valve", place="valve"), commands])
     return sequence, script
 
 
@@ -171,13 +165,9 @@ def install_placements(run, hand: str, seed: int) -> None:
 
     def truth_ring():
         X_WV = valve_truth(run.system.sim.plant, run.plant_context()).X_WV
-        # The sim's wheel frame has z along the axis toward the robot; the ring
-        # affordance's x is "up" on the wheel: turn it so.
-        z = X_WV.rotation().col(2)
-        x = np.array([0.0, 0.0, 1.0]) - z[2] * z
-        x /= np.linalg.norm(x)
-        R = RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
-        return make_affordance("ring", "valve", RigidTransform(R, X_WV.translation()), radius=RIM_RADIUS - 0.01)
+        # The ring affordance's frame: z along the axis toward the robot, x up.
+        R = RotationMatrix(plane_frame(X_WV.rotation().col(2)))
+        return make_affordance("ring", "valve", RigidTransform(R, X_WV.translation()), radius=VALVE_RIM - 0.01)
 
     def place_valve(_run) -> None:
         ring = truth_ring()

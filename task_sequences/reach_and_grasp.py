@@ -5,8 +5,8 @@ parameter); every motion is planned, shown and approved before it is
 committed.
 """
 
-from drake_director.core.task_library import (ApprovePlan, CommitPlan, Gripper, PlanPosture, PlanReach, StopRobot,
-                                              UserPrompt, WaitForExecution)
+from drake_director.core.task_library import (CommitPlan, Gripper, PlanPosture, PlanReach, StopRobot, UserPrompt,
+                                              WaitForExecution, approve_and_execute)
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup
 
@@ -19,9 +19,7 @@ def make_sequence() -> TaskSequence:
         TaskGroup("reach", [
             PlanReach(side=side, affordance=Param("affordance"), frame="grasp", standoff=Param("standoff"),
                       plan="reach"),
-            ApprovePlan(plan="reach"),
-            CommitPlan(plan="reach"),
-            WaitForExecution(plan="reach", timeout=60.0),
+            *approve_and_execute("reach"),
         ]),
         TaskGroup("grasp", [
             UserPrompt(name="confirm grasp", message="The hand is at the grasp. Close the gripper?"),
@@ -31,9 +29,7 @@ def make_sequence() -> TaskSequence:
             UserPrompt(name="confirm release", message="Open the gripper?"),
             Gripper(side=side, action="open"),
             PlanPosture(posture=Param("retract_posture"), plan="retract"),
-            ApprovePlan(plan="retract"),
-            CommitPlan(plan="retract"),
-            WaitForExecution(plan="retract", timeout=60.0),
+            *approve_and_execute("retract"),
         ]),
     ])
     sequence = TaskSequence("reach_and_grasp", tasks, description=__doc__.splitlines()[0])

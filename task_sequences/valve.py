@@ -6,9 +6,9 @@ valve, shown as a ghost and approved before it is committed; the head
 follows the valve on its own, so the refit sees it from the new stance.
 """
 
-from drake_director.core.task_library import (ApprovePlan, CommitPlan, FinishTurn, FitAffordance, Gripper, PlanFootsteps,
-                                              PlanLookAt, PlanPosture, PlanReach, PlanRetract, PlanTurn, StopRobot,
-                                              UserPrompt, WaitForExecution)
+from drake_director.core.task_library import (ApprovePlan, CommitPlan, FinishTurn, FitAffordance, Gripper,
+                                              PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract, PlanTurn,
+                                              StopRobot, UserPrompt, WaitForExecution, approve_and_execute)
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup, Template
 
@@ -25,17 +25,13 @@ def _fit(name: str, sweep_after) -> list:
     ]
 
 
-def _execute(plan: str, timeout: float = 60.0) -> list:
-    return [ApprovePlan(plan=plan), CommitPlan(plan=plan), WaitForExecution(plan=plan, timeout=timeout)]
-
-
 def make_sequence() -> TaskSequence:
     hand = Param("hand")
     tasks = TaskGroup("valve", [
         TaskGroup("fit from afar", _fit("fit valve", -1.0)),
         TaskGroup("walk to the valve", [
             PlanFootsteps(affordance="valve", frame=Template("stance_{hand}"), plan="walk"),
-            *_execute("walk", timeout=120.0),
+            *approve_and_execute("walk", timeout=120.0),
         ]),
         TaskGroup("refit from the stance", [
             PlanLookAt(affordance="valve", plan="look"),
@@ -46,13 +42,13 @@ def make_sequence() -> TaskSequence:
         TaskGroup("reach", [
             PlanReach(side=hand, affordance="valve", frame="grasp", standoff=Param("standoff"),
                       turn_angle=Param("turn_angle"), plan="reach"),
-            *_execute("reach"),
+            *approve_and_execute("reach"),
         ]),
         TaskGroup("grasp", [
             # Straight in with the arm alone: the grasp posture was chosen for the turn.
             PlanReach(name="plan approach", side=hand, affordance="valve", frame="grasp", back="fixed",
                       plan="approach"),
-            *_execute("approach"),
+            *approve_and_execute("approach"),
             UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
             Gripper(side=hand, action="close", settle=1.0),
         ]),
@@ -67,11 +63,11 @@ def make_sequence() -> TaskSequence:
             UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
             Gripper(side=hand, action="open", settle=1.0),
             PlanRetract(side=hand, distance=Param("retreat"), plan="retract"),
-            *_execute("retract"),
+            *approve_and_execute("retract"),
         ]),
         TaskGroup("stand", [
             PlanPosture(posture=Param("stand_posture"), plan="stand"),
-            *_execute("stand"),
+            *approve_and_execute("stand"),
         ]),
     ])
     sequence = TaskSequence("valve", tasks, description=__doc__.splitlines()[0])

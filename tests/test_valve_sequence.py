@@ -5,7 +5,6 @@ stands; the valve's turn is read from the simulation."""
 
 from __future__ import annotations
 
-import math
 import re
 
 import numpy as np
@@ -41,9 +40,9 @@ def _paused_messages(result) -> list[str]:
 def test_left_hand_from_clicks_with_a_rejected_fit_nudged_then_accepted(tmp_path):
     script = OperatorScript(
         name="test operator", params={"hand": "left", "turn_angle": 90.0, "auto_fit": False},
-        prompts=[OperatorRule(match="Click just outside the valve", clicks="valve"),
-                 OperatorRule(match="Is the valve fit on the valve", answer="reject", times=1)],
-        pauses=[OperatorRule(match="rejected: Is the valve fit", nudge={"affordance": "valve",
+        prompts=[OperatorRule(pattern="Click just outside the valve", clicks="valve"),
+                 OperatorRule(pattern="Is the valve fit on the valve", answer="reject", times=1)],
+        pauses=[OperatorRule(pattern="rejected: Is the valve fit", nudge={"affordance": "valve",
                                                                           "xyz": [0.0, 0.0, 0.004]}, resume=True)])
     result, trial = _run(11, script, tmp_path / "left")
     assert result.state == "finished", result.message
@@ -80,7 +79,7 @@ def test_right_hand_automatic_fit_recovers_from_a_planner_failure(tmp_path):
         run.failed = failed
 
     script = OperatorScript(name="test operator", params={"hand": "right", "turn_angle": -90.0, "auto_fit": True},
-                            pauses=[OperatorRule(match="could not plan", resume=True)])
+                            pauses=[OperatorRule(pattern="could not plan", resume=True)])
     result, trial = _run(12, script, tmp_path / "right", inject=fail_first_reach)
     assert result.state == "finished", result.message
     assert abs(result.valve_turned_deg + 90.0) <= TURN_TOLERANCE_DEG, result.valve_turned_deg
@@ -114,14 +113,18 @@ def test_operator_files_are_read_and_checked(tmp_path):
             load_operator_script(bad)
 
 
-def test_the_shipped_operator_files_load():
+def test_the_shipped_operator_files_load_and_set_real_parameters():
     from conftest import ROOT
+    from drake_director.core.task_sequence import load_sequence
     files = sorted((ROOT / "task_sequences" / "operators").glob("*.yaml"))
     assert files
     for path in files:
         script = load_operator_script(path)
-        assert set(script.params) <= {"hand", "turn_angle", "auto_fit", "standoff", "retreat", "sweep_wait"}
-        assert math.isfinite(float(script.params.get("turn_angle", 0.0)))
+        params = load_sequence("valve").params
+        for key, value in script.params.items():
+            params.set(key, value)  # raises for a parameter the sequence lacks or a bad value
+            assert params.get(key) == value
+        assert all(rule.clicks in ("", "valve") for rule in script.prompts)
 
 
 def test_the_same_run_repeats_step_for_step():

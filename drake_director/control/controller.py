@@ -21,7 +21,7 @@ from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
 from scipy.spatial import ConvexHull
 
-from drake_director.control.plans import JointTrajectoryPlan, PlanRefused, check_joint_trajectory
+from drake_director.control.plans import SHORT_OF_POSTURE, JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
 from drake_director.control.walking import (
     WalkingPlan,
@@ -386,7 +386,7 @@ class WholeBodyController(LeafSystem):
                     self._report(plan.plan_id, plan_status_t.SUCCEEDED, "")
                 else:
                     self._report(plan.plan_id, plan_status_t.FAILED,
-                                 f"did not reach the final posture (error {error:.3f} rad)")
+                                 f"{SHORT_OF_POSTURE} (error {error:.3f} rad)")
 
     def _check_fallen(self) -> None:
         """A base far below its standing height above the feet means a fall:

@@ -15,6 +15,11 @@ from drake_director.joint_map import JointMap
 from drake_director.lcmtypes import joint_trajectory_t
 
 
+SHORT_OF_POSTURE = "did not reach the final posture"
+"""The reason a plan fails with when its joints end short of its last knot
+(e.g. held by a wheel): the start of the plan status's reason text."""
+
+
 class PlanRefused(ValueError):
     """A plan the robot will not execute; the message says why."""
 

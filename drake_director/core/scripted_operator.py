@@ -15,7 +15,7 @@ class Rule:
     most ``times`` times (None: always)."""
 
     pattern: str
-    answer: str
+    answer: str | None = "accept"
     times: int | None = None
     used: int = 0
 

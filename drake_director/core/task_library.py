@@ -17,6 +17,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from drake_director.control.plans import SHORT_OF_POSTURE
 from drake_director.core.object_model import ObjectModelError
 from drake_director.core.plan_lifecycle import Plan, PlanCommitRefused, PlanState
 from drake_director.core.properties import PropertyError
@@ -602,8 +603,11 @@ def _check_ended(ctx: TaskContext, plan: Plan, short_ok: bool) -> None:
     raise TaskFailed(f"{plan.description} {plan.state.value}: {plan.reason or 'no reason given'}")
 
 
-SHORT_OF_POSTURE = "did not reach the final posture"
-"""The controller's reason for a plan that ended short of its last posture."""
+def approve_and_execute(plan: str, timeout: float = 60.0, short_ok: bool = False) -> list[Task]:
+    """The steps after planning ``plan``: the operator approves, it is
+    committed, the robot executes it (see WaitForExecution for short_ok)."""
+    return [ApprovePlan(plan=plan), CommitPlan(plan=plan),
+            WaitForExecution(plan=plan, timeout=timeout, short_ok=short_ok)]
 
 
 @dataclass(kw_only=True)
@@ -684,5 +688,5 @@ class RunSequence(Task):
             await child.run(task)
 
 
-__all__ = ["ApprovePlan", "CommitPlan", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps", "PlanLookAt",
+__all__ = ["approve_and_execute", "ApprovePlan", "CommitPlan", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps", "PlanLookAt",
            "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution"]

@@ -47,6 +47,19 @@ def crop_to_image_box(points: np.ndarray, camera: CameraModel, a: tuple[float, f
     return points[keep]
 
 
+def bracket_clicks(camera: CameraModel, centre: np.ndarray, normal: np.ndarray, half_size: float
+                   ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Two clicks at opposite corners of a square (half side ``half_size``)
+    about ``centre`` in the plane normal to ``normal``, as an operator
+    brackets a round object in the image (the inverse of crop_to_image_box);
+    kept inside the image."""
+    R = plane_frame(np.asarray(normal, dtype=float))
+    diagonal = half_size * (R[:, 0] + R[:, 1])
+    uv, _ = camera.project(np.array([centre + diagonal, centre - diagonal]))
+    uv = np.clip(uv, 0, [camera.width - 1, camera.height - 1])
+    return (float(uv[0, 0]), float(uv[0, 1])), (float(uv[1, 0]), float(uv[1, 1]))
+
+
 def seed_from_click(points: np.ndarray, camera: CameraModel, click: tuple[float, float],
                     radius: float = 0.02) -> np.ndarray:
     """The first cloud point along a click's ray (within ``radius`` of it)."""

@@ -17,7 +17,7 @@ from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_director.perception.camera_model import CameraModel
-from drake_director.perception.clouds import plane_frame
+from drake_director.perception.clouds import bracket_clicks
 from drake_director.perception.lidar import SpinningLidar
 from drake_director.perception.raycast_world import RaycastWorld, body_key
 from drake_director.perception.scene_kit import HEAD_HEIGHT, head_looking_at
@@ -44,14 +44,10 @@ class ValveScene:
                ) -> tuple[tuple[float, float], tuple[float, float]]:
         """Two clicks at opposite corners of a square around the valve, as an
         operator would place them (a few pixels off)."""
-        R = plane_frame(self.axis)
-        s = RIM_RADIUS + margin
-        corners = [self.centre + s * (R[:, 0] + R[:, 1]), self.centre - s * (R[:, 0] + R[:, 1])]
-        uv, _ = self.camera.project(np.array(corners))
-        uv = uv + rng.uniform(-jitter, jitter, uv.shape)
+        a, b = bracket_clicks(self.camera, self.centre, self.axis, RIM_RADIUS + margin)
+        uv = np.array([a, b]) + rng.uniform(-jitter, jitter, (2, 2))
         uv = np.clip(uv, 0, [self.camera.width - 1, self.camera.height - 1])
         return (float(uv[0, 0]), float(uv[0, 1])), (float(uv[1, 0]), float(uv[1, 1]))
-
 
 def random_valve_scene(rng: np.random.Generator, camera: CameraSettings = CameraSettings()) -> ValveScene:
     distance = rng.uniform(1.0, 2.0)          # robot to the wall
