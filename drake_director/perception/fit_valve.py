@@ -22,7 +22,6 @@ from scipy.optimize import least_squares
 from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.clouds import (
     FitError,
-    bracket_clicks,
     check_cloud,
     clusters,
     crop_to_image_box,
@@ -169,19 +168,24 @@ def valve_clicks(points: np.ndarray, camera: CameraModel, *, max_depth: float = 
     for idx in clusters(front, eps=0.05, min_points=30)[:8]:
         part = front[idx]
         mean = part.mean(axis=0)
-        _, singular, vt = np.linalg.svd(part - mean, full_matrices=False)
-        spread = singular / np.sqrt(len(part))
+        spread = np.linalg.svd(part - mean, compute_uv=False) / np.sqrt(len(part))
         rim = np.sqrt(2.0) * spread[0]  # a ring's standard deviation along a diameter is R / sqrt(2)
         if not radius_range[0] <= rim <= radius_range[1]:
             continue
         if spread[2] > 0.35 * spread[1] or spread[1] < 0.6 * spread[0]:
             continue  # not flat and round
-        uv, _ = camera.project(mean[None, :])
-        candidates.append((float(np.hypot(uv[0, 0] - camera.cx, uv[0, 1] - camera.cy)), mean, vt[2], rim))
+        uv, depth = camera.project(mean[None, :])
+        u, v = uv[0]
+        candidates.append((float(np.hypot(u - camera.cx, v - camera.cy)), float(u), float(v), float(depth[0]), rim))
     if not candidates:
         raise FitError("nothing in front of the wall looks like a valve; click on either side of it")
-    _, centre, normal, rim = min(candidates, key=lambda c: c[0])
-    return bracket_clicks(camera, centre, normal, 1.15 * rim)
+    # A square in the image, not in the valve's plane: the fit checks that the
+    # ring fills the clicked box as seen, and a wheel seen obliquely is narrower.
+    _, u, v, depth, rim = min(candidates)
+    half = 1.15 * rim * 0.5 * (camera.fx + camera.fy) / depth
+    clamp = (lambda x, n: float(np.clip(x, 0.0, n - 1.0)))
+    return ((clamp(u - half, camera.width), clamp(v - half, camera.height)),
+            (clamp(u + half, camera.width), clamp(v + half, camera.height)))
 
 
 def fit_valve_automatically(points: np.ndarray, camera: CameraModel, **kwargs) -> tuple[ValveFit, tuple]:
