@@ -151,3 +151,53 @@ def test_balance_keeps_the_com_over_the_feet_when_reaching_far(ik, q0):
     assert unbalanced.feasible, unbalanced.summary()
     assert not any(c.name.startswith("CoM") for c in unbalanced.checks)
     assert com_margin(ik, unbalanced.q) < 0.0
+
+
+def moved_seed(ik, q0, xy=(1.0, 0.5), yaw=0.7):
+    """q0 with the robot walked to ``xy`` and turned by ``yaw``."""
+    q = q0.copy()
+    X_WB = RigidTransform(RotationMatrix.MakeZRotation(yaw), [*xy, 0.0]) @ ik.frame_pose(q0, ik.robot.base_link)
+    q[:4] = X_WB.rotation().ToQuaternion().wxyz()
+    q[4:7] = X_WB.translation()
+    return q
+
+
+def test_the_foot_rooted_model_round_trips_the_robots_state(ik, q0):
+    from drake_director.planning.foot_rooted import FootRootedPlant
+
+    rng = np.random.default_rng(5)
+    seed = moved_seed(ik, q0)
+    joints = ik.joint_q_indices
+    seed[joints] = np.clip(seed[joints] + rng.uniform(-0.3, 0.3, len(joints)),
+                           ik.plant.GetPositionLowerLimits()[joints], ik.plant.GetPositionUpperLimits()[joints])
+    for side in ("left", "right"):
+        rooted = FootRootedPlant(ik.robot, side, ik.plant)
+        context = rooted.plant.CreateDefaultContext()
+        rooted.place(context, seed)
+        q = rooted.to_full(context, rooted.plant.GetPositions(context))
+        assert q[:4] @ seed[:4] == pytest.approx(1.0, abs=1e-9)  # the same rotation, same sign
+        np.testing.assert_allclose(q[4:], seed[4:], atol=1e-9)
+        for frame in ("l_grasp", "r_grasp", "l_foot_sole", "r_foot_sole"):
+            X = rooted.plant.GetFrameByName(frame).CalcPoseInWorld(context)
+            assert X.IsNearlyEqualTo(ik.frame_pose(seed, frame), 1e-9), frame
+
+
+def test_the_foot_rooted_solve_gives_the_floating_models_answer(ik, q0, monkeypatch):
+    """A free base with fixed feet is solved on the foot-rooted model; its
+    answers are the floating-base model's, wherever the robot stands."""
+    rng = np.random.default_rng(8)
+    seed = moved_seed(ik, q0)
+    joints = ik.joint_q_indices
+    requests = [IkRequest(q_seed=seed, hands={side: HandGoal("pose", random_reachable_pose(ik, seed, side, rng))})
+                for side in ("left", "right", "left")]
+    requests.append(IkRequest(q_seed=seed, feet={"left": "free", "right": "fixed"},
+                              hands={"right": HandGoal("position", random_reachable_pose(ik, seed, "right", rng))}))
+    rooted = [ik.solve(r) for r in requests]
+    assert set(ik._rooted) == {"left", "right"}  # both feet served as the root
+    monkeypatch.setattr(ik, "_rooted_model", lambda request: None)
+    floating = [ik.solve(r) for r in requests]
+    for a, b in zip(rooted, floating):
+        assert a.feasible and b.feasible, (a.summary(), b.summary())
+        np.testing.assert_allclose(a.q[joints], b.q[joints], atol=5e-3)
+        cost_a, cost_b = (float(np.sum((r.q[joints] - seed[joints]) ** 2)) for r in (a, b))
+        assert cost_a == pytest.approx(cost_b, rel=0.02, abs=1e-4)

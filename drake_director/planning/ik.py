@@ -20,6 +20,7 @@ from pydrake.solvers import SnoptSolver, SolverOptions
 from scipy.spatial import ConvexHull
 
 from drake_director.joint_map import make_joint_map, q_from_state
+from drake_director.planning.foot_rooted import FootRootedPlant
 from drake_director.planning.constraints import HandGoal, IkRequest
 from drake_director.robot_config import RobotConfig
 from drake_director.scenario import make_package_map
@@ -75,6 +76,7 @@ class IkSolver:
         self.base = plant.GetBodyByName(robot.base_link).body_frame()
         self.world = plant.world_frame()
         self._q_index_of_joints = [plant.GetJointByName(n).position_start() for n in self.joints.names]
+        self._rooted: dict[str, FootRootedPlant] = {}
         self._solver = SnoptSolver()
         self._options = SolverOptions()
         self._options.SetOption(SnoptSolver.id(), "Major optimality tolerance", 1e-4)
@@ -141,16 +143,27 @@ class IkSolver:
 
     # --- solve -----------------------------------------------------------------
     def solve(self, request: IkRequest) -> IkResult:
-        plant = self.plant
         seed = self._clean(request.q_seed)
+        rooted = self._rooted_model(request)
+        plant = rooted.plant if rooted else self.plant
+        instance = rooted.instance if rooted else self.instance
+        index = rooted.q_index if rooted else self.q_index
+        world = plant.world_frame()
         ik = InverseKinematics(plant, with_joint_limits=True)
+        context = ik.get_mutable_context()
+        if rooted:
+            rooted.place(context, seed)
+        else:
+            plant.SetPositions(context, seed)
+        seed_m = plant.GetPositions(context)
         q = ik.q()
         prog = ik.get_mutable_prog()
         checks: list[tuple[str, callable, float, str]] = []
-        plant.SetPositions(self.context, seed)
+        # Seed poses are read off the full model; constraints go on the solved one.
+        self.plant.SetPositions(self.context, seed)
 
         # Base.
-        if self.joints.floating_base:
+        if self.joints.floating_base and not rooted:
             X_WB0 = self.base.CalcPoseInWorld(self.context)
             p0 = X_WB0.translation()
             if request.base == "fixed":
@@ -162,48 +175,51 @@ class IkSolver:
             elif request.base == "limited":
                 lim = request.base_limit
                 prog.AddBoundingBoxConstraint(p0 - lim, p0 + lim, q[4:7])
-                ik.AddOrientationConstraint(self.base, RotationMatrix(), self.world, X_WB0.rotation(), lim)
+                ik.AddOrientationConstraint(plant.GetBodyByName(self.robot.base_link).body_frame(),
+                                            RotationMatrix(), world, X_WB0.rotation(), lim)
 
         # Back.
         back = self.robot.joint_groups.get("back", [])
         for name in back:
-            i = self.q_index(name)
+            i = index(name)
             if request.back == "fixed":
-                prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
+                prog.AddBoundingBoxConstraint(seed_m[i], seed_m[i], q[i])
             elif request.back == "limited":
-                prog.AddBoundingBoxConstraint(seed[i] - request.base_limit, seed[i] + request.base_limit, q[i])
+                prog.AddBoundingBoxConstraint(seed_m[i] - request.base_limit, seed_m[i] + request.base_limit, q[i])
 
         # Feet.
         support = []
         for side, mode in request.feet.items():
             foot = self.robot.feet[side]
             frame = plant.GetFrameByName(foot.sole_frame)
-            X0 = frame.CalcPoseInWorld(self.context)
+            X0 = self.plant.GetFrameByName(foot.sole_frame).CalcPoseInWorld(self.context)
             if mode == "fixed":
-                p = X0.translation()
-                ik.AddPositionConstraint(frame, np.zeros(3), self.world, p - 1e-4, p + 1e-4)
-                ik.AddOrientationConstraint(frame, RotationMatrix(), self.world, X0.rotation(), 1e-3)
+                if not (rooted and rooted.side == side):  # the rooted foot is welded
+                    p = X0.translation()
+                    ik.AddPositionConstraint(frame, np.zeros(3), world, p - 1e-4, p + 1e-4)
+                    ik.AddOrientationConstraint(frame, RotationMatrix(), world, X0.rotation(), 1e-3)
                 checks.append((f"{side} foot fixed", self._pose_error(foot.sole_frame, X0), 2e-3, "m+rad"))
-                X_F = plant.GetBodyByName(foot.link).body_frame().CalcPoseInWorld(self.context)
+                X_F = self.plant.GetBodyByName(foot.link).body_frame().CalcPoseInWorld(self.context)
                 support.extend((X_F @ np.array(pt))[:2] for pt in foot.sole_points)
             elif mode == "sliding":
                 z = X0.translation()[2]
-                ik.AddPositionConstraint(frame, np.zeros(3), self.world, [-np.inf, -np.inf, z - 1e-4],
+                ik.AddPositionConstraint(frame, np.zeros(3), world, [-np.inf, -np.inf, z - 1e-4],
                                          [np.inf, np.inf, z + 1e-4])
-                ik.AddAngleBetweenVectorsConstraint(frame, [0, 0, 1], self.world, [0, 0, 1], 0.0, 1e-3)
+                ik.AddAngleBetweenVectorsConstraint(frame, [0, 0, 1], world, [0, 0, 1], 0.0, 1e-3)
 
         # Hands.
         for side, goal in request.hands.items():
-            self._add_hand(ik, side, goal, checks)
+            self._add_hand(ik, plant, side, goal, checks)
 
         # Joint locks and targets.
         for name in request.joint_locks:
-            i = self.q_index(name)
-            prog.AddBoundingBoxConstraint(seed[i], seed[i], q[i])
+            i = index(name)
+            prog.AddBoundingBoxConstraint(seed_m[i], seed_m[i], q[i])
         for name, value in request.joint_targets.items():
-            i = self.q_index(name)
+            i = index(name)
             prog.AddBoundingBoxConstraint(value, value, q[i])
-            checks.append((f"joint {name} at target", lambda qs, i=i, v=value: abs(qs[i] - v), 1e-4, "rad"))
+            checks.append((f"joint {name} at target",
+                           lambda qs, i=self.q_index(name), v=value: abs(qs[i] - v), 1e-4, "rad"))
 
         # Quasi-static balance.
         if request.balance and len(support) >= 3:
@@ -212,35 +228,36 @@ class IkSolver:
             A2 = hull.equations[:, :2]
             b2 = -hull.equations[:, 2] - request.com_margin
             A = np.hstack([A2, np.zeros((len(A2), 1))])
-            com = ComInPolyhedronConstraint(plant, [self.instance], self.world, A,
-                                            np.full(len(b2), -np.inf), b2, self.context)
+            com = ComInPolyhedronConstraint(plant, [instance], world, A, np.full(len(b2), -np.inf), b2, context)
             prog.AddConstraint(com, q)
 
             def com_violation(qs, A2=A2, b2=b2):
-                plant.SetPositions(self.context, qs)
-                c = plant.CalcCenterOfMassPositionInWorld(self.context, [self.instance])
+                self.plant.SetPositions(self.context, qs)
+                c = self.plant.CalcCenterOfMassPositionInWorld(self.context, [self.instance])
                 return float(max(0.0, np.max(A2 @ c[:2] - b2)))
 
             checks.append(("CoM over the support polygon", com_violation, 1e-3, "m"))
 
-        # Posture cost toward the seed or a named posture.
-        target = seed.copy()
+        # Posture cost toward the seed or a named posture, on the joints only.
+        target = seed_m.copy()
         if request.posture is not None:
             for name, value in request.posture.items():
-                target[self.q_index(name)] = value
-        W = np.ones(plant.num_positions())
-        if self.joints.floating_base:
-            W[:7] = 0.0
+                target[index(name)] = value
+        joint_index = [index(n) for n in self.joints.names]
+        W = np.zeros(plant.num_positions())
+        W[joint_index] = 1.0
         prog.AddQuadraticErrorCost(np.diag(W), target, q)
-        lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-        locked = {self.q_index(n) for n in request.joint_locks}
-        free = [i for i in self._q_index_of_joints if i not in locked]
+        lower, upper = self.plant.GetPositionLowerLimits(), self.plant.GetPositionUpperLimits()
+        lower_m, upper_m = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+        locked = {index(n) for n in request.joint_locks}
+        free = [i for i in joint_index if i not in locked]
         rng = np.random.default_rng(0)
         start = time.perf_counter()
-        guess = seed
+        guess = seed_m
         for attempt in range(1 + request.restarts):
             result = self._solver.Solve(prog, guess, self._options)
-            q_sol = result.GetSolution(q)
+            q_m = result.GetSolution(q)
+            q_sol = rooted.to_full(context, q_m) if rooted else q_m
             # Constraints end on their bounds; allow the solver's feasibility slack.
             done = [ConstraintCheck(name, float(fn(q_sol)), tol * (1 + 1e-3) + 1e-6, unit)
                     for name, fn, tol, unit in checks]
@@ -250,11 +267,24 @@ class IkSolver:
             if feasible:
                 break
             # A local solver: try again from a random posture of the free joints.
-            guess = seed.copy()
-            guess[free] = rng.uniform(lower[free], upper[free])
+            guess = seed_m.copy()
+            guess[free] = rng.uniform(lower_m[free], upper_m[free])
         solve_ms = 1e3 * (time.perf_counter() - start)
         status = str(result.get_solution_result()).split(".")[-1]
         return IkResult(q_sol, feasible, done, status, solve_ms)
+
+    def _rooted_model(self, request: IkRequest) -> FootRootedPlant | None:
+        """The foot-rooted model when the request lets it stand in for the
+        floating one: a free base and a fixed foot (the left when both are)."""
+        if not self.joints.floating_base or request.base != "free":
+            return None
+        fixed = [side for side, mode in request.feet.items() if mode == "fixed"]
+        if not fixed:
+            return None
+        side = "left" if "left" in fixed else fixed[0]
+        if side not in self._rooted:
+            self._rooted[side] = FootRootedPlant(self.robot, side, self.plant)
+        return self._rooted[side]
 
     def _pose_error(self, frame_name: str, X_target: RigidTransform):
         def error(qs):
@@ -264,11 +294,14 @@ class IkSolver:
             return dp + abs(da)
         return error
 
-    def _add_hand(self, ik: InverseKinematics, side: str, goal: HandGoal, checks) -> None:
-        plant = self.plant
+    def _add_hand(self, ik: InverseKinematics, plant: MultibodyPlant, side: str, goal: HandGoal,
+                  checks) -> None:
+        """The hand goal's constraints on the solved model ``plant`` (``ik``'s),
+        its checks on the full one, whose context holds the seed."""
         name = self.robot.hands[side].grasp_frame
         G = plant.GetFrameByName(name)
-        X0 = G.CalcPoseInWorld(self.context)
+        world = plant.world_frame()
+        X0 = self.plant.GetFrameByName(name).CalcPoseInWorld(self.context)
         if goal.mode == "free":
             return
         if goal.mode == "fixed":
@@ -279,20 +312,20 @@ class IkSolver:
             tol = goal.position_tolerance
             # Solve to 90 % of the tolerance so the reported check has margin.
             box = 0.9 * tol / np.sqrt(3)
-            ik.AddPositionConstraint(G, np.zeros(3), self.world, p - box, p + box)
+            ik.AddPositionConstraint(G, np.zeros(3), world, p - box, p + box)
             checks.append((f"{side} hand position", lambda qs: float(np.linalg.norm(
                 self.frame_pose(qs, name).translation() - p)), tol, "m"))
             if goal.mode == "pose":
-                ik.AddOrientationConstraint(G, RotationMatrix(), self.world, X.rotation(),
+                ik.AddOrientationConstraint(G, RotationMatrix(), world, X.rotation(),
                                             0.9 * goal.angle_tolerance)
                 checks.append((f"{side} hand orientation", lambda qs: float(
                     (self.frame_pose(qs, name).rotation().inverse() @ X.rotation()).ToAngleAxis().angle()),
                     goal.angle_tolerance, "rad"))
         elif goal.mode == "gaze":
             target = X.translation()
-            ik.AddGazeTargetConstraint(G, np.zeros(3), np.array([0.0, 1.0, 0.0]), self.world, target,
+            ik.AddGazeTargetConstraint(G, np.zeros(3), np.array([0.0, 1.0, 0.0]), world, target,
                                        0.9 * goal.angle_tolerance)
-            ik.AddPointToPointDistanceConstraint(G, np.zeros(3), self.world, target,
+            ik.AddPointToPointDistanceConstraint(G, np.zeros(3), world, target,
                                                  goal.distance - goal.position_tolerance,
                                                  goal.distance + goal.position_tolerance)
 
@@ -309,7 +342,7 @@ class IkSolver:
             r0 = X0.translation() - c
             height = r0 @ axis
             radius = np.linalg.norm(r0 - height * axis)
-            ik.AddPointToLineDistanceConstraint(G, np.zeros(3), self.world, c, axis,
+            ik.AddPointToLineDistanceConstraint(G, np.zeros(3), world, c, axis,
                                                 radius - goal.position_tolerance,
                                                 radius + goal.position_tolerance)
 
