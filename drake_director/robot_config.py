@@ -137,7 +137,11 @@ class BalanceSettings:
     regularization: float = 1e-4
     swing_foot: TaskGains = field(default_factory=lambda: TaskGains(kp=400.0, kd=40.0, weight=100.0))
     walking_leg_posture_weight: float = 0.01
-    """Posture weight of the leg joints while walking (the feet lead them)."""
+    """Posture weight of the leg joints while walking (the feet lead them),
+    and while a plan moves them (the CoM task leads them)."""
+    moving_base_com_margin: float = 0.04
+    """How far (m) inside the support polygon plans that move the base keep
+    the CoM: a quasi-static 2 cm is too little room to balance the motion."""
     settle_duration: float = 1.0
     """Double support after the last footstep before the plan succeeds."""
     zmp_height: float | None = None
@@ -147,6 +151,8 @@ class BalanceSettings:
     def validate(self) -> None:
         if not 0.0 < self.control_period <= 0.01:
             raise field_problem("control_period", f"{self.control_period} s is outside (0, 0.01]")
+        if not 0.0 <= self.moving_base_com_margin < 0.2:
+            raise field_problem("moving_base_com_margin", f"{self.moving_base_com_margin} m is outside [0, 0.2)")
 
 
 @dataclass

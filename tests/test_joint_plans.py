@@ -133,3 +133,45 @@ def test_a_reach_via_pregrasp_comes_in_straight_along_the_approach_axis(robot):
     for p in hand[k_pre:]:  # on the approach line
         off = (p - pre) - ((p - pre) @ approach) * approach
         assert np.linalg.norm(off) < 0.008
+
+
+def test_a_whole_body_reach_moves_the_legs_and_the_robot_follows_it_down(robot):
+    """A hand goal low and ahead needs the knees: with the base held it is
+    out of reach; with the base free the plan carries the legs, keeps the CoM
+    well inside the feet, and the controller follows the pelvis down."""
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "l_grasp")
+    goal = RigidTransform(X0.rotation(), X0.translation() + [0.25, -0.1, -0.3])
+    held = planner.reach(q, "left", goal)
+    assert not held.feasible
+    assert not {"l_leg_kny", "r_leg_kny"} & set(held.joint_names)  # a held base leaves the legs out
+    plan = planner.reach(q, "left", goal, base="free")
+    assert plan.feasible, plan.summary()
+    assert {"l_leg_kny", "r_leg_kny", "l_leg_aky"} <= set(plan.joint_names)
+    speed = np.abs(np.diff(plan.positions, axis=0)) / np.diff(plan.times)[:, None]
+    assert np.all(speed <= planner._velocities(plan.joint_names) * 0.2 + 1e-9)
+    margin = robot.sim.robot.balance.moving_base_com_margin
+    for report in plan.reports:
+        assert com_margin_of(planner.ik, report.q) >= margin - 1e-3
+    pelvis0 = robot.pelvis_height()
+    planned_drop = q[6] - plan.reports[-1].q[6]
+    assert planned_drop > 0.04
+    status = execute(robot, plan, 8)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    robot.advance(1.0)
+    X = robot.sim.plant.GetFrameByName("l_grasp").CalcPoseInWorld(robot.plant_context())
+    assert np.linalg.norm(X.translation() - goal.translation()) < 0.03
+    assert robot.pelvis_height() == pytest.approx(pelvis0 - planned_drop, abs=0.015)
+    assert robot.sim.controller.status.controller_ok
+
+
+def com_margin_of(ik, q) -> float:
+    """How far the CoM of posture q is inside its feet's support polygon."""
+    from scipy.spatial import ConvexHull
+
+    ik.plant.SetPositions(ik.context, q)
+    pts = [(ik.frame_pose(q, f.link) @ np.array(p))[:2] for f in ik.robot.feet.values() for p in f.sole_points]
+    hull = ConvexHull(np.array(pts))
+    c = ik.plant.CalcCenterOfMassPositionInWorld(ik.context, [ik.instance])[:2]
+    return float(-np.max(hull.equations[:, :2] @ c + hull.equations[:, 2]))

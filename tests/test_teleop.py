@@ -132,3 +132,47 @@ def test_the_ghost_follows_a_drag_and_a_refused_solve_is_reported(rig):
     teleop.set_posture("")
     with pytest.raises(ValueError, match="no body part 'tail'"):
         teleop.set_mode("tail", "free")
+
+
+def test_a_drag_update_that_finishes_after_a_full_solve_does_not_overwrite_its_ghost(rig, monkeypatch):
+    teleop, state, X, _ = rig
+    teleop.reset()
+    teleop.set_mode("base", "fixed")
+    drag = teleop._drag_for("left")
+    started, release = threading.Event(), threading.Event()
+    real_update = drag.update
+
+    def slow_update(q, goal):
+        started.set()
+        release.wait(10)
+        q_bad, error = real_update(q, goal)
+        return q_bad * 0.0 + q, error  # the seed: a ghost that never reached the goal
+
+    monkeypatch.setattr(drag, "update", slow_update)
+    goal = RigidTransform(X.rotation(), X.translation() + [0.15, 0.0, 0.15])
+    teleop.set_goal("left", goal)
+    assert started.wait(10)
+    plan = teleop.solve().result(timeout=60)
+    assert plan.feasible, plan.summary
+    release.set()
+    assert teleop.idle()
+    assert teleop.hand_pose("left", teleop.ghost_q).translation() == pytest.approx(goal.translation(), abs=0.006)
+
+
+def test_a_free_base_solve_draws_the_ghost_with_the_fixed_feet_in_place(rig):
+    teleop, state, X, _ = rig
+    teleop.reset()
+    for part, mode in (("base", "free"), ("back", "free"), ("left_foot", "fixed"), ("right_foot", "fixed")):
+        teleop.set_mode(part, mode)
+    teleop.set_balance(True, 0.02)
+    goal = RigidTransform(X.rotation(), X.translation() + [0.25, -0.1, -0.3])  # low: the knees bend
+    teleop.set_goal("left", goal)
+    plan = teleop.solve().result(timeout=60)
+    assert plan.feasible, plan.summary
+    assert "l_leg_kny" in plan.trajectory.joint_name
+    q_now, ghost = teleop.current_q(), teleop.ghost_q
+    ik = teleop.kinematics
+    assert ghost[6] < q_now[6] - 0.03  # the pelvis goes down
+    for foot in ROBOT.feet.values():
+        assert ik.frame_pose(ghost, foot.sole_frame).IsNearlyEqualTo(ik.frame_pose(q_now, foot.sole_frame), 2e-3)
+    assert teleop.hand_pose("left", ghost).translation() == pytest.approx(goal.translation(), abs=0.006)

@@ -21,6 +21,7 @@ from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
 from scipy.spatial import ConvexHull
 
+from drake_director.control.planned_body import PlannedBody
 from drake_director.control.plans import SHORT_OF_POSTURE, JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
 from drake_director.control.walking import (
@@ -119,6 +120,10 @@ class WholeBodyController(LeafSystem):
             self.DeclarePeriodicPublishEvent(0.05, 0.0, self._publish_status)
         self._refs: BalanceReferences | None = None
         self._plan: JointTrajectoryPlan | None = None
+        self._planned_body: PlannedBody | None = None
+        self._driven = np.zeros(0, dtype=int)
+        """The running plan's joints held stiff (all of them but the legs)."""
+        """Set while a plan moves the legs: the pelvis and CoM it implies."""
         self._walk: WalkingPlan | None = None
         self._X_FS = {side: self.qp.plant.GetFrameByName(f.sole_frame).GetFixedPoseInBodyFrame()
                       for side, f in robot.feet.items()}
@@ -214,7 +219,15 @@ class WholeBodyController(LeafSystem):
         plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
-            self._stiffen(plan.joints)
+            legs = np.isin(plan.joints, self._leg_joints)
+            self._planned_body = None
+            if legs.any():
+                # The legs move: the CoM task carries the body along the plan,
+                # the legs' posture only guides them (as in walking).
+                side = self.qp.sides[0]
+                self._planned_body = PlannedBody(self.qp, side, self._soles()[side])
+            self._driven = plan.joints[~legs]
+            self._stiffen(self._driven)
             self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
 
     def _stiffen(self, joints) -> None:
@@ -290,9 +303,11 @@ class WholeBodyController(LeafSystem):
 
     def _settle_after_plan(self) -> None:
         """After a joint plan the robot balances where the plan left it: the
-        CoM task takes over from the held base at the CoM's place, and after a
-        plan that moved the back the torso stays where the plan put it."""
+        CoM task takes over from the held base at the CoM's place, after a
+        plan that moved the back the torso stays where the plan put it, and
+        after one that moved the legs the pelvis keeps its planned attitude."""
         refs = self._refs
+        self._planned_body = None
         if refs.pelvis_xy is not None:
             refs.pelvis_xy = None
             refs.com = self.qp.com()
@@ -372,11 +387,17 @@ class WholeBodyController(LeafSystem):
         refs.q_posture[plan.joints] = q_ref
         refs.v_posture[plan.joints] = v_ref if elapsed < plan.duration else 0.0
         refs.posture_weight[:] = 1.0
-        refs.posture_weight[plan.joints] = self.robot.balance.plan_posture_weight
+        refs.posture_weight[self._driven] = self.robot.balance.plan_posture_weight
+        if self._planned_body is not None:  # the legs move: follow the CoM and pelvis they carry
+            refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
+            X_WB, com = self._planned_body.at(refs.q_posture)
+            refs.pelvis_xy = None
+            refs.com = com
+            refs.R_pelvis = X_WB.rotation()
         moves_back = bool(self._back_joints & set(plan.joints.tolist()))
         refs.torso_weight = 0.0 if moves_back else 1.0
         self.status.progress = min(1.0, elapsed / plan.duration)
-        self._integrate(plan.joints, q_ref, q_joints)
+        self._integrate(self._driven, refs.q_posture[self._driven], q_joints)
         if elapsed >= plan.duration:
             error = np.max(np.abs(q_joints[plan.joints] - q_ref))
             if error < 0.05 or elapsed > plan.duration + 2.0:

@@ -63,6 +63,9 @@ class Teleop:
         self._kinematics_lock = threading.RLock()  # the drag worker and callers share one plant context
         self._wake = threading.Condition(self._lock)
         self._pending: tuple[str, RigidTransform] | None = None
+        self._solves = 0
+        """Full solves asked for: a drag update started before the latest one
+        is stale and must not overwrite its ghost."""
         self._closed = False
         self._busy = False
         self.ghost_q: np.ndarray | None = None
@@ -213,17 +216,20 @@ class Teleop:
                 side, X = self._pending
                 self._pending = None
                 self._busy = True
+                solves = self._solves
             try:
                 with self._kinematics_lock:
                     q, self.drag_error = self._drag_for(side).update(self._ghost_seed(), X)
             except Exception as e:  # noqa: BLE001 - reported to the operator, the worker lives on
                 self._emit("error", f"teleop drag: {e}")
                 q = None
-            if q is not None:
-                self.ghost_q = q
-                self._emit("ghost", q)
             with self._lock:
                 self._busy = False
+                fresh = q is not None and solves == self._solves
+                if fresh:
+                    self.ghost_q = q
+            if fresh:
+                self._emit("ghost", q)
 
     def idle(self, timeout: float = 2.0) -> bool:
         """Waits until the drag worker has drawn every update (tests, scripts)."""
@@ -248,6 +254,9 @@ class Teleop:
             raise RuntimeError("no robot state yet: teleop needs the robot (is the sim running?)")
         request = self.request(self.kinematics.q_from_state(state))
         self.last_request = request
+        with self._lock:  # the full solve supersedes any drag update not yet drawn
+            self._pending = None
+            self._solves += 1
         answer: Future = Future()
         sent = self.planner.ik(state, request, self.settings.posture)
 
@@ -259,10 +268,16 @@ class Teleop:
                 answer.set_exception(e)
                 return
             self.last_plan = plan
-            q = self.kinematics.q_from_state(state)
+            q_now = self.kinematics.q_from_state(state)
+            q = q_now.copy()
             for name, value in zip(plan.trajectory.joint_name, plan.trajectory.positions[-1]):
                 q[self.kinematics.q_index(name)] = value
-            self.ghost_q = q
+            fixed = [side for side, mode in request.feet.items() if mode == "fixed"]
+            if fixed and request.base != "fixed":  # the legs moved the base: a fixed foot stays
+                with self._kinematics_lock:
+                    q = self.kinematics.keep_foot(q_now, q, fixed[0])
+            with self._lock:
+                self.ghost_q = q
             self._emit("ghost", q)
             self._emit("plan", plan)
             answer.set_result(plan)

@@ -135,6 +135,20 @@ class IkSolver:
             value = float(np.clip(value - e / slope, low, high))
         return value
 
+    def keep_foot(self, q_before: np.ndarray, q_after: np.ndarray, side: str) -> np.ndarray:
+        """``q_after`` with its base moved so that ``side``'s sole is where it
+        is in ``q_before``: a plan's joints (which leave the base out) drawn
+        with the fixed foot staying put, as the robot will execute them."""
+        q = np.array(q_after, dtype=float)
+        if not self.joints.floating_base:
+            return q
+        sole = self.robot.feet[side].sole_frame
+        X_correction = self.frame_pose(q_before, sole) @ self.frame_pose(q, sole).inverse()
+        X_WB = X_correction @ self.base.CalcPoseInWorld(self.context)  # the context holds q
+        q[:4] = X_WB.rotation().ToQuaternion().wxyz()
+        q[4:7] = X_WB.translation()
+        return q
+
     def _clean(self, q: np.ndarray) -> np.ndarray:
         q = np.array(q, dtype=float)
         if self.joints.floating_base:

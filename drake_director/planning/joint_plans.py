@@ -9,6 +9,7 @@ carries the IK reports of its knots, the feasibility the operator approves.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -72,30 +73,47 @@ TURN_STEP = np.radians(10.0)
 
 
 class JointPlanner:
-    """Plans for the joints above the legs: with the feet fixed and the pelvis
-    held, the legs are the balance controller's to move (it keeps the CoM
-    over the feet), so plans leave them out. ``exclude`` names joints that
-    are not the controller's either (the grippers)."""
+    """Plans for the robot's joints. With the feet fixed and the pelvis
+    held (a fixed base), the legs are the balance controller's to move (it
+    keeps the CoM over the feet), so such plans leave them out; a plan with
+    any other base mode (crouching, leaning) carries them, and the
+    controller then follows the pelvis and CoM that posture implies.
+    ``exclude`` names joints that are not the controller's either (the
+    grippers)."""
 
     def __init__(self, solver: IkSolver, *, exclude: set[str] | frozenset = frozenset()):
         self.ik = solver
         robot = solver.robot
         legs = {j for f in robot.feet.values() for j in joints_between(solver.plant, robot.base_link, f.link)}
-        self.joint_names = [n for n in robot.joint_names if n not in exclude and n not in legs]
-        self._q_index = np.array([solver.plant.GetJointByName(n).position_start() for n in self.joint_names])
-        self._velocity = np.array([solver.plant.GetJointByName(n).velocity_upper_limits()[0]
-                                   for n in self.joint_names])
+        self.body_joint_names = [n for n in robot.joint_names if n not in exclude]
+        self.joint_names = [n for n in self.body_joint_names if n not in legs]
+        self._q_index = self._indices(self.joint_names)
+        self._velocity = self._velocities(self.joint_names)
 
-    def _plan(self, q_start: np.ndarray, knots: list[np.ndarray], reports, speed_fraction, min_segment):
-        qs = np.array([q_start[self._q_index]] + [k[self._q_index] for k in knots])
-        times = _time_knots(qs, self._velocity, speed_fraction, min_segment)
-        return JointPlan(self.joint_names, times, qs, reports)
+    def _indices(self, names: list[str]) -> np.ndarray:
+        return np.array([self.ik.q_index(n) for n in names], dtype=int)
+
+    def _velocities(self, names: list[str]) -> np.ndarray:
+        return np.array([self.ik.plant.GetJointByName(n).velocity_upper_limits()[0] for n in names])
+
+    def _plan(self, q_start: np.ndarray, knots: list[np.ndarray], reports, speed_fraction, min_segment,
+              base: str = "fixed"):
+        names = self.joint_names if base == "fixed" else self.body_joint_names
+        index = self._indices(names)
+        qs = np.array([q_start[index]] + [k[index] for k in knots])
+        times = _time_knots(qs, self._velocities(names), speed_fraction, min_segment)
+        return JointPlan(names, times, qs, reports)
 
     def reach(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, *, knots: int = 5,
               base="fixed", back="free", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
               speed_fraction: float = 0.2, min_segment: float = 0.3) -> JointPlan:
         """The hand's grasp frame from where it is to X_goal (``back`` fixed:
         the torso stays, e.g. going in to a grasp chosen with the arm alone)."""
+        out, reports = self._reach_knots(q_now, side, X_goal, knots, base, back, position_tolerance,
+                                         angle_tolerance)
+        return self._plan(np.array(q_now, dtype=float), out, reports, speed_fraction, min_segment, base)
+
+    def _reach_knots(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance):
         frame = self.ik.robot.hands[side].grasp_frame
         X0 = self.ik.frame_pose(q_now, frame)
         slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_goal.rotation()])
@@ -105,25 +123,32 @@ class JointPlanner:
             p = (1 - s) * X0.translation() + s * X_goal.translation()
             X = RigidTransform(slerp.orientation(s), p)
             result = self.ik.solve(IkRequest(q_seed=seed, base=base, back=back, hands={
-                side: HandGoal("pose", X, position_tolerance, angle_tolerance)}))
+                side: HandGoal("pose", X, position_tolerance, angle_tolerance)}, com_margin=self._com_margin(base)))
             out.append(result.q)
             reports.append(result)
             seed = result.q
-        return self._plan(q_now, out, reports, speed_fraction, min_segment)
+        return out, reports
+
+    def _com_margin(self, base: str) -> float:
+        """The CoM's margin in the support polygon for a plan with this base
+        mode: more where the base moves, so the controller can balance it."""
+        balance = self.ik.robot.balance
+        return IkRequest.com_margin if base == "fixed" else balance.moving_base_com_margin
 
     def reach_via_pregrasp(self, q_now: np.ndarray, side: str, X_grasp: RigidTransform, *,
-                           standoff: float = 0.1, approach_knots: int = 4, **kwargs) -> JointPlan:
+                           standoff: float = 0.1, knots: int = 5, approach_knots: int = 4, base="fixed",
+                           back="free", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
+                           speed_fraction: float = 0.2, min_segment: float = 0.3) -> JointPlan:
         """To a pregrasp ``standoff`` back from X_grasp along the approach axis
         (the grasp frame's +y, out of the palm), then straight in to X_grasp."""
         approach = X_grasp.rotation().col(1)
         X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() - standoff * approach)
-        first = self.reach(q_now, side, X_pre, **kwargs)
-        q_pre = np.array(q_now, dtype=float)
-        q_pre[self._q_index] = first.positions[-1]
-        second = self.reach(q_pre, side, X_grasp, knots=approach_knots, **kwargs)
-        times = np.concatenate([first.times, first.times[-1] + second.times[1:]])
-        positions = np.vstack([first.positions, second.positions[1:]])
-        return JointPlan(self.joint_names, times, positions, first.reports + second.reports)
+        tolerances = (position_tolerance, angle_tolerance)
+        first, first_reports = self._reach_knots(q_now, side, X_pre, knots, base, back, *tolerances)
+        second, second_reports = self._reach_knots(first[-1], side, X_grasp, approach_knots, base, back,
+                                                   *tolerances)
+        return self._plan(np.array(q_now, dtype=float), first + second, first_reports + second_reports,
+                          speed_fraction, min_segment, base)
 
     # --- turns (valves, cranks) ---------------------------------------------------
     def _arm_only(self, q_seed: np.ndarray, side: str) -> IkRequest:
@@ -201,15 +226,22 @@ class JointPlanner:
         """``plan`` smoothed by trajectory optimization (see
         refine_with_trajectory_optimization) within this robot's limits."""
         plant = self.ik.plant
-        lower = plant.GetPositionLowerLimits()[self._q_index]
-        upper = plant.GetPositionUpperLimits()[self._q_index]
-        return refine_with_trajectory_optimization(plan, self._velocity, lower, upper, **kwargs)
+        index = self._indices(plan.joint_names)
+        lower = plant.GetPositionLowerLimits()[index]
+        upper = plant.GetPositionUpperLimits()[index]
+        return refine_with_trajectory_optimization(plan, self._velocities(plan.joint_names), lower, upper,
+                                                   **kwargs)
 
     def solve(self, q_now: np.ndarray, request: IkRequest, *, speed_fraction: float = 0.2,
               min_segment: float = 0.5) -> JointPlan:
-        """To the solution of a whole-body request (the teleop panel's), from q_now."""
+        """To the solution of a whole-body request (the teleop panel's), from
+        q_now; a request that moves the base keeps at least the CoM margin
+        the controller needs."""
+        if request.base != "fixed" and request.balance:
+            request = dataclasses.replace(request, com_margin=max(request.com_margin, self._com_margin(request.base)))
         result = self.ik.solve(request)
-        return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
+        return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment,
+                          request.base)
 
     def posture(self, q_now: np.ndarray, targets: dict[str, float], *, speed_fraction: float = 0.2,
                 min_segment: float = 0.5) -> JointPlan:
