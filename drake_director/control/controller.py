@@ -121,9 +121,9 @@ class WholeBodyController(LeafSystem):
         self._refs: BalanceReferences | None = None
         self._plan: JointTrajectoryPlan | None = None
         self._planned_body: PlannedBody | None = None
+        """Set while a plan moves the legs: the pelvis and CoM it implies."""
         self._driven = np.zeros(0, dtype=int)
         """The running plan's joints held stiff (all of them but the legs)."""
-        """Set while a plan moves the legs: the pelvis and CoM it implies."""
         self._walk: WalkingPlan | None = None
         self._X_FS = {side: self.qp.plant.GetFrameByName(f.sole_frame).GetFixedPoseInBodyFrame()
                       for side, f in robot.feet.items()}
@@ -226,9 +226,10 @@ class WholeBodyController(LeafSystem):
                 # the legs' posture only guides them (as in walking).
                 side = self.qp.sides[0]
                 self._planned_body = PlannedBody(self.qp, side, self._soles()[side])
+            else:  # the base holds where it is, the CoM follows the posture
+                self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
             self._driven = plan.joints[~legs]
             self._stiffen(self._driven)
-            self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
 
     def _stiffen(self, joints) -> None:
         """The plan's joints held stiffer, their integral action reset; the
@@ -391,7 +392,6 @@ class WholeBodyController(LeafSystem):
         if self._planned_body is not None:  # the legs move: follow the CoM and pelvis they carry
             refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
             X_WB, com = self._planned_body.at(refs.q_posture)
-            refs.pelvis_xy = None
             refs.com = com
             refs.R_pelvis = X_WB.rotation()
         moves_back = bool(self._back_joints & set(plan.joints.tolist()))
