@@ -210,3 +210,18 @@ def test_a_second_plan_is_refused_while_one_runs_and_the_first_finishes(robot):
     robot.advance(3.0)
     robot.assert_status(40, plan_status_t.SUCCEEDED)
     np.testing.assert_allclose(robot.joints_now(names), q_goal, atol=0.05)
+
+
+def test_a_plan_that_would_carry_a_foot_is_refused_and_the_robot_stays_up(robot):
+    """Joint plans keep both feet where they stand: bending one knee alone
+    would lift that foot, which only a footstep plan may do."""
+    robot.advance(0.3)
+    names = ["r_leg_kny"]
+    q0 = robot.joints_now(names)
+    robot.send_plan(41, names, [0.0, 2.0], [q0, q0 + 0.3])
+    robot.advance(1.0)
+    status = robot.plan_status.last
+    assert status.status == plan_status_t.FAILED and status.plan_id == 41
+    assert "moves the right foot" in status.reason and "walk there" in status.reason
+    assert np.max(np.abs(robot.joints_now(names) - q0)) < 0.02
+    assert_standing(robot)

@@ -43,6 +43,8 @@ HOLD_TICKS = 25
 """Ticks the last torques are held after a QP failure before damping."""
 FALL_CHECK_PERIOD = 0.02
 """How often [s of sim time] the controller looks for a fall."""
+FEET_STAY_TOLERANCE = 0.01
+"""How far (m; twice this in rad) a plan that moves the legs may carry a foot."""
 
 
 def inside_polygon(p: np.ndarray, points: np.ndarray, margin: float = 0.0) -> bool:
@@ -214,22 +216,41 @@ class WholeBodyController(LeafSystem):
             if servo:
                 raise PlanRefused(f"plan {msg.plan_id}: {', '.join(servo)} move with gripper "
                                   "commands, not plans")
-            return check_joint_trajectory(msg, self._ctrl, q_joints, self._start_tolerance)
+            plan = check_joint_trajectory(msg, self._ctrl, q_joints, self._start_tolerance)
+            if np.isin(plan.joints, self._leg_joints).any():
+                side = self.qp.sides[0]
+                body.append(PlannedBody(self.qp, side, self._soles()[side]))
+                self._check_feet_stay(plan, body[0], q_joints)
+            return plan
 
+        body: list[PlannedBody] = []
         plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
             legs = np.isin(plan.joints, self._leg_joints)
-            self._planned_body = None
-            if legs.any():
-                # The legs move: the CoM task carries the body along the plan,
-                # the legs' posture only guides them (as in walking).
-                side = self.qp.sides[0]
-                self._planned_body = PlannedBody(self.qp, side, self._soles()[side])
-            else:  # the base holds where it is, the CoM follows the posture
+            # The legs move: the CoM task carries the body along the plan, the
+            # legs' posture only guides them (as in walking).
+            self._planned_body = body[0] if legs.any() else None
+            if not legs.any():  # the base holds where it is, the CoM follows the posture
                 self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
             self._driven = plan.joints[~legs]
             self._stiffen(self._driven)
+
+    def _check_feet_stay(self, plan: JointTrajectoryPlan, body: PlannedBody, q_joints: np.ndarray) -> None:
+        """A plan that moves the legs must keep the feet where they stand (a
+        foot that slides or lifts needs a footstep plan): PlanRefused says
+        which foot and by how much."""
+        soles = self._soles()
+        q = q_joints.copy()
+        for k, t in enumerate(plan.trajectory.get_segment_times()):
+            q[plan.joints] = plan.trajectory.value(t).ravel()
+            for side, X in body.sole_poses(q).items():
+                offset = np.linalg.norm(X.translation() - soles[side].translation())
+                turn = (X.rotation().inverse() @ soles[side].rotation()).ToAngleAxis().angle()
+                if offset > FEET_STAY_TOLERANCE or turn > 2.0 * FEET_STAY_TOLERANCE:
+                    raise PlanRefused(f"plan {plan.plan_id}: moves the {side} foot {100 * offset:.1f} cm "
+                                      f"({np.degrees(turn):.1f} deg) at knot {k}; joint plans keep both feet "
+                                      "where they stand (plan with the feet fixed, or walk there)")
 
     def _stiffen(self, joints) -> None:
         """The plan's joints held stiffer, their integral action reset; the

@@ -27,6 +27,14 @@ class PlannedBody:
         self._q = qp.plant.GetPositions(self._context).copy()
         self._q[:7] = [1, 0, 0, 0, 0, 0, 0]  # base at the origin
 
+    def sole_poses(self, q_joints: np.ndarray) -> dict[str, RigidTransform]:
+        """Where every foot's sole goes (world) for joint positions
+        ``q_joints``, the stance foot staying put."""
+        X_WB, _ = self.at(q_joints)
+        plant, context = self._qp.plant, self._context
+        return {side: X_WB @ plant.GetFrameByName(foot.sole_frame).CalcPoseInWorld(context)
+                for side, foot in self._qp.robot.feet.items()}
+
     def at(self, q_joints: np.ndarray) -> tuple[RigidTransform, np.ndarray]:
         """The pelvis pose and the CoM (world) for joint positions
         ``q_joints`` (robot-file order, the controller's joints)."""
