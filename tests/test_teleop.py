@@ -145,8 +145,8 @@ def test_a_drag_update_that_finishes_after_a_full_solve_does_not_overwrite_its_g
     def slow_update(q, goal):
         started.set()
         release.wait(10)
-        q_bad, error = real_update(q, goal)
-        return q_bad * 0.0 + q, error  # the seed: a ghost that never reached the goal
+        _, error = real_update(q, goal)
+        return q, error  # the seed: a ghost that never reached the goal
 
     monkeypatch.setattr(drag, "update", slow_update)
     goal = RigidTransform(X.rotation(), X.translation() + [0.15, 0.0, 0.15])

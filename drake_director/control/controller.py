@@ -21,7 +21,6 @@ from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
 from scipy.spatial import ConvexHull
 
-from drake_director.control.planned_body import PlannedBody
 from drake_director.control.plans import SHORT_OF_POSTURE, JointTrajectoryPlan, PlanRefused, check_joint_trajectory
 from drake_director.control.qp_solvers import QpSolveError
 from drake_director.control.walking import (
@@ -34,6 +33,7 @@ from drake_director.control.walking import (
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
 from drake_director.joint_map import JointMap, joints_between
 from drake_director.lcm_handle import subscribe
+from drake_director.planned_body import PlannedBody
 from drake_director.lcmtypes import footstep_plan_t, joint_trajectory_t, plan_status_t, robot_stop_t
 from drake_director.robot_config import RobotConfig
 
@@ -219,21 +219,21 @@ class WholeBodyController(LeafSystem):
             plan = check_joint_trajectory(msg, self._ctrl, q_joints, self._start_tolerance)
             if np.isin(plan.joints, self._leg_joints).any():
                 side = self.qp.sides[0]
-                body.append(PlannedBody(self.qp, side, self._soles()[side]))
+                body.append(PlannedBody(self.qp.plant, self._ctrl, self.robot, side, self._soles()[side]))
                 self._check_feet_stay(plan, body[0], q_joints)
             return plan
 
-        body: list[PlannedBody] = []
+        body: list[PlannedBody] = []  # set by make() when the plan moves the legs
         plan = self._accept(int(msg.plan_id), "joint_trajectory", t, make)
         if plan is not None:
             self._plan = plan
-            legs = np.isin(plan.joints, self._leg_joints)
-            # The legs move: the CoM task carries the body along the plan, the
-            # legs' posture only guides them (as in walking).
-            self._planned_body = body[0] if legs.any() else None
-            if not legs.any():  # the base holds where it is, the CoM follows the posture
+            # Legs moving: the CoM task carries the body along the plan, the
+            # legs' posture only guides them (as in walking). Otherwise the
+            # base holds where it is and the CoM follows the posture.
+            self._planned_body = body[0] if body else None
+            if not body:
                 self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
-            self._driven = plan.joints[~legs]
+            self._driven = plan.joints[~np.isin(plan.joints, self._leg_joints)]
             self._stiffen(self._driven)
 
     def _check_feet_stay(self, plan: JointTrajectoryPlan, body: PlannedBody, q_joints: np.ndarray) -> None:

@@ -67,10 +67,11 @@ class BalanceReferences:
     torso_weight: float = 1.0
     """Scales the torso orientation task (0 while a plan moves the back)."""
     pelvis_xy: np.ndarray | None = None
-    """Hold the base here (world x, y) while a joint plan runs: where the plan
-    holds the base, or where its leg motion carries it, so the CoM follows
-    the planned posture (which the planner kept over the feet) instead of
-    the CoM task."""
+    """Hold the base here (world x, y) while a joint plan that leaves the legs
+    out runs: such plans are made with the base fixed, so the CoM then
+    follows the planned posture (which the planner kept over the feet)
+    instead of the CoM task. (A plan that moves the legs sets the CoM task's
+    target from its posture instead.)"""
 
 
 @dataclass

@@ -22,6 +22,7 @@ from scipy.spatial import ConvexHull
 from drake_director.joint_map import make_joint_map, q_from_state
 from drake_director.planning.foot_rooted import FootRootedPlant
 from drake_director.planning.constraints import HandGoal, IkRequest
+from drake_director.planned_body import PlannedBody
 from drake_director.robot_config import RobotConfig
 from drake_director.scenario import make_package_map
 
@@ -142,9 +143,8 @@ class IkSolver:
         q = np.array(q_after, dtype=float)
         if not self.joints.floating_base:
             return q
-        sole = self.robot.feet[side].sole_frame
-        X_correction = self.frame_pose(q_before, sole) @ self.frame_pose(q, sole).inverse()
-        X_WB = X_correction @ self.base.CalcPoseInWorld(self.context)  # the context holds q
+        X_WS = self.frame_pose(q_before, self.robot.feet[side].sole_frame)
+        X_WB, _ = PlannedBody(self.plant, self.joints, self.robot, side, X_WS).at(q[self.joints.q_index])
         q[:4] = X_WB.rotation().ToQuaternion().wxyz()
         q[4:7] = X_WB.translation()
         return q
