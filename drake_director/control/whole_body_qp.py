@@ -29,7 +29,7 @@ from pydrake.multibody.tree import JacobianWrtVariable, JointActuatorIndex
 
 from drake_director.control.qp_solvers import QpData, QpSolveError, make_qp_solver
 from drake_director.joint_map import make_joint_map
-from drake_director.robot_config import RobotConfig, TaskGains
+from drake_director.robot_config import RobotConfig
 from drake_director.scenario import make_package_map
 
 _kV = JacobianWrtVariable.kV
@@ -115,6 +115,17 @@ def _rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
     return np.pi * axis / np.linalg.norm(axis)
 
 
+def _quaternion_matrix(wxyz: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a (near-unit) quaternion [w, x, y, z]."""
+    w, x, y, z = wxyz.tolist()
+    k = 2.0 / (w * w + x * x + y * y + z * z)
+    return np.array([
+        [1.0 - k * (y * y + z * z), k * (x * y - w * z), k * (x * z + w * y)],
+        [k * (x * y + w * z), 1.0 - k * (x * x + z * z), k * (y * z - w * x)],
+        [k * (x * z - w * y), k * (y * z + w * x), 1.0 - k * (x * x + y * y)],
+    ])
+
+
 class WholeBodyQp:
     def __init__(self, robot: RobotConfig, solver: str = "proxqp"):
         self.robot = robot
@@ -169,30 +180,82 @@ class WholeBodyQp:
         self.pyramid = edges / np.linalg.norm(edges, axis=0)  # 3 x 4, world frame, ground normal +z
         self.n_eq = 6 + 6 * len(self.feet)
         self.n_in = len(actuators)
-        self.solver = make_qp_solver(solver, self.n, self.n_eq, self.n_in)
-        self._J_prev: dict[str, np.ndarray] = {}
-        self.period = self.settings.control_period
         self._zero3 = np.zeros(3)
-        self._lb = np.concatenate([np.full(self.nv, -np.inf), np.zeros(self.n_beta)])
-        self._ub = np.full(self.n, np.inf)
-        self._diag = np.diag_indices(self.n)
+        self.solver = make_qp_solver(solver, self.n, self.n_eq, self.n_in)
+        self.period = self.settings.control_period
         self.limit_lookahead = 0.05
         self.limit_margin = 0.15
         self.solve_ms: list[float] = []
         """Wall time of each solver call (not the assembly), for benchmarks."""
+        self._gravity = plant.gravity_field().gravity_vector()
+        self._check_model_layout()
+        # Everything per tick is laid out in velocity order: numpy's cost at
+        # this size is per call, so one slice beats a gather. The actuated
+        # rows and the joint rows are both the non-base rows, permuted.
+        nv = self.nv
+        joint_v = np.arange(6, nv)
+        if not (np.array_equal(np.sort(self.actuated_rows), joint_v)
+                and np.array_equal(np.sort(self.joint_rows), joint_v)):
+            raise robot.error("joints", "the balance controller needs every non-gripper joint actuated")
+        self._tau_order = self.actuated_rows - 6
+        """Actuator order from the velocity-ordered joint rows."""
+        self._effort_v = np.empty(nv - 6)
+        self._effort_v[self._tau_order] = self.effort_limit
         margin = 0.01
-        self._q_lower = self.joints.lower + margin
-        self._q_upper = self.joints.upper - margin
+        self._q_lower_v = np.empty(nv - 6)
+        self._q_upper_v = np.empty(nv - 6)
+        self._q_lower_v[self.joint_rows - 6] = self.joints.lower + margin
+        self._q_upper_v[self.joint_rows - 6] = self.joints.upper - margin
+        if not np.array_equal(self.joints.q_index, self.joint_rows + 1):
+            raise robot.error("joints", "the balance controller needs one position per joint")
+        self._lb = np.concatenate([np.full(nv, -np.inf), np.zeros(self.n_beta)])
+        self._ub = np.full(self.n, np.inf)
         self._A = np.zeros((self.n_eq, self.n))
         self._b = np.zeros(self.n_eq)
         self._C = np.zeros((self.n_in, self.n))
-        self._JcW = np.zeros((self.nv, self.n_beta))
-        self._pyramids = {side: np.kron(np.eye(p.shape[1]), self.pyramid) for side, p in self.sole_points.items()}
-        # Room for every task's rows: swing feet, CoM, base, pelvis and torso.
-        task_rows = 6 * len(self.sides) + 3 + 2 + 3 + 3
-        self._task_J = np.zeros((task_rows, self.nv))
-        self._task_b = np.zeros(task_rows)
-        self._task_w = np.zeros(task_rows)
+        self._H = np.zeros((self.n, self.n))
+        self._H_diag = self._H.reshape(-1)[:: self.n + 1]  # a writable view
+        self._H_diag[nv:] = self.settings.regularization
+        self._g = np.zeros(self.n)
+        self._JcW = np.zeros((nv, self.n_beta))
+        self._Jp = np.zeros((3 * self.n_points, nv))
+        self._pyramid_blocks = np.kron(np.eye(self.n_points), self.pyramid)
+        # The Jacobians with a bias term, stacked so that J'v (from their
+        # change over a tick) and J v take one product each: 6 rows per foot,
+        # then the CoM's 3 and the torso's angular 3. (The pelvis is the
+        # floating base, whose Jacobians are constant selections of v.)
+        nf = 6 * len(self.sides)
+        self._rows_com = slice(nf, nf + 3)
+        self._rows_torso = slice(nf + 3, nf + 6)
+        self._J = np.zeros((nf + 6, nv))
+        self._J_prev: np.ndarray | None = None
+        self._task_b = np.zeros(nf + 6)
+        self._task_w = np.zeros(nf + 6)
+
+    def _check_model_layout(self) -> None:
+        """The QP reads the base's pose and velocity straight from q and v
+        (Drake's quaternion floating joint: q = [quaternion; p_WB], v =
+        [w_WB; v_WB], both in world) and gravity's generalized force from
+        the mass matrix: check both hold for this model."""
+        plant, ctx = self.plant, self.context
+        body = plant.GetBodyByName(self.robot.base_link)
+        ok = body.is_floating_base_body() and body.floating_positions_start() == 0 and (
+            body.floating_velocities_start_in_v() == 0)
+        if ok:  # at a tilted, turned base, so that a body-frame layout would show
+            q = plant.GetPositions(ctx)
+            q_tilted = q.copy()
+            q_tilted[:4] = np.array([0.9, 0.2, -0.3, 0.25]) / np.linalg.norm([0.9, 0.2, -0.3, 0.25])
+            q_tilted[7:] += 0.3
+            plant.SetPositions(ctx, q_tilted)
+            J = plant.CalcJacobianSpatialVelocity(ctx, _kV, self.base, self._zero3, self.world, self.world)
+            tau_g = plant.CalcGravityGeneralizedForces(ctx)
+            M = plant.CalcMassMatrix(ctx)
+            plant.SetPositions(ctx, q)
+            ok = (np.allclose(J[:, :6], np.eye(6)) and np.allclose(J[:, 6:], 0.0)
+                  and np.allclose(M[:, 3:6] @ self._gravity, tau_g, rtol=1e-9, atol=1e-6))
+        if not ok:
+            raise self.robot.error("base_link", "the balance controller needs the base on a quaternion "
+                                   "floating joint first in q and v")
 
     # --- state -----------------------------------------------------------------
     def set_state(self, q: np.ndarray, v: np.ndarray) -> None:
@@ -215,161 +278,152 @@ class WholeBodyQp:
 
     # --- the QP ----------------------------------------------------------------
     def solve(self, refs: BalanceReferences) -> QpResult:
-        plant, ctx, nv, n = self.plant, self.context, self.nv, self.n
+        plant, ctx, nv = self.plant, self.context, self.nv
         s = self.settings
-        v = plant.GetVelocities(ctx)
-        q = plant.GetPositions(ctx)
+        x_now = plant.GetPositionsAndVelocities(ctx)
+        q, v = x_now[: nv + 1], x_now[nv + 1:]
         M = plant.CalcMassMatrix(ctx)
-        h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx) + self.damping * v
+        # Gravity's generalized force is J_com' m g, and J_com = M[3:6] / m
+        # (below): M's base-translation columns give it without another call.
+        h = plant.CalcBiasTerm(ctx) - M[:, 3:6] @ self._gravity + self.damping * v
 
-        # Least-squares tasks || J vdot - target ||^2, stacked into one
-        # preallocated weighted system.
-        task_J, task_b, task_w = self._task_J, self._task_b, self._task_w
-        rows_used = [0]
+        # The stacked Jacobians, their J'v (from the change since the last
+        # tick: as accurate as Drake's bias terms at this rate, at a fraction
+        # of the cost) and velocities J v.
+        J, Jp = self._J, self._Jp
+        p0 = 0
+        for k, side in enumerate(self.sides):
+            foot = self.feet[side]
+            J[6 * k:6 * k + 6] = plant.CalcJacobianSpatialVelocity(ctx, _kV, foot, self._zero3,
+                                                                   self.world, self.world)
+            pts = self.sole_points[side]
+            p1 = p0 + 3 * pts.shape[1]
+            Jp[p0:p1] = plant.CalcJacobianTranslationalVelocity(ctx, _kV, foot, pts, self.world, self.world)
+            p0 = p1
+        # For a floating base the base-translation rows of M v are the total
+        # linear momentum, so J_com = M[3:6] / m.
+        np.multiply(M[3:6], 1.0 / self.mass, out=J[self._rows_com])
+        J[self._rows_torso] = plant.CalcJacobianAngularVelocity(ctx, _kV, self.torso, self.world, self.world)
+        if self._J_prev is None:
+            self._J_prev = J.copy()
+        bias = (J - self._J_prev) @ v / self.period
+        self._J_prev, self._J = J, self._J_prev  # this tick's J is the next one's previous
+        V = J @ v
+        # Each point's force is pyramid @ beta_i: its generalized force is Jp_i' pyramid beta_i.
+        JcW = np.matmul(Jp.T, self._pyramid_blocks, out=self._JcW)
 
-        def add_task(J: np.ndarray, target: np.ndarray, weight: float) -> None:
-            r0 = rows_used[0]
-            r1 = r0 + target.shape[0]
-            task_J[r0:r1] = J
-            task_b[r0:r1] = target
-            task_w[r0:r1] = weight
-            rows_used[0] = r1
-
-        A = self._A
-        A[6:] = 0.0
-        b = self._b
-        b[6:] = 0.0
-        JcW = self._JcW
-        ub = self._ub
+        # Least-squares tasks on the stacked rows: || J vdot - target ||^2 weighted.
+        target, weight = self._task_b, self._task_w
+        weight[:] = 0.0
+        A, b, ub = self._A, self._b, self._ub
         ub[nv:] = np.inf
         col = 0
-        row = 6
-        for side in self.sides:
-            foot = self.feet[side]
-            J6 = plant.CalcJacobianSpatialVelocity(ctx, _kV, foot, self._zero3, self.world, self.world)
-            pts = self.sole_points[side]
-            k = pts.shape[1]
-            Jp = plant.CalcJacobianTranslationalVelocity(ctx, _kV, foot, pts, self.world, self.world)
-            # Each point's force is pyramid @ beta_i, so its generalized force is Jp_i' pyramid beta_i.
-            JcW[:, col:col + 4 * k] = Jp.T @ self._pyramids[side]
-            bias6 = self._bias(side, J6, v)
-            V = J6 @ v
+        for k, side in enumerate(self.sides):
+            rows = slice(6 * k, 6 * k + 6)
+            beta_cols = 4 * self.sole_points[side].shape[1]
             if refs.stance.get(side):
-                A[row:row + 6, :nv] = J6
-                b[row:row + 6] = -s.foot_damping * V - bias6
+                A[6 + 6 * k:12 + 6 * k, :nv] = J[rows]
+                b[6 + 6 * k:12 + 6 * k] = -s.foot_damping * V[rows] - bias[rows]
             else:
-                ub[nv + col: nv + col + 4 * k] = 0.0
-                target = refs.swing.get(side)
-                if target is not None:
-                    X = self.frame_pose(foot)
-                    err = np.concatenate([_rotation_error(target.X_WF.rotation().matrix(),
+                A[6 + 6 * k:12 + 6 * k] = 0.0
+                b[6 + 6 * k:12 + 6 * k] = 0.0
+                ub[nv + col:nv + col + beta_cols] = 0.0
+                goal = refs.swing.get(side)
+                if goal is not None:
+                    X = self.frame_pose(self.feet[side])
+                    err = np.concatenate([_rotation_error(goal.X_WF.rotation().matrix(),
                                                           X.rotation().matrix()),
-                                          target.X_WF.translation() - X.translation()])
+                                          goal.X_WF.translation() - X.translation()])
                     gains = s.swing_foot
-                    a_des = target.A_WF + gains.kp * err + gains.kd * (target.V_WF - V)
-                    add_task(J6, a_des - bias6, gains.weight)
-            row += 6
-            col += 4 * k
+                    target[rows] = goal.A_WF + gains.kp * err + gains.kd * (goal.V_WF - V[rows]) - bias[rows]
+                    weight[rows] = gains.weight
+            col += beta_cols
 
         # Floating-base (unactuated) rows of the dynamics.
         A[:6, :nv] = M[:6]
-        A[:6, nv:] = -JcW[:6]
-        b[:6] = -h[:6]
+        np.negative(JcW[:6], out=A[:6, nv:])
+        np.negative(h[:6], out=b[:6])
 
-        # Torque limits on the actuated rows.
-        rows = self.actuated_rows
+        # Torque limits on the actuated rows (velocity order).
         C = self._C
-        M_rows, JcW_rows = M[rows], JcW[rows]
-        C[:, :nv] = M_rows
-        C[:, nv:] = -JcW_rows
-        lower = -self.effort_limit - h[rows]
-        upper = self.effort_limit - h[rows]
+        M_act, JcW_act, h_act = M[6:], JcW[6:], h[6:]
+        C[:, :nv] = M_act
+        np.negative(JcW_act, out=C[:, nv:])
+        lower = -self._effort_v - h_act
+        upper = self._effort_v - h_act
 
-        # CoM: for a floating base, the base-translation rows of M v are the
-        # total linear momentum, so J_com = M[3:6] / m. Its bias J'v comes
-        # from the Jacobian's change since the last tick.
-        J_com = M[3:6] / self.mass
-        bias_com = self._bias("com", J_com, v)
+        rc = self._rows_com
         c = plant.CalcCenterOfMassPositionInWorld(ctx)
-        cd = J_com @ v
-        a_com = refs.com_acceleration + s.com.kp * (refs.com - c) + s.com.kd * (refs.com_velocity - cd)
-        if refs.pelvis_xy is None:
-            add_task(J_com, a_com - bias_com, s.com.weight)
-        else:
-            add_task(J_com[2:], a_com[2:] - bias_com[2:], s.com.weight)
-            J_base = plant.CalcJacobianTranslationalVelocity(ctx, _kV, self.base, self._zero3,
-                                                             self.world, self.world)[:2]
-            p_base = self.frame_pose(self.base).translation()[:2]
-            g = s.pelvis_orientation  # the same stiffness as the pelvis attitude
-            a_base = g.kp * (refs.pelvis_xy - p_base) - g.kd * (J_base @ v)
-            add_task(J_base, a_base - self._bias("base_xy", J_base, v), s.com.weight)
-
-        self._orientation_task(add_task, self.base, refs.R_pelvis, s.pelvis_orientation, v, 1.0)
+        a_com = (refs.com_acceleration + s.com.kp * (refs.com - c)
+                 + s.com.kd * (refs.com_velocity - V[rc]))
+        target[rc] = a_com - bias[rc]
+        weight[rc] = s.com.weight
+        if refs.pelvis_xy is not None:
+            weight[rc.start:rc.start + 2] = 0.0  # the base holds x, y instead
+        rt = self._rows_torso
         if refs.torso_weight > 0.0:
-            self._orientation_task(add_task, self.torso, refs.R_torso, s.torso_orientation, v,
-                                   refs.torso_weight)
+            g_t = s.torso_orientation
+            R = self.frame_pose(self.torso).rotation().matrix()
+            target[rt] = g_t.kp * _rotation_error(refs.R_torso.matrix(), R) - g_t.kd * V[rt] - bias[rt]
+            weight[rt] = g_t.weight * refs.torso_weight
 
-        used = rows_used[0]
-        Jt, bt, wt = task_J[:used], task_b[:used], task_w[:used]
-        H = np.zeros((n, n))
-        g = np.zeros(n)
-        Jtw = Jt.T * wt
-        H[:nv, :nv] = Jtw @ Jt
-        g[:nv] = -Jtw @ bt
+        H, g = self._H, self._g
+        Jw = J.T * weight
+        np.matmul(Jw, J, out=H[:nv, :nv])
+        np.matmul(Jw, -target, out=g[:nv])
+
+        # The base's own tasks: its Jacobians select rows of v, so they land
+        # on H's diagonal. Pelvis attitude on v[0:3]; while a plan holds the
+        # base, its x, y on v[3:5] (as stiff as the attitude).
+        g_p = s.pelvis_orientation
+        alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), _quaternion_matrix(q[:4])) - g_p.kd * v[:3]
+        Hd = self._H_diag
+        Hd[:3] += g_p.weight
+        g[:3] -= g_p.weight * alpha
+        if refs.pelvis_xy is not None:
+            a_base = g_p.kp * (refs.pelvis_xy - q[4:6]) - g_p.kd * v[3:5]
+            Hd[3:5] += s.com.weight
+            g[3:5] -= s.com.weight * a_base
 
         # Posture of every joint: identity rows, straight onto the diagonal.
         jr = self.joint_rows
+        q_joint = q[jr + 1]
         w_post = refs.posture_weight * s.posture.weight
         if refs.posture_kp_scale is None:
-            a_post = (s.posture.kp * (refs.q_posture - q[self.joints.q_index])
-                      + s.posture.kd * (refs.v_posture - v[jr]))
+            a_post = s.posture.kp * (refs.q_posture - q_joint) + s.posture.kd * (refs.v_posture - v[jr])
         else:
             scale = refs.posture_kp_scale
-            a_post = (s.posture.kp * scale * (refs.q_posture - q[self.joints.q_index])
+            a_post = (s.posture.kp * scale * (refs.q_posture - q_joint)
                       + s.posture.kd * np.sqrt(scale) * (refs.v_posture - v[jr]))
         if refs.posture_bias is not None:
             a_post = a_post + refs.posture_bias
-        H[jr, jr] += w_post
+        Hd[jr] += w_post
         g[jr] -= w_post * a_post
+        Hd[:nv] += s.regularization
 
-        H[self._diag] += s.regularization
         # Joint limits: accelerations that stop each joint before its limit
         # within the look-ahead, q + v h + vdot h^2 / 2 in [lower, upper].
         lb = self._lb
         hla = self.limit_lookahead
-        qj = q[self.joints.q_index]
-        vj = v[jr]
-        lo = 2.0 * (self._q_lower - qj - vj * hla) / hla**2
-        hi = 2.0 * (self._q_upper - qj - vj * hla) / hla**2
+        qj, vj = q[7:], v[6:]
+        reach = qj + vj * hla
+        lo = (self._q_lower_v - reach) * (2.0 / hla**2)
+        hi = (self._q_upper_v - reach) * (2.0 / hla**2)
         # Only joints near a limit get bounds: finite bounds cost the solver
         # iterations even when they are far from active.
-        near = np.minimum(qj - self._q_lower, self._q_upper - qj) < self.limit_margin
-        lb[jr] = np.where(near, np.minimum(lo, hi), -np.inf)
-        ub[jr] = np.where(near, np.maximum(lo, hi), np.inf)
+        far = np.minimum(qj - self._q_lower_v, self._q_upper_v - qj) >= self.limit_margin
+        np.minimum(lo, hi, out=lb[6:nv])
+        np.maximum(lo, hi, out=ub[6:nv])
+        lb[6:nv][far] = -np.inf
+        ub[6:nv][far] = np.inf
         start = time.perf_counter()
         x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         self.solve_ms.append(1e3 * (time.perf_counter() - start))
         vdot, beta = x[:nv], x[nv:]
-        tau = M_rows @ vdot + h[rows] - JcW_rows @ beta
-        if not math.isfinite(float(tau.sum())):
+        tau_v = M_act @ vdot + h_act - JcW_act @ beta
+        if not math.isfinite(float(tau_v.sum())):
             raise QpSolveError("non-finite torques")
-        np.minimum(np.maximum(tau, -self.effort_limit, out=tau), self.effort_limit, out=tau)
-        return QpResult(tau, vdot, beta, self)
+        # (np.clip costs ten times this at this size)
+        np.minimum(np.maximum(tau_v, -self._effort_v, out=tau_v), self._effort_v, out=tau_v)
+        return QpResult(tau_v[self._tau_order], vdot, beta, self)
 
-    def _bias(self, key, J: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """J'v from the Jacobian's change over the last control period: as
-        accurate as Drake's bias terms at this rate, at a fraction of the cost."""
-        previous = self._J_prev.get(key)
-        self._J_prev[key] = J
-        if previous is None:
-            return np.zeros(J.shape[0])
-        return (J - previous) @ v / self.period
-
-    def _orientation_task(self, add_task, frame, R_des: RotationMatrix, gains: TaskGains, v,
-                          scale: float) -> None:
-        plant, ctx = self.plant, self.context
-        J = plant.CalcJacobianAngularVelocity(ctx, _kV, frame, self.world, self.world)
-        bias = self._bias(frame.index(), J, v)
-        R = self.frame_pose(frame).rotation().matrix()
-        alpha = gains.kp * _rotation_error(R_des.matrix(), R) - gains.kd * (J @ v)
-        add_task(J, alpha - bias, gains.weight * scale)
