@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark: the balance controller closed loop, in sim time.
 
-Runs, each several times (median reported, with the spread as noise):
+Runs, in rounds of one of each (medians reported, with the spread as noise):
 - plant alone: the floating robot standing on joint servos, no QP;
 - standing: 10 s under the whole-body QP controller;
 - reach: a 2 s left-arm joint-space plan and 1 s of settling;
@@ -34,7 +34,7 @@ from drake_director.sim.builder import build_sim  # noqa: E402
 from sim_helpers import InProcessSim  # noqa: E402
 from walking_helpers import footstep_message, sole_poses  # noqa: E402
 
-RUNS = 3
+RUNS = 5
 
 
 def timed_advance(simulator, seconds: float) -> float:
@@ -93,13 +93,21 @@ def median_and_noise(values: list[float]) -> tuple[float, float]:
 
 
 def main() -> int:
-    plant = [plant_alone() for _ in range(RUNS)]
-    stand_runs = [standing() for _ in range(RUNS)]
-    stand = [r for r, _, _ in stand_runs]
-    solve = np.concatenate([s for _, s, _ in stand_runs])
-    tick = np.concatenate([t for _, _, t in stand_runs])
-    reach_runs = [reach() for _ in range(RUNS)]
-    walk_runs = [walking() for _ in range(RUNS)]
+    # One round runs every case once, back to back, and rounds repeat: the
+    # host's speed drifts over a run, so each case's median sees the same
+    # mix of fast and slow moments, and the standing-to-plant ratio is taken
+    # per round (paired) before its median.
+    plant, stand, reach_runs, walk_runs, solve, tick = [], [], [], [], [], []
+    for _ in range(RUNS):
+        plant.append(plant_alone())
+        rtf, s, t = standing()
+        stand.append(rtf)
+        solve.append(s)
+        tick.append(t)
+        reach_runs.append(reach())
+        walk_runs.append(walking())
+    solve = np.concatenate(solve)
+    tick = np.concatenate(tick)
     backends = {}
     for name in SOLVERS:
         _, s, _ = standing(name, 2.0)
@@ -111,7 +119,7 @@ def main() -> int:
         m, n = median_and_noise(values)
         out[key] = round(m, 3)
         noise[key] = round(100 * n, 1)
-    out["standing_to_plant_ratio"] = round(out["standing_rtf"] / out["plant_alone_rtf"], 3)
+    out["standing_to_plant_ratio"] = round(statistics.median(s / p for s, p in zip(stand, plant)), 3)
     out["qp_solve_p50_ms"] = round(float(np.percentile(solve, 50)), 3)
     out["qp_solve_p95_ms"] = round(float(np.percentile(solve, 95)), 3)
     out["qp_tick_p50_ms"] = round(float(np.percentile(tick, 50)), 3)
