@@ -115,6 +115,31 @@ def _rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
     return np.pi * axis / np.linalg.norm(axis)
 
 
+@dataclass
+class _Layout:
+    """The QP's shape for one set of stance feet: only their contact forces
+    are variables and only they have no-slip rows, so a single-support
+    problem is smaller (and not padded with forces pinned to zero)."""
+
+    stance: list[int]
+    """Indices into the QP's sides."""
+    n: int
+    beta_index: np.ndarray
+    """Where this layout's pyramid weights sit in the full beta."""
+    solver: object
+    A: np.ndarray
+    b: np.ndarray
+    C: np.ndarray
+    H: np.ndarray
+    H_diag: np.ndarray
+    g: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+    Jp: np.ndarray
+    JcW: np.ndarray
+    pyramid_blocks: np.ndarray
+
+
 def _quaternion_matrix(wxyz: np.ndarray) -> np.ndarray:
     """The rotation matrix of a (near-unit) quaternion [w, x, y, z]."""
     w, x, y, z = wxyz.tolist()
@@ -163,7 +188,7 @@ class WholeBodyQp:
         self.sides = list(self.feet)
         self.n_points = sum(p.shape[1] for p in self.sole_points.values())
         self.n_beta = 4 * self.n_points
-        self.n = self.nv + self.n_beta
+        """Pyramid weights of every sole point (QpResult.beta's length)."""
         actuators = [plant.get_joint_actuator(a) for a in plant.GetJointActuatorIndices(instance)]
         self.actuated_rows = np.array([a.joint().velocity_start() for a in actuators])
         self.effort_limit = np.array([a.effort_limit() for a in actuators])
@@ -178,10 +203,10 @@ class WholeBodyQp:
         mu = self.settings.mu
         edges = np.array([[mu, 0, 1], [-mu, 0, 1], [0, mu, 1], [0, -mu, 1]], dtype=float).T
         self.pyramid = edges / np.linalg.norm(edges, axis=0)  # 3 x 4, world frame, ground normal +z
-        self.n_eq = 6 + 6 * len(self.feet)
         self.n_in = len(actuators)
         self._zero3 = np.zeros(3)
-        self.solver = make_qp_solver(solver, self.n, self.n_eq, self.n_in)
+        self._solver_name = solver
+        self._layouts: dict[tuple[bool, ...], _Layout] = {}
         self.period = self.settings.control_period
         self.limit_lookahead = 0.05
         self.limit_margin = 0.15
@@ -208,18 +233,6 @@ class WholeBodyQp:
         self._q_upper_v[self.joint_rows - 6] = self.joints.upper - margin
         if not np.array_equal(self.joints.q_index, self.joint_rows + 1):
             raise robot.error("joints", "the balance controller needs one position per joint")
-        self._lb = np.concatenate([np.full(nv, -np.inf), np.zeros(self.n_beta)])
-        self._ub = np.full(self.n, np.inf)
-        self._A = np.zeros((self.n_eq, self.n))
-        self._b = np.zeros(self.n_eq)
-        self._C = np.zeros((self.n_in, self.n))
-        self._H = np.zeros((self.n, self.n))
-        self._H_diag = self._H.reshape(-1)[:: self.n + 1]  # a writable view
-        self._H_diag[nv:] = self.settings.regularization
-        self._g = np.zeros(self.n)
-        self._JcW = np.zeros((nv, self.n_beta))
-        self._Jp = np.zeros((3 * self.n_points, nv))
-        self._pyramid_blocks = np.kron(np.eye(self.n_points), self.pyramid)
         # The Jacobians with a bias term, stacked so that J'v (from their
         # change over a tick) and J v take one product each: 6 rows per foot,
         # then the CoM's 3 and the torso's angular 3. (The pelvis is the
@@ -231,6 +244,38 @@ class WholeBodyQp:
         self._J_prev: np.ndarray | None = None
         self._task_b = np.zeros(nf + 6)
         self._task_w = np.zeros(nf + 6)
+        # Standing on both feet comes first (an unknown solver fails here).
+        self._layout = self._layout_for({side: True for side in self.sides})
+
+    @property
+    def solver(self):
+        """The solver of the last tick's stance (each stance has its own,
+        warm-started from its own last solution)."""
+        return self._layout.solver
+
+    def _layout_for(self, stance: dict[str, bool]) -> _Layout:
+        key = tuple(bool(stance.get(side)) for side in self.sides)
+        layout = self._layouts.get(key)
+        if layout is None:
+            nv = self.nv
+            feet = [k for k, on in enumerate(key) if on]
+            points = [self.sole_points[self.sides[k]].shape[1] for k in feet]
+            offsets = np.cumsum([0] + [4 * self.sole_points[side].shape[1] for side in self.sides])
+            beta_index = np.concatenate([np.arange(offsets[k], offsets[k + 1]) for k in feet] +
+                                        [np.zeros(0, dtype=int)])
+            n_beta = 4 * sum(points)
+            n, n_eq = nv + n_beta, 6 + 6 * len(feet)
+            H = np.zeros((n, n))
+            H_diag = H.reshape(-1)[:: n + 1]  # a writable view
+            H_diag[nv:] = self.settings.regularization
+            layout = self._layouts[key] = _Layout(
+                stance=feet, n=n, beta_index=beta_index,
+                solver=make_qp_solver(self._solver_name, n, n_eq, self.n_in),
+                A=np.zeros((n_eq, n)), b=np.zeros(n_eq), C=np.zeros((self.n_in, n)), H=H, H_diag=H_diag,
+                g=np.zeros(n), lb=np.concatenate([np.full(nv, -np.inf), np.zeros(n_beta)]),
+                ub=np.full(n, np.inf), Jp=np.zeros((3 * sum(points), nv)), JcW=np.zeros((nv, n_beta)),
+                pyramid_blocks=np.kron(np.eye(sum(points)), self.pyramid))
+        return layout
 
     def _check_model_layout(self) -> None:
         """The QP reads the base's pose and velocity straight from q and v
@@ -290,15 +335,18 @@ class WholeBodyQp:
         # The stacked Jacobians, their J'v (from the change since the last
         # tick: as accurate as Drake's bias terms at this rate, at a fraction
         # of the cost) and velocities J v.
-        J, Jp = self._J, self._Jp
-        p0 = 0
+        L = self._layout = self._layout_for(refs.stance)
+        J, Jp = self._J, L.Jp
         for k, side in enumerate(self.sides):
-            foot = self.feet[side]
-            J[6 * k:6 * k + 6] = plant.CalcJacobianSpatialVelocity(ctx, _kV, foot, self._zero3,
+            J[6 * k:6 * k + 6] = plant.CalcJacobianSpatialVelocity(ctx, _kV, self.feet[side], self._zero3,
                                                                    self.world, self.world)
+        p0 = 0
+        for k in L.stance:
+            side = self.sides[k]
             pts = self.sole_points[side]
             p1 = p0 + 3 * pts.shape[1]
-            Jp[p0:p1] = plant.CalcJacobianTranslationalVelocity(ctx, _kV, foot, pts, self.world, self.world)
+            Jp[p0:p1] = plant.CalcJacobianTranslationalVelocity(ctx, _kV, self.feet[side], pts,
+                                                                self.world, self.world)
             p0 = p1
         # For a floating base the base-translation rows of M v are the total
         # linear momentum, so J_com = M[3:6] / m.
@@ -309,35 +357,27 @@ class WholeBodyQp:
         bias = (J - self._J_prev) @ v / self.period
         self._J_prev, self._J = J, self._J_prev  # this tick's J is the next one's previous
         V = J @ v
-        # Each point's force is pyramid @ beta_i: its generalized force is Jp_i' pyramid beta_i.
-        JcW = np.matmul(Jp.T, self._pyramid_blocks, out=self._JcW)
+        # Each stance point's force is pyramid @ beta_i: its generalized force is Jp_i' pyramid beta_i.
+        JcW = np.matmul(Jp.T, L.pyramid_blocks, out=L.JcW)
 
         # Least-squares tasks on the stacked rows: || J vdot - target ||^2 weighted.
         target, weight = self._task_b, self._task_w
         weight[:] = 0.0
-        A, b, ub = self._A, self._b, self._ub
-        ub[nv:] = np.inf
-        col = 0
-        for k, side in enumerate(self.sides):
+        A, b = L.A, L.b
+        for row, k in enumerate(L.stance):  # stance feet do not accelerate
             rows = slice(6 * k, 6 * k + 6)
-            beta_cols = 4 * self.sole_points[side].shape[1]
-            if refs.stance.get(side):
-                A[6 + 6 * k:12 + 6 * k, :nv] = J[rows]
-                b[6 + 6 * k:12 + 6 * k] = -s.foot_damping * V[rows] - bias[rows]
-            else:
-                A[6 + 6 * k:12 + 6 * k] = 0.0
-                b[6 + 6 * k:12 + 6 * k] = 0.0
-                ub[nv + col:nv + col + beta_cols] = 0.0
-                goal = refs.swing.get(side)
-                if goal is not None:
-                    X = self.frame_pose(self.feet[side])
-                    err = np.concatenate([_rotation_error(goal.X_WF.rotation().matrix(),
-                                                          X.rotation().matrix()),
-                                          goal.X_WF.translation() - X.translation()])
-                    gains = s.swing_foot
-                    target[rows] = goal.A_WF + gains.kp * err + gains.kd * (goal.V_WF - V[rows]) - bias[rows]
-                    weight[rows] = gains.weight
-            col += beta_cols
+            A[6 + 6 * row:12 + 6 * row, :nv] = J[rows]
+            b[6 + 6 * row:12 + 6 * row] = -s.foot_damping * V[rows] - bias[rows]
+        for k, side in enumerate(self.sides):
+            goal = refs.swing.get(side)
+            if goal is not None and k not in L.stance:
+                rows = slice(6 * k, 6 * k + 6)
+                X = self.frame_pose(self.feet[side])
+                err = np.concatenate([_rotation_error(goal.X_WF.rotation().matrix(), X.rotation().matrix()),
+                                      goal.X_WF.translation() - X.translation()])
+                gains = s.swing_foot
+                target[rows] = goal.A_WF + gains.kp * err + gains.kd * (goal.V_WF - V[rows]) - bias[rows]
+                weight[rows] = gains.weight
 
         # Floating-base (unactuated) rows of the dynamics.
         A[:6, :nv] = M[:6]
@@ -345,7 +385,7 @@ class WholeBodyQp:
         np.negative(h[:6], out=b[:6])
 
         # Torque limits on the actuated rows (velocity order).
-        C = self._C
+        C = L.C
         M_act, JcW_act, h_act = M[6:], JcW[6:], h[6:]
         C[:, :nv] = M_act
         np.negative(JcW_act, out=C[:, nv:])
@@ -367,7 +407,7 @@ class WholeBodyQp:
             target[rt] = g_t.kp * _rotation_error(refs.R_torso.matrix(), R) - g_t.kd * V[rt] - bias[rt]
             weight[rt] = g_t.weight * refs.torso_weight
 
-        H, g = self._H, self._g
+        H, g = L.H, L.g
         Jw = J.T * weight
         np.matmul(Jw, J, out=H[:nv, :nv])
         np.matmul(Jw, -target, out=g[:nv])
@@ -377,7 +417,7 @@ class WholeBodyQp:
         # base, its x, y on v[3:5] (as stiff as the attitude).
         g_p = s.pelvis_orientation
         alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), _quaternion_matrix(q[:4])) - g_p.kd * v[:3]
-        Hd = self._H_diag
+        Hd = L.H_diag
         Hd[:3] += g_p.weight
         g[:3] -= g_p.weight * alpha
         if refs.pelvis_xy is not None:
@@ -403,7 +443,7 @@ class WholeBodyQp:
 
         # Joint limits: accelerations that stop each joint before its limit
         # within the look-ahead, q + v h + vdot h^2 / 2 in [lower, upper].
-        lb = self._lb
+        lb, ub = L.lb, L.ub
         hla = self.limit_lookahead
         qj, vj = q[7:], v[6:]
         reach = qj + vj * hla
@@ -417,13 +457,15 @@ class WholeBodyQp:
         lb[6:nv][far] = -np.inf
         ub[6:nv][far] = np.inf
         start = time.perf_counter()
-        x = self.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
+        x = L.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         self.solve_ms.append(1e3 * (time.perf_counter() - start))
         vdot, beta = x[:nv], x[nv:]
         tau_v = M_act @ vdot + h_act - JcW_act @ beta
         if not math.isfinite(float(tau_v.sum())):
             raise QpSolveError("non-finite torques")
-        # (np.clip costs ten times this at this size)
+        # (np.clip's overhead would double this at this size)
         np.minimum(np.maximum(tau_v, -self._effort_v, out=tau_v), self._effort_v, out=tau_v)
-        return QpResult(tau_v[self._tau_order], vdot, beta, self)
+        beta_all = np.zeros(self.n_beta)
+        beta_all[L.beta_index] = beta
+        return QpResult(tau_v[self._tau_order], vdot, beta_all, self)
 
