@@ -76,6 +76,32 @@ def test_walks_six_steps_one_and_a_half_metres_forward(robot):
     assert pelvis_pose(robot)[0][0] > 1.3
 
 
+def test_in_single_support_only_the_stance_foot_carries_the_robot(robot):
+    soles = sole_poses(robot)
+    x0 = soles["left"].translation()[0]
+    steps = [("left", [x0 + 0.2, soles["left"].translation()[1], 0.0], 0.0)]
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    robot.advance(0.05)
+    controller = robot.sim.controller
+    swing = next(phase for phase in controller._walk.phases if phase.swing)
+    assert swing.swing == "left"
+    now = robot.simulator.get_context().get_time()
+    robot.advance(0.5 * (swing.start + swing.end) - now)
+    # The QP of this tick (as the controller solved it, from the same state).
+    result = controller.qp.solve(controller._refs)
+    forces = result.contact_forces
+    assert np.all(forces["left"] == 0.0)
+    weight = robot.sim.plant.CalcTotalMass(robot.plant_context(), [robot.sim.robot_instance]) * 9.81
+    assert forces["right"][2].sum() == pytest.approx(weight, rel=0.2)
+    assert np.all(forces["right"][2] >= -1e-6)
+    assert len(result.beta) == controller.qp.n_beta
+    robot.advance(3.0)
+    assert robot.plan_status.last.status == plan_status_t.SUCCEEDED, robot.plan_status.last.reason
+    # Back on both feet, both carry weight again.
+    forces = controller.qp.solve(controller._refs).contact_forces
+    assert forces["left"][2].sum() > 0.2 * weight and forces["right"][2].sum() > 0.2 * weight
+
+
 def test_turns_ninety_degrees_in_place(robot):
     soles, (pelvis0, _) = sole_poses(robot), pelvis_pose(robot)
     steps = turn_in_place_steps(soles, np.pi / 2, 3)
