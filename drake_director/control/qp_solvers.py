@@ -5,7 +5,7 @@
 The problem's size is fixed when the solver is made and only its numbers
 change each tick, so each backend is built once and then updated in place
 (warm-started). ``proxqp`` (proxsuite, dense) was measured fastest for our
-~70-variable problem (tools/bench_controller.py reports the solve times);
+50- to 70-variable problems (tools/bench_controller.py reports the solve times);
 Drake's OSQP and DAQP are kept behind the same interface for comparison.
 """
 

@@ -1,8 +1,10 @@
 """The whole-body inverse-dynamics QP, one solve per control tick.
 
 Decision variables x = [vdot; beta]: generalized accelerations and the
-non-negative weights of friction-pyramid edges at every sole contact point
-(contact force f_i = W beta_i, so friction limits hold by construction).
+non-negative weights of friction-pyramid edges at the stance feet's sole
+points (contact force f_i = W beta_i, so friction limits hold by
+construction; a foot in the air has no force variables, so each set of
+stance feet has its own problem shape and solver).
 Joint torques are not variables: they follow from the actuated rows of the
 dynamics, tau = (M vdot + h - J_c' W beta)[actuated], so torque limits are
 linear inequalities on x, and the unactuated floating-base rows are the
