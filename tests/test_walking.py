@@ -102,6 +102,28 @@ def test_in_single_support_only_the_stance_foot_carries_the_robot(robot):
     assert forces["left"][2].sum() > 0.2 * weight and forces["right"][2].sum() > 0.2 * weight
 
 
+def test_the_interpolated_body_references_are_the_zmp_plan(robot):
+    soles = sole_poses(robot)
+    y = {side: soles[side].translation()[1] for side in soles}
+    x0 = soles["left"].translation()[0]
+    steps = [(side, [x0 + 0.25 * (k + 1), y[side], 0.0], 0.0) for k, side in enumerate(["left", "right"] * 2)]
+    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    robot.advance(0.01)
+    walk = robot.sim.controller._walk
+    worst = np.zeros((3, 4))
+    for t in np.random.default_rng(0).uniform(walk.phases[0].start, walk.duration, 500):
+        exact = [np.r_[walk.com_xy.value(t).ravel(), walk.com_z.value(t)[0, 0], walk.yaw.value(t)[0, 0]],
+                 np.r_[walk.com_xy_dot.value(t).ravel(), walk.com_z.EvalDerivative(t, 1)[0, 0],
+                       walk.yaw.EvalDerivative(t, 1)[0, 0]],
+                 np.r_[walk.com_xy_ddot.value(t).ravel(), walk.com_z.EvalDerivative(t, 2)[0, 0],
+                       walk.yaw.EvalDerivative(t, 2)[0, 0]]]
+        worst = np.maximum(worst, np.abs(np.array(walk.body_references(t)) - exact))
+    assert np.all(worst[0] < 1e-8) and np.all(worst[1] < 1e-6) and np.all(worst[2] < 1e-3), worst
+    # Outside the plan the references hold its ends.
+    end = walk.body_references(walk.duration)
+    assert np.array_equal(walk.body_references(walk.duration + 1.0)[0], end[0])
+
+
 def test_turns_ninety_degrees_in_place(robot):
     soles, (pelvis0, _) = sole_poses(robot), pelvis_pose(robot)
     steps = turn_in_place_steps(soles, np.pi / 2, 3)

@@ -127,6 +127,8 @@ class WholeBodyController(LeafSystem):
         self._driven = np.zeros(0, dtype=int)
         """The running plan's joints held stiff (all of them but the legs)."""
         self._walk: WalkingPlan | None = None
+        self._walk_phase = None
+        """The phase of the walk the references were last set up for."""
         self._X_FS = {side: self.qp.plant.GetFrameByName(f.sole_frame).GetFixedPoseInBodyFrame()
                       for side, f in robot.feet.items()}
         self._leg_joints = np.array(sorted({i for side, f in robot.feet.items()
@@ -454,17 +456,15 @@ class WholeBodyController(LeafSystem):
         if walk is None:
             return
         phase = walk.phase_at(t)
-        refs.stance = {side: side != phase.swing for side in self.qp.sides}
+        if phase is not self._walk_phase:  # support and weights change only between phases
+            self._walk_phase = phase
+            refs.stance = {side: side != phase.swing for side in self.qp.sides}
+            refs.posture_weight[:] = 1.0
+            refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
         refs.swing = {} if phase.swing is None else {phase.swing: walk.swing_target(phase, t)}
-        tc = min(t, walk.duration)
-        z, zd, zdd = (walk.com_z.EvalDerivative(tc, k)[0, 0] for k in range(3))
-        refs.com = np.array([*walk.com_xy.value(tc).ravel(), z])
-        refs.com_velocity = np.array([*walk.com_xy_dot.value(tc).ravel(), zd])
-        refs.com_acceleration = np.array([*walk.com_xy_ddot.value(tc).ravel(), zdd])
-        R = RotationMatrix.MakeZRotation(walk.yaw.value(tc)[0, 0])
-        refs.R_pelvis = refs.R_torso = R
-        refs.posture_weight[:] = 1.0
-        refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
+        x, xd, xdd = walk.body_references(t)
+        refs.com, refs.com_velocity, refs.com_acceleration = x[:3], xd[:3], xdd[:3]
+        refs.R_pelvis = refs.R_torso = RotationMatrix.MakeZRotation(x[3])
         if walk.report:
             self.status.progress = min(1.0, (t - self._plan_start) / (walk.duration - self._plan_start))
         if t >= walk.duration:

@@ -11,6 +11,7 @@ their start and goal by the step's swing height.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,13 @@ from drake_director.control.plans import PlanRefused
 from drake_director.control.whole_body_qp import FootTarget
 from drake_director.lcmtypes import footstep_plan_t
 from drake_director.robot_config import StepLimits
+
+
+REFERENCE_SAMPLE = 0.01
+"""Spacing [s] of the samples that the CoM and heading references are
+interpolated through (cubic Hermite, value and rate: errors of nanometres),
+so that a control tick evaluates one polynomial, not ZmpPlanner's
+exponentials and four separate trajectories."""
 
 
 @dataclass
@@ -60,6 +68,26 @@ class WalkingPlan:
     steps: list[Footstep]
     report: bool = True
     """False for the put-down after a stop: its end is not a plan's success."""
+    body: PiecewisePolynomial | None = None
+    """CoM x, y, z and heading, interpolated (see REFERENCE_SAMPLE)."""
+
+    def __post_init__(self):
+        t0, t1 = self.phases[0].start, self.duration
+        ts = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / REFERENCE_SAMPLE)) + 1))
+        values = np.vstack([self.com_xy.vector_values(ts), self.com_z.vector_values(ts),
+                            self.yaw.vector_values(ts)])
+        rates = np.vstack([self.com_xy_dot.vector_values(ts), self.com_z.MakeDerivative(1).vector_values(ts),
+                           self.yaw.MakeDerivative(1).vector_values(ts)])
+        self.body = PiecewisePolynomial.CubicHermite(ts, values, rates)
+        self._X_SF = {side: (X.inverse().rotation().matrix(), X.inverse().translation())
+                      for side, X in self.X_FS.items()}
+        """Foot link in sole frame, per side, as (R, p) arrays for swing_target."""
+
+    def body_references(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """[CoM; heading] at t (held outside the plan), its rate and acceleration."""
+        t = min(max(t, self.phases[0].start), self.duration)
+        body = self.body
+        return body.value(t).ravel(), body.EvalDerivative(t, 1).ravel(), body.EvalDerivative(t, 2).ravel()
 
     @property
     def duration(self) -> float:
@@ -84,13 +112,14 @@ class WalkingPlan:
         blend_dd = (6 - 12 * u) / (T * T)
         dyaw = _wrap(phase.yaw_end - phase.yaw_start)
         yaw = phase.yaw_start + blend * dyaw
-        X_WS = RigidTransform(RotationMatrix.MakeZRotation(yaw), p)
-        X_WF = X_WS @ self.X_FS[phase.swing].inverse()
+        c, s = math.cos(yaw), math.sin(yaw)
+        R_WS = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        R_SF, p_SF = self._X_SF[phase.swing]
         # The foot origin is offset from the sole frame; its velocity follows
         # from the yaw rate (small) and is neglected, the position gain fixes it.
         V = np.concatenate([[0.0, 0.0, blend_d * dyaw], pd])
         A = np.concatenate([[0.0, 0.0, blend_dd * dyaw], pdd])
-        return FootTarget(X_WF, V, A)
+        return FootTarget(R_WS @ R_SF, p + R_WS @ p_SF, V, A)
 
 
 def _wrap(angle: float) -> float:

@@ -39,9 +39,11 @@ _kV = JacobianWrtVariable.kV
 
 @dataclass
 class FootTarget:
-    """Desired pose, spatial velocity and acceleration of a swing foot."""
+    """Desired pose, spatial velocity and acceleration of a swing foot (plain
+    arrays: they are made and read every tick)."""
 
-    X_WF: RigidTransform
+    R_WF: np.ndarray
+    p_WF: np.ndarray
     V_WF: np.ndarray = field(default_factory=lambda: np.zeros(6))
     A_WF: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
@@ -375,8 +377,8 @@ class WholeBodyQp:
             if goal is not None and k not in L.stance:
                 rows = slice(6 * k, 6 * k + 6)
                 X = self.frame_pose(self.feet[side])
-                err = np.concatenate([_rotation_error(goal.X_WF.rotation().matrix(), X.rotation().matrix()),
-                                      goal.X_WF.translation() - X.translation()])
+                err = np.concatenate([_rotation_error(goal.R_WF, X.rotation().matrix()),
+                                      goal.p_WF - X.translation()])
                 gains = s.swing_foot
                 target[rows] = goal.A_WF + gains.kp * err + gains.kd * (goal.V_WF - V[rows]) - bias[rows]
                 weight[rows] = gains.weight
