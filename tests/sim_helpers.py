@@ -21,9 +21,12 @@ from lcm_helpers import Collector
 
 
 class InProcessSim:
-    def __init__(self, scenario="valve", base="harnessed", pushes=False, sensors=False):
+    def __init__(self, scenario="valve", base="harnessed", pushes=False, sensors=False, record_states=True):
+        """``record_states`` False leaves the robot's state messages undecoded
+        (benchmarks: decoding each one in the sim's thread is this harness's
+        cost, not the robot's)."""
         self.lcm = make_lcm("memq://")
-        self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
+        self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t) if record_states else None
         self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
         self.plan_status = Collector(self.lcm, "PLAN_STATUS", plan_status_t)
         self.scenario = load_scenario(scenario, base=base)

@@ -6,7 +6,9 @@ Runs, in rounds of one of each (medians reported, with the spread as noise):
 - standing: 10 s under the whole-body QP controller;
 - reach: a 2 s left-arm joint-space plan and 1 s of settling;
 - walking: 6 steps, 1.5 m forward;
-and times the QP solver alone (p50/p95 over the standing runs; every
+(reach and walking run with the sim's LCM interface publishing state and
+status, over memq://, as `drake-director sim` does; nothing decodes the
+state messages in the sim's thread, as in the product) and times the QP solver alone (p50/p95 over the standing runs; every
 backend is measured on 2 s of standing so the default is chosen by data).
 Prints one JSON object as its last line.
 """
@@ -60,10 +62,11 @@ def standing(solver: str = "proxqp", seconds: float = 10.0) -> tuple[float, list
 
 
 def reach() -> float:
-    run = InProcessSim(scenario="empty", base="floating")
+    run = InProcessSim(scenario="empty", base="floating", record_states=False)
     run.advance(0.3)
     names = ["l_arm_shz", "l_arm_shx", "l_arm_ely", "l_arm_elx"]
-    q0 = run.joints_now(names)
+    context = run.plant_context()
+    q0 = [run.sim.plant.GetJointByName(n).GetOnePosition(context) for n in names]
     run.send_plan(1, names, [0.0, 2.0], [q0, [-0.1, -0.5, 1.0, 1.0]])
     rtf = timed_advance(run.simulator, 3.0)
     run.lcm.handle_timeout(0)
@@ -71,7 +74,7 @@ def reach() -> float:
 
 
 def walking() -> float:
-    run = InProcessSim(scenario="empty", base="floating")
+    run = InProcessSim(scenario="empty", base="floating", record_states=False)
     run.advance(0.5)
     soles = sole_poses(run)
     y = {side: soles[side].translation()[1] for side in soles}
