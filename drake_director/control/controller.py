@@ -237,6 +237,13 @@ class WholeBodyController(LeafSystem):
                 self._refs.pelvis_xy = self.qp.frame_pose(self.qp.base).translation()[:2].copy()
             self._driven = plan.joints[~np.isin(plan.joints, self._leg_joints)]
             self._stiffen(self._driven)
+            # The weights hold for the whole plan (and after it, until the next).
+            refs, settings = self._refs, self.robot.balance
+            refs.posture_weight[:] = 1.0
+            refs.posture_weight[self._driven] = settings.plan_posture_weight
+            if body:
+                refs.posture_weight[self._leg_joints] = settings.walking_leg_posture_weight
+            refs.torso_weight = 0.0 if self._back_joints & set(plan.joints.tolist()) else 1.0
 
     def _check_feet_stay(self, plan: JointTrajectoryPlan, body: PlannedBody, q_joints: np.ndarray) -> None:
         """A plan that moves the legs must keep the feet where they stand (a
@@ -394,9 +401,10 @@ class WholeBodyController(LeafSystem):
         if settings.plan_posture_ki <= 0.0 or refs.posture_bias is None:
             return
         limit = settings.plan_posture_bias_limit / settings.plan_posture_ki
-        i = self._integral
-        i[joints] = np.clip(i[joints] + (q_ref - q_joints[joints]) * settings.control_period, -limit, limit)
-        refs.posture_bias[joints] = settings.plan_posture_ki * i[joints]
+        i = np.minimum(np.maximum(self._integral[joints] + (q_ref - q_joints[joints]) * settings.control_period,
+                                  -limit), limit)
+        self._integral[joints] = i
+        refs.posture_bias[joints] = settings.plan_posture_ki * i
 
     def _track_plan(self, t: float, q_joints: np.ndarray) -> None:
         plan, refs = self._plan, self._refs
@@ -410,15 +418,10 @@ class WholeBodyController(LeafSystem):
         q_ref, v_ref = plan.reference(elapsed)
         refs.q_posture[plan.joints] = q_ref
         refs.v_posture[plan.joints] = v_ref if elapsed < plan.duration else 0.0
-        refs.posture_weight[:] = 1.0
-        refs.posture_weight[self._driven] = self.robot.balance.plan_posture_weight
         if self._planned_body is not None:  # the legs move: follow the CoM and pelvis they carry
-            refs.posture_weight[self._leg_joints] = self.robot.balance.walking_leg_posture_weight
             X_WB, com = self._planned_body.at(refs.q_posture)
             refs.com = com
             refs.R_pelvis = X_WB.rotation()
-        moves_back = bool(self._back_joints & set(plan.joints.tolist()))
-        refs.torso_weight = 0.0 if moves_back else 1.0
         self.status.progress = min(1.0, elapsed / plan.duration)
         self._integrate(self._driven, refs.q_posture[self._driven], q_joints)
         if elapsed >= plan.duration:
