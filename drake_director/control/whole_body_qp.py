@@ -83,18 +83,28 @@ class QpResult:
     torque: np.ndarray
     """Actuator order of the robot's model instance."""
     vdot: np.ndarray
-    beta: np.ndarray
-    """Friction-pyramid weights, 4 per sole point, feet in the QP's order."""
+    stance_beta: np.ndarray
+    """The solved friction-pyramid weights: the stance feet's only."""
+    beta_index: np.ndarray
+    """Where they sit among every sole point's weights."""
     qp: "WholeBodyQp"
+
+    @property
+    def beta(self) -> np.ndarray:
+        """Friction-pyramid weights, 4 per sole point, feet in the QP's order
+        (zero for a foot in the air; made when asked for)."""
+        beta = np.zeros(self.qp.n_beta)
+        beta[self.beta_index] = self.stance_beta
+        return beta
 
     @property
     def contact_forces(self) -> dict[str, np.ndarray]:
         """Per foot, 3 x points world-frame forces (computed when asked for:
         the controller itself needs only the torques)."""
-        forces, offset = {}, 0
+        forces, offset, beta = {}, 0, self.beta
         for side in self.qp.sides:
             k = self.qp.sole_points[side].shape[1]
-            forces[side] = self.qp.pyramid @ self.beta[offset:offset + 4 * k].reshape(k, 4).T
+            forces[side] = self.qp.pyramid @ beta[offset:offset + 4 * k].reshape(k, 4).T
             offset += 4 * k
         return forces
 
@@ -469,7 +479,5 @@ class WholeBodyQp:
             raise QpSolveError("non-finite torques")
         # (np.clip's overhead would double this at this size)
         np.minimum(np.maximum(tau_v, -self._effort_v, out=tau_v), self._effort_v, out=tau_v)
-        beta_all = np.zeros(self.n_beta)
-        beta_all[L.beta_index] = beta
-        return QpResult(tau_v[self._tau_order], vdot, beta_all, self)
+        return QpResult(tau_v[self._tau_order], vdot, beta, L.beta_index, self)
 
