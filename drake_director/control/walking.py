@@ -12,7 +12,7 @@ their start and goal by the step's swing height.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
@@ -68,8 +68,10 @@ class WalkingPlan:
     steps: list[Footstep]
     report: bool = True
     """False for the put-down after a stop: its end is not a plan's success."""
-    body: PiecewisePolynomial | None = None
+    body: PiecewisePolynomial = field(init=False, repr=False)
     """CoM x, y, z and heading, interpolated (see REFERENCE_SAMPLE)."""
+    _X_SF: dict = field(init=False, repr=False)
+    """Foot link in sole frame, per side, as (R, p) arrays for swing_target."""
 
     def __post_init__(self):
         t0, t1 = self.phases[0].start, self.duration
@@ -81,7 +83,6 @@ class WalkingPlan:
         self.body = PiecewisePolynomial.CubicHermite(ts, values, rates)
         self._X_SF = {side: (X.inverse().rotation().matrix(), X.inverse().translation())
                       for side, X in self.X_FS.items()}
-        """Foot link in sole frame, per side, as (R, p) arrays for swing_target."""
 
     def body_references(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """[CoM; heading] at t (held outside the plan), its rate and acceleration."""
