@@ -6,10 +6,11 @@ Runs, in rounds of one of each (medians reported, with the spread as noise):
 - standing: 10 s under the whole-body QP controller;
 - reach: a 2 s left-arm joint-space plan and 1 s of settling;
 - walking: 6 steps, 1.5 m forward;
-(reach and walking run with the sim's LCM interface publishing state and
-status, over memq://, as `drake-director sim` does; nothing decodes the
-state messages in the sim's thread, as in the product) and times the QP solver alone (p50/p95 over the standing runs; every
+and times the QP solver alone (p50/p95 over the standing runs; every
 backend is measured on 2 s of standing so the default is chosen by data).
+Reach and walking run with the sim's LCM interface publishing state and
+status over memq://, as `drake-director sim` does; as in the product,
+nothing decodes the state messages in the sim's thread.
 Prints one JSON object as its last line.
 """
 

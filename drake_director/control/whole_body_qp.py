@@ -137,7 +137,6 @@ class _Layout:
 
     stance: list[int]
     """Indices into the QP's sides."""
-    n: int
     beta_index: np.ndarray
     """Where this layout's pyramid weights sit in the full beta."""
     solver: object
@@ -152,17 +151,6 @@ class _Layout:
     Jp: np.ndarray
     JcW: np.ndarray
     pyramid_blocks: np.ndarray
-
-
-def _quaternion_matrix(wxyz: np.ndarray) -> np.ndarray:
-    """The rotation matrix of a (near-unit) quaternion [w, x, y, z]."""
-    w, x, y, z = wxyz.tolist()
-    k = 2.0 / (w * w + x * x + y * y + z * z)
-    return np.array([
-        [1.0 - k * (y * y + z * z), k * (x * y - w * z), k * (x * z + w * y)],
-        [k * (x * y + w * z), 1.0 - k * (x * x + z * z), k * (y * z - w * x)],
-        [k * (x * z - w * y), k * (y * z + w * x), 1.0 - k * (x * x + y * y)],
-    ])
 
 
 class WholeBodyQp:
@@ -283,7 +271,7 @@ class WholeBodyQp:
             H_diag = H.reshape(-1)[:: n + 1]  # a writable view
             H_diag[nv:] = self.settings.regularization
             layout = self._layouts[key] = _Layout(
-                stance=feet, n=n, beta_index=beta_index,
+                stance=feet, beta_index=beta_index,
                 solver=make_qp_solver(self._solver_name, n, n_eq, self.n_in),
                 A=np.zeros((n_eq, n)), b=np.zeros(n_eq), C=np.zeros((self.n_in, n)), H=H, H_diag=H_diag,
                 g=np.zeros(n), lb=np.concatenate([np.full(nv, -np.inf), np.zeros(n_beta)]),
@@ -292,7 +280,7 @@ class WholeBodyQp:
         return layout
 
     def _check_model_layout(self) -> None:
-        """The QP reads the base's pose and velocity straight from q and v
+        """The QP reads the base's position and velocity straight from q and v
         (Drake's quaternion floating joint: q = [quaternion; p_WB], v =
         [w_WB; v_WB], both in world) and gravity's generalized force from
         the mass matrix: check both hold for this model."""
@@ -430,7 +418,7 @@ class WholeBodyQp:
         # on H's diagonal. Pelvis attitude on v[0:3]; while a plan holds the
         # base, its x, y on v[3:5] (as stiff as the attitude).
         g_p = s.pelvis_orientation
-        alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), _quaternion_matrix(q[:4])) - g_p.kd * v[:3]
+        alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), self.frame_pose(self.base).rotation().matrix()) - g_p.kd * v[:3]
         Hd = L.H_diag
         Hd[:3] += g_p.weight
         g[:3] -= g_p.weight * alpha
