@@ -6,8 +6,10 @@ Runs, in rounds of one of each (medians reported, with the spread as noise):
 - standing: 10 s under the whole-body QP controller;
 - reach: a 2 s left-arm joint-space plan and 1 s of settling;
 - walking: 6 steps, 1.5 m forward;
-and times the QP solver alone (p50/p95 over the standing runs; every
-backend is measured on 2 s of standing so the default is chosen by data).
+and times the QP solve alone (p50/p95 over the standing runs: nearly every
+tick the equality-constrained minimizer answers, see qp_solvers.py; the
+share it answered is reported), and every backend by itself, on 2 s of
+standing each, so the default is chosen by data.
 Reach and walking run with the sim's LCM interface publishing state and
 status over memq://, as `drake-director sim` does; as in the product,
 nothing decodes the state messages in the sim's thread.
@@ -54,12 +56,17 @@ def plant_alone() -> float:
     return timed_advance(simulator, 10.0)
 
 
-def standing(solver: str = "proxqp", seconds: float = 10.0) -> tuple[float, list[float], list[float]]:
-    sim = build_sim(load_scenario("empty", base="floating"), None, qp_solver=solver)
+def standing(solver: str = "proxqp", seconds: float = 10.0, equality_first: bool = True):
+    """Real-time factor, solve times, tick times and the share of solves
+    the equality-constrained minimizer answered."""
+    sim = build_sim(load_scenario("empty", base="floating"), None, qp_solver=solver,
+                    qp_equality_first=equality_first)
     simulator = Simulator(sim.diagram)
     simulator.Initialize()
     rtf = timed_advance(simulator, seconds)
-    return rtf, sim.controller.qp.solve_ms, sim.controller.status.tick_ms
+    solver = sim.controller.qp.solver
+    share = solver.shortcuts / solver.calls if equality_first else 0.0
+    return rtf, sim.controller.qp.solve_ms, sim.controller.status.tick_ms, share
 
 
 def reach() -> float:
@@ -101,20 +108,21 @@ def main() -> int:
     # host's speed drifts over a run, so each case's median sees the same
     # mix of fast and slow moments, and the standing-to-plant ratio is taken
     # per round (paired) before its median.
-    plant, stand, reach_runs, walk_runs, solve, tick = [], [], [], [], [], []
+    plant, stand, reach_runs, walk_runs, solve, tick, shares = [], [], [], [], [], [], []
     for _ in range(RUNS):
         plant.append(plant_alone())
-        rtf, s, t = standing()
+        rtf, s, t, share = standing()
         stand.append(rtf)
         solve.append(s)
         tick.append(t)
+        shares.append(share)
         reach_runs.append(reach())
         walk_runs.append(walking())
     solve = np.concatenate(solve)
     tick = np.concatenate(tick)
     backends = {}
     for name in SOLVERS:
-        _, s, _ = standing(name, 2.0)
+        _, s, _, _ = standing(name, 2.0, equality_first=False)
         backends[name] = round(float(np.median(s)), 3)
     out = {}
     noise = {}
@@ -128,6 +136,7 @@ def main() -> int:
     out["qp_solve_p95_ms"] = round(float(np.percentile(solve, 95)), 3)
     out["qp_tick_p50_ms"] = round(float(np.percentile(tick, 50)), 3)
     out["qp_tick_p95_ms"] = round(float(np.percentile(tick, 95)), 3)
+    out["qp_equality_only_share"] = round(float(np.mean(shares)), 3)
     out["solver_p50_ms"] = backends
     out["noise_pct"] = noise
     out["control_period_s"] = 0.002

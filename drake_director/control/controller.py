@@ -83,11 +83,12 @@ class WholeBodyController(LeafSystem):
         handle: lcm.LCM | None,
         *,
         solver: str = "proxqp",
+        equality_first: bool = True,
         start_tolerance: float = 0.1,
     ):
         super().__init__()
         self.robot = robot
-        self.qp = WholeBodyQp(robot, solver)
+        self.qp = WholeBodyQp(robot, solver, equality_first)
         self.status = ControllerStatus()
         self._ctrl = self.qp.joints
         self._handle = handle

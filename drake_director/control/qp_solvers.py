@@ -7,6 +7,11 @@ change each tick, so each backend is built once and then updated in place
 (warm-started). ``proxqp`` (proxsuite, dense) was measured fastest for our
 50- to 70-variable problems (tools/bench_controller.py reports the solve times);
 Drake's OSQP and DAQP are kept behind the same interface for comparison.
+
+Every backend sits behind ``EqualityFirst``: a balancing robot's inequalities
+(torque limits, pyramid weights >= 0, joint limits) are seldom active, and
+then the QP's solution is the equality-constrained minimizer, one linear
+solve that costs a third of a QP solve.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
-
+from scipy.linalg.lapack import dgesv as _dgesv
 
 
 def _release(ref: "weakref.ref[ProxQpSolver]") -> None:
@@ -106,13 +111,90 @@ class DrakeQpSolver:
         return self._guess
 
 
+class EqualityFirst:
+    """Solves the equality-constrained problem first (min 1/2 x'Hx + g'x s.t.
+    A x = b, one KKT solve); when that minimizer also satisfies every
+    inequality and bound, it is the QP's exact solution (the inequalities
+    are inactive, their multipliers zero: the KKT conditions hold), else
+    ``inner`` solves the whole problem.
+
+    The KKT system is reduced by the problem's structure: the variables
+    after the first ``n_coupled`` have a diagonal, positive Hessian block and
+    no cost coupling to the others (the controller's pyramid weights, which
+    carry only regularization), so they are eliminated in closed form.
+    """
+
+    def __init__(self, inner, n_coupled: int, tolerance: float = 1e-9):
+        self.name = inner.name
+        self.inner = inner
+        self._k = n_coupled
+        self._tolerance = tolerance
+        self._K: np.ndarray | None = None
+        self.calls = 0
+        self.shortcuts = 0
+        """How many solves the equality-constrained minimizer answered."""
+
+    def solve(self, d: QpData) -> np.ndarray:
+        self.calls += 1
+        x = self._equality_minimizer(d)
+        if x is not None and self._feasible(x, d):
+            self.shortcuts += 1
+            return x
+        return self.inner.solve(d)
+
+    def _equality_minimizer(self, d: QpData) -> np.ndarray | None:
+        # (Few numpy calls, method forms: inside the control loop each call's
+        # overhead, not its arithmetic, is what costs.)
+        k, m = self._k, d.A.shape[0]
+        diag = d.H.diagonal()[k:]
+        if k < d.H.shape[0] and diag.min() <= 0.0:
+            return None
+        # With x = [y; z], H = blockdiag(H_y, D): z = -(g_z + A_z' lam) / D,
+        # which leaves [[H_y, A_y'], [A_y, -A_z D^-1 A_z']] [y; lam] = [-g_y; b + A_z D^-1 g_z].
+        A_y, A_z, g_z = d.A[:, :k], d.A[:, k:], d.g[k:]
+        A_zD = A_z / diag
+        K = self._K
+        if K is None:
+            K = self._K = np.empty((k + m, k + m))
+            self._rhs = np.empty(k + m)
+        K[:k, :k] = d.H[:k, :k]
+        K[:k, k:] = A_y.T
+        K[k:, :k] = A_y
+        np.matmul(A_zD, -A_z.T, out=K[k:, k:])
+        rhs = self._rhs
+        np.negative(d.g[:k], out=rhs[:k])
+        np.add(d.b, A_zD @ g_z, out=rhs[k:])
+        _, _, w, info = _dgesv(K, rhs, overwrite_a=True)
+        if info != 0:  # singular: A without full row rank; let the solver decide
+            return None
+        x = np.empty(d.H.shape[0])
+        x[:k] = w[:k]
+        np.divide(-(g_z + A_z.T @ w[k:]), diag, out=x[k:])
+        return x
+
+    def _feasible(self, x: np.ndarray, d: QpData) -> bool:
+        """Within tolerance of every bound and inequality, and of A x = b
+        (an ill-conditioned KKT system shows there); NaN fails every test."""
+        tol = self._tolerance
+        Cx = d.C @ x
+        if not min((x - d.lb).min(), (d.ub - x).min(), (Cx - d.l).min(), (d.u - Cx).min()) >= -tol:
+            return False
+        residual = np.abs(d.A @ x - d.b).max()
+        return bool(residual <= 1e-6 * (1.0 + np.abs(d.b).max()))
+
+
 SOLVERS = ("proxqp", "osqp", "daqp")
 
 
-def make_qp_solver(name: str, n: int, n_eq: int, n_in: int):
-    """One of SOLVERS, sized for the controller's problem."""
+def make_qp_solver(name: str, n: int, n_eq: int, n_in: int, n_coupled: int | None = None,
+                   equality_first: bool = True):
+    """One of SOLVERS, sized for the controller's problem, behind EqualityFirst
+    (``n_coupled``: see there; None, all of them) unless ``equality_first``
+    is off (to time the backends themselves)."""
     if name == "proxqp":
-        return ProxQpSolver(n, n_eq, n_in)
-    if name in ("osqp", "daqp"):
-        return DrakeQpSolver(n, n_eq, n_in, name)
-    raise ValueError(f"unknown QP solver '{name}'; choose one of {', '.join(SOLVERS)}")
+        inner = ProxQpSolver(n, n_eq, n_in)
+    elif name in ("osqp", "daqp"):
+        inner = DrakeQpSolver(n, n_eq, n_in, name)
+    else:
+        raise ValueError(f"unknown QP solver '{name}'; choose one of {', '.join(SOLVERS)}")
+    return EqualityFirst(inner, n if n_coupled is None else n_coupled) if equality_first else inner

@@ -154,7 +154,7 @@ class _Layout:
 
 
 class WholeBodyQp:
-    def __init__(self, robot: RobotConfig, solver: str = "proxqp"):
+    def __init__(self, robot: RobotConfig, solver: str = "proxqp", equality_first: bool = True):
         self.robot = robot
         self.settings = robot.balance
         plant = MultibodyPlant(0.0)
@@ -208,6 +208,7 @@ class WholeBodyQp:
         self.n_in = len(actuators)
         self._zero3 = np.zeros(3)
         self._solver_name = solver
+        self._equality_first = equality_first
         self._layouts: dict[tuple[bool, ...], _Layout] = {}
         self.period = self.settings.control_period
         self.limit_lookahead = 0.05
@@ -272,7 +273,8 @@ class WholeBodyQp:
             H_diag[nv:] = self.settings.regularization
             layout = self._layouts[key] = _Layout(
                 stance=feet, beta_index=beta_index,
-                solver=make_qp_solver(self._solver_name, n, n_eq, self.n_in),
+                solver=make_qp_solver(self._solver_name, n, n_eq, self.n_in, n_coupled=nv,
+                                      equality_first=self._equality_first),
                 A=np.zeros((n_eq, n)), b=np.zeros(n_eq), C=np.zeros((self.n_in, n)), H=H, H_diag=H_diag,
                 g=np.zeros(n), lb=np.concatenate([np.full(nv, -np.inf), np.zeros(n_beta)]),
                 ub=np.full(n, np.inf), Jp=np.zeros((3 * sum(points), nv)), JcW=np.zeros((nv, n_beta)),

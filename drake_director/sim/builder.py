@@ -116,6 +116,7 @@ def build_sim(
     builder: DiagramBuilder | None = None,
     control: ControlMode = "auto",
     qp_solver: str = "proxqp",
+    qp_equality_first: bool = True,
     pushes: bool = False,
     sensors: bool = True,
 ) -> Sim:
@@ -126,6 +127,8 @@ def build_sim(
     whole-body QP controller (grippers on servos); ``servo``, joint-level PD
     servos holding their targets; ``limp``, nothing (the plant alone);
     ``auto``, balance for a floating base and servos otherwise.
+    ``qp_solver`` and ``qp_equality_first`` pick the balance QP's solver
+    (see drake_director/control/qp_solvers.py).
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
     ``pushes`` adds a PushDisturbance to shove the robot with.
     ``sensors`` adds the scenario's head camera and LIDAR (they publish, so
@@ -177,7 +180,8 @@ def build_sim(
 
     receiver = controller = None
     if control == "balance":
-        controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver))
+        controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver,
+                                                           equality_first=qp_equality_first))
         controller.set_name("whole_body_controller")
         builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
         builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))

@@ -1,0 +1,89 @@
+"""The controller's QP solvers: the equality-constrained shortcut is exact
+when no inequality is active and hands over to the QP solver otherwise."""
+
+import numpy as np
+import pytest
+
+from drake_director.control.qp_solvers import QpData, make_qp_solver
+
+N_COUPLED, N_DIAG, N_EQ, N_IN = 6, 4, 3, 5
+
+
+def problem(seed: int = 0, **changes) -> QpData:
+    """A QP shaped like the controller's: a dense block, then variables with
+    a diagonal Hessian block (regularization only), loose bounds and limits."""
+    rng = np.random.default_rng(seed)
+    n = N_COUPLED + N_DIAG
+    J = rng.normal(size=(N_COUPLED + 2, N_COUPLED))
+    H = np.zeros((n, n))
+    H[:N_COUPLED, :N_COUPLED] = J.T @ J + 0.1 * np.eye(N_COUPLED)
+    H[N_COUPLED:, N_COUPLED:] = np.diag(rng.uniform(0.5, 2.0, N_DIAG))
+    d = QpData(
+        H=H, g=rng.normal(size=n), A=rng.normal(size=(N_EQ, n)), b=rng.normal(size=N_EQ),
+        C=rng.normal(size=(N_IN, n)), l=np.full(N_IN, -1e3), u=np.full(N_IN, 1e3),
+        lb=np.full(n, -1e3), ub=np.full(n, np.inf),
+    )
+    for key, value in changes.items():
+        setattr(d, key, value)
+    return d
+
+
+def equality_minimizer(d: QpData) -> np.ndarray:
+    n, m = d.H.shape[0], d.A.shape[0]
+    K = np.block([[d.H, d.A.T], [d.A, np.zeros((m, m))]])
+    return np.linalg.solve(K, np.concatenate([-d.g, d.b]))[:n]
+
+
+def solver():
+    return make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN, n_coupled=N_COUPLED)
+
+
+def test_with_no_inequality_active_the_equality_minimizer_is_the_answer():
+    s = solver()
+    d = problem()
+    x = s.solve(d)
+    assert s.shortcuts == 1
+    np.testing.assert_allclose(x, equality_minimizer(d), atol=1e-9)
+    np.testing.assert_allclose(d.A @ x, d.b, atol=1e-9)
+    # The QP solver alone finds the same point (to its tolerance).
+    np.testing.assert_allclose(s.inner.solve(d), x, atol=1e-3)
+
+
+@pytest.mark.parametrize("active", ["bound", "inequality"])
+def test_an_active_constraint_hands_the_problem_to_the_qp_solver(active):
+    d = problem(1)
+    x_eq = equality_minimizer(d)
+    if active == "bound":  # the last diagonal variable must not go below its free optimum + 0.5
+        d.lb = d.lb.copy()
+        d.lb[-1] = x_eq[-1] + 0.5
+    else:
+        d.u = d.u.copy()
+        d.u[0] = (d.C @ x_eq)[0] - 0.5
+    s = solver()
+    x = s.solve(d)
+    assert s.shortcuts == 0 and s.calls == 1
+    np.testing.assert_allclose(d.A @ x, d.b, atol=1e-3)
+    if active == "bound":
+        assert x[-1] == pytest.approx(d.lb[-1], abs=1e-3)
+    else:
+        assert (d.C @ x)[0] == pytest.approx(d.u[0], abs=1e-3)
+    # The constraint costs something: the free minimizer, which breaks it, is cheaper.
+    cost = lambda y: 0.5 * y @ d.H @ y + d.g @ y  # noqa: E731
+    assert cost(x) > cost(x_eq)
+
+
+def test_the_reduced_system_matches_the_full_one():
+    d = problem(2)
+    reduced, full = solver(), make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN)
+    np.testing.assert_allclose(reduced.solve(d), full.solve(d), atol=1e-10)
+    assert reduced.shortcuts == full.shortcuts == 1
+
+
+def test_dependent_equalities_fall_back_rather_than_guess():
+    d = problem(3)
+    d.A = np.vstack([d.A[:2], d.A[0]])  # the third row repeats the first
+    d.b = np.concatenate([d.b[:2], d.b[:1]])
+    s = solver()
+    x = s.solve(d)
+    assert s.shortcuts == 0
+    np.testing.assert_allclose(d.A @ x, d.b, atol=1e-3)
