@@ -87,3 +87,17 @@ def test_dependent_equalities_fall_back_rather_than_guess():
     x = s.solve(d)
     assert s.shortcuts == 0
     np.testing.assert_allclose(d.A @ x, d.b, atol=1e-3)
+
+
+def test_after_a_miss_the_shortcut_waits_before_it_is_tried_again():
+    free = problem(4)
+    bound = problem(4)
+    bound.lb = bound.lb.copy()
+    bound.lb[-1] = equality_minimizer(free)[-1] + 0.5
+    s = make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN, n_coupled=N_COUPLED)
+    s.solve(bound)  # a miss
+    for _ in range(8):  # the default wait: the QP solver answers, and answers right
+        np.testing.assert_allclose(s.solve(free), equality_minimizer(free), atol=1e-3)
+    assert s.shortcuts == 0
+    np.testing.assert_allclose(s.solve(free), equality_minimizer(free), atol=1e-9)
+    assert s.shortcuts == 1 and s.calls == 10

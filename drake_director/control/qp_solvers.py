@@ -60,6 +60,12 @@ class ProxQpSolver:
         self._qp.settings.eps_rel = 0.0
         self._qp.settings.max_iter = 200
         self._qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        # A warm start keeps the last multipliers: without the duality gap in
+        # its stopping test, a constraint that was active and no longer is
+        # can leave the old solution accepted after no iteration at all.
+        self._qp.settings.check_duality_gap = True
+        self._qp.settings.eps_duality_gap_abs = 1e-4
+        self._qp.settings.eps_duality_gap_rel = 0.0
         self._solved = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
         self._initialized = False
         atexit.register(_release, weakref.ref(self))
@@ -122,13 +128,19 @@ class EqualityFirst:
     after the first ``n_coupled`` have a diagonal, positive Hessian block and
     no cost coupling to the others (the controller's pyramid weights, which
     carry only regularization), so they are eliminated in closed form.
+
+    Constraints stay active for long runs of ticks (a foot's edge carrying
+    the robot through a step), so after a miss the shortcut waits
+    ``retry_after`` ticks before it is tried again.
     """
 
-    def __init__(self, inner, n_coupled: int, tolerance: float = 1e-9):
+    def __init__(self, inner, n_coupled: int, tolerance: float = 1e-9, retry_after: int = 8):
         self.name = inner.name
         self.inner = inner
         self._k = n_coupled
         self._tolerance = tolerance
+        self._retry_after = retry_after
+        self._wait = 0
         self._K: np.ndarray | None = None
         self.calls = 0
         self.shortcuts = 0
@@ -136,10 +148,14 @@ class EqualityFirst:
 
     def solve(self, d: QpData) -> np.ndarray:
         self.calls += 1
+        if self._wait > 0:
+            self._wait -= 1
+            return self.inner.solve(d)
         x = self._equality_minimizer(d)
         if x is not None and self._feasible(x, d):
             self.shortcuts += 1
             return x
+        self._wait = self._retry_after
         return self.inner.solve(d)
 
     def _equality_minimizer(self, d: QpData) -> np.ndarray | None:
