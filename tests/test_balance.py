@@ -50,6 +50,10 @@ def test_stands_ten_seconds_with_the_com_still(robot):
     assert abs(total[2] - weight) < 0.02 * weight and np.linalg.norm(total[:2]) < 0.02 * weight
     for f in forces.values():
         assert np.all(f[2] >= -1e-6)
+    # Standing, no inequality is active: the equality-constrained minimizer
+    # (the exact solution then) answers every tick, not the QP solver.
+    solver = controller.qp.solver
+    assert solver.calls > 4000 and solver.shortcuts == solver.calls
 
 
 @pytest.mark.parametrize("direction", [(1, 0, 0), (-1, 0, 0), (0, 1, 0)])
