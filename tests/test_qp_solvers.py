@@ -4,7 +4,7 @@ when no inequality is active and hands over to the QP solver otherwise."""
 import numpy as np
 import pytest
 
-from drake_director.control.qp_solvers import QpData, make_qp_solver
+from drake_director.control.qp_solvers import QpData, QpSolveError, make_qp_solver
 
 N_COUPLED, N_DIAG, N_EQ, N_IN = 6, 4, 3, 5
 
@@ -101,3 +101,13 @@ def test_after_a_miss_the_shortcut_waits_before_it_is_tried_again():
     assert s.shortcuts == 0
     np.testing.assert_allclose(s.solve(free), equality_minimizer(free), atol=1e-9)
     assert s.shortcuts == 1 and s.calls == 10
+
+
+def test_a_nan_in_the_problem_is_never_passed_off_as_a_solution():
+    d = problem(5)
+    d.g = d.g.copy()
+    d.g[-1] = np.nan
+    s = solver()
+    with pytest.raises(QpSolveError):  # the shortcut declines; the QP solver reports the failure
+        s.solve(d)
+    assert s.calls == 1 and s.shortcuts == 0

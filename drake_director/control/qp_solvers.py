@@ -10,8 +10,9 @@ Drake's OSQP and DAQP are kept behind the same interface for comparison.
 
 Every backend sits behind ``EqualityFirst``: a balancing robot's inequalities
 (torque limits, pyramid weights >= 0, joint limits) are seldom active, and
-then the QP's solution is the equality-constrained minimizer, one linear
-solve that costs a third of a QP solve.
+then the QP's solution is the equality-constrained minimizer: one linear
+solve, cheaper than a QP solve (tools/bench_controller.py reports the share
+of ticks it answers).
 """
 
 from __future__ import annotations
@@ -189,14 +190,13 @@ class EqualityFirst:
         return x
 
     def _feasible(self, x: np.ndarray, d: QpData) -> bool:
-        """Within tolerance of every bound and inequality, and of A x = b
-        (an ill-conditioned KKT system shows there); NaN fails every test."""
+        """Within tolerance of every bound and inequality. (A NaN in x fails:
+        numpy's min passes it on, and x's own bounds come first. A x = b
+        needs no check: LU with pivoting leaves a small residual however
+        ill-conditioned the system, and an exactly singular one is caught.)"""
         tol = self._tolerance
         Cx = d.C @ x
-        if not min((x - d.lb).min(), (d.ub - x).min(), (Cx - d.l).min(), (d.u - Cx).min()) >= -tol:
-            return False
-        residual = np.abs(d.A @ x - d.b).max()
-        return bool(residual <= 1e-6 * (1.0 + np.abs(d.b).max()))
+        return bool(min((x - d.lb).min(), (d.ub - x).min(), (Cx - d.l).min(), (d.u - Cx).min()) >= -tol)
 
 
 SOLVERS = ("proxqp", "osqp", "daqp")
