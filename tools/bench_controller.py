@@ -56,7 +56,8 @@ def plant_alone() -> float:
     return timed_advance(simulator, 10.0)
 
 
-def standing(solver: str = "proxqp", seconds: float = 10.0, equality_first: bool = True):
+def standing(solver: str = "proxqp", seconds: float = 10.0,
+             equality_first: bool = True) -> tuple[float, list[float], list[float], float]:
     """Real-time factor, solve times, tick times and the share of solves
     the equality-constrained minimizer answered."""
     sim = build_sim(load_scenario("empty", base="floating"), None, qp_solver=solver,
@@ -64,8 +65,8 @@ def standing(solver: str = "proxqp", seconds: float = 10.0, equality_first: bool
     simulator = Simulator(sim.diagram)
     simulator.Initialize()
     rtf = timed_advance(simulator, seconds)
-    solver = sim.controller.qp.solver
-    share = solver.shortcuts / solver.calls if equality_first else 0.0
+    qp_solver = sim.controller.qp.solver
+    share = qp_solver.shortcuts / qp_solver.calls if equality_first else 0.0
     return rtf, sim.controller.qp.solve_ms, sim.controller.status.tick_ms, share
 
 
