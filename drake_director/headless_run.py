@@ -177,7 +177,6 @@ class HeadlessRun:
         valve_before = self._valve_angle()
         t0, wall0 = system.time, time.monotonic()
         queue.start()
-        system.settle()  # the first task starts now, before the robot's time moves on
         trace, next_sample = [], t0
         while system.time - t0 < sim_limit and time.monotonic() - wall0 < wall_limit:
             if valve_before is not None and system.time >= next_sample:
@@ -198,7 +197,6 @@ class HeadlessRun:
                 if self.hold_for_operator:
                     system.advance(OPERATOR_COSTS["resume"], self.step)
                 queue.start()
-                system.settle()
                 continue
             system.advance(self.step, self.step)
         end = system.time

@@ -57,7 +57,11 @@ class InProcessSystem:
         return self.simulator.get_context().get_time()
 
     def advance(self, seconds: float, step: float = 0.02) -> None:
-        """Runs the sim ``seconds`` further, delivering messages every ``step``."""
+        """Runs the sim ``seconds`` further, delivering messages every ``step``.
+        Lockstep: what the caller set going (a queue started, a prompt
+        answered) first runs out at the present time, before time moves on."""
+        if self.lockstep:
+            self.settle()
         end = self.time + seconds
         while self.time < end - 1e-9:
             self.simulator.AdvanceTo(min(end, self.time + step))

@@ -111,3 +111,15 @@ def test_a_nan_in_the_problem_is_never_passed_off_as_a_solution():
     with pytest.raises(QpSolveError):  # the shortcut declines; the QP solver reports the failure
         s.solve(d)
     assert s.calls == 1 and s.shortcuts == 0
+
+
+def test_a_hessian_without_the_promised_structure_is_refused():
+    d = problem(6)
+    d.H = d.H.copy()
+    d.H[0, -1] = d.H[-1, 0] = 0.3  # couples a "diagonal" variable to the dense block
+    with pytest.raises(ValueError, match="n_coupled"):
+        solver().solve(d)
+    # Told the truth (every variable coupled), it solves it exactly.
+    full = make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN)
+    np.testing.assert_allclose(full.solve(d), equality_minimizer(d), atol=1e-9)
+    assert full.shortcuts == 1

@@ -171,7 +171,11 @@ class EqualityFirst:
         A_y, A_z, g_z = d.A[:, :k], d.A[:, k:], d.g[k:]
         A_zD = A_z / diag
         K = self._K
-        if K is None:
+        if K is None:  # the structure is the caller's problem's, not its numbers': check it once
+            tail = d.H[k:, k:]
+            if np.any(d.H[:k, k:]) or np.any(d.H[k:, :k]) or np.any(tail - np.diag(np.diagonal(tail))):
+                raise ValueError(f"EqualityFirst: the Hessian after the first {k} variables must be "
+                                 "diagonal and uncoupled from them (give n_coupled = all variables)")
             K = self._K = np.empty((k + m, k + m))
             self._rhs = np.empty(k + m)
         K[:k, :k] = d.H[:k, :k]

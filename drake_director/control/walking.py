@@ -11,7 +11,6 @@ their start and goal by the step's swing height.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -113,8 +112,7 @@ class WalkingPlan:
         blend_dd = (6 - 12 * u) / (T * T)
         dyaw = _wrap(phase.yaw_end - phase.yaw_start)
         yaw = phase.yaw_start + blend * dyaw
-        c, s = math.cos(yaw), math.sin(yaw)
-        R_WS = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        R_WS = RotationMatrix.MakeZRotation(yaw).matrix()
         R_SF, p_SF = self._X_SF[phase.swing]
         # The foot origin is offset from the sole frame; its velocity follows
         # from the yaw rate (small) and is neglected, the position gain fixes it.

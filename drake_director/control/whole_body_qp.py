@@ -420,7 +420,8 @@ class WholeBodyQp:
         # on H's diagonal. Pelvis attitude on v[0:3]; while a plan holds the
         # base, its x, y on v[3:5] (as stiff as the attitude).
         g_p = s.pelvis_orientation
-        alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), self.frame_pose(self.base).rotation().matrix()) - g_p.kd * v[:3]
+        R_base = self.frame_pose(self.base).rotation().matrix()
+        alpha = g_p.kp * _rotation_error(refs.R_pelvis.matrix(), R_base) - g_p.kd * v[:3]
         Hd = L.H_diag
         Hd[:3] += g_p.weight
         g[:3] -= g_p.weight * alpha
