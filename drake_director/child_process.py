@@ -17,13 +17,15 @@ import sys
 from multiprocessing.connection import Connection
 
 
-def start_child(target: str, *args, name: str = "") -> tuple[subprocess.Popen, Connection]:
+def start_child(target: str, *args, name: str = "", fds: tuple[int, ...] = ()) -> tuple[subprocess.Popen, Connection]:
     """Starts ``target`` ("package.module:function") in a new interpreter as
-    function(connection, *args); returns the process and this side's end."""
+    function(connection, *args); returns the process and this side's end.
+    ``fds``: file descriptors the child inherits (same numbers: pass them in
+    ``args``)."""
     ours, theirs = socket.socketpair()
     try:
         proc = subprocess.Popen([sys.executable, "-m", "drake_director.child_process", target,
-                                 str(theirs.fileno()), name], pass_fds=[theirs.fileno()])
+                                 str(theirs.fileno()), name], pass_fds=[theirs.fileno(), *fds])
     finally:
         theirs.close()
     conn = Connection(ours.detach())

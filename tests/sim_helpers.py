@@ -21,16 +21,20 @@ from lcm_helpers import Collector
 
 
 class InProcessSim:
-    def __init__(self, scenario="valve", base="harnessed", pushes=False, sensors=False, record_states=True):
+    def __init__(self, scenario="valve", base="harnessed", pushes=False, sensors=False, record_states=True,
+                 controller_process=True):
         """``record_states`` False leaves the robot's state messages undecoded
         (benchmarks: decoding each one in the sim's thread is this harness's
-        cost, not the robot's)."""
+        cost, not the robot's). ``controller_process`` False keeps the
+        balance controller in this process, for tests that look inside it
+        (``sim.controller.core``)."""
         self.lcm = make_lcm("memq://")
         self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t) if record_states else None
         self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
         self.plan_status = Collector(self.lcm, "PLAN_STATUS", plan_status_t)
         self.scenario = load_scenario(scenario, base=base)
-        self.sim = build_sim(self.scenario, self.lcm, pushes=pushes, sensors=sensors)  # sensors: opt-in, they cost time
+        self.sim = build_sim(self.scenario, self.lcm, pushes=pushes, sensors=sensors,  # sensors: opt-in, they cost time
+                             controller_process=controller_process)
         self.simulator = Simulator(self.sim.diagram)
         self.simulator.Initialize()
 

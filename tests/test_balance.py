@@ -24,6 +24,13 @@ def robot():
     return InProcessSim(scenario="empty", base="floating")
 
 
+@pytest.fixture
+def robot_inline():
+    """The controller in the test's process, to look inside it (it moves the
+    robot exactly as in its own process: test_controller_process.py)."""
+    return InProcessSim(scenario="empty", base="floating", controller_process=False)
+
+
 def assert_standing(run: InProcessSim) -> None:
     assert run.pelvis_height() > 0.8
     assert run.sim.controller.status.controller_ok
@@ -32,7 +39,8 @@ def assert_standing(run: InProcessSim) -> None:
         assert np.all(np.abs(msg.joint_effort) <= limits + 1e-6)
 
 
-def test_stands_ten_seconds_with_the_com_still(robot):
+def test_stands_ten_seconds_with_the_com_still(robot_inline):
+    robot = robot_inline
     com0 = robot.com()
     drift = 0.0
     for _ in range(20):
@@ -42,7 +50,7 @@ def test_stands_ten_seconds_with_the_com_still(robot):
     assert_standing(robot)
     assert robot.plan_status.last.status == plan_status_t.IDLE
     # Standing still, the feet carry the robot's weight, inside their friction cones.
-    controller = robot.sim.controller
+    controller = robot.sim.controller.core
     forces = controller.qp.solve(controller._refs).contact_forces
     plant = robot.sim.plant
     weight = plant.CalcTotalMass(robot.plant_context(), [robot.sim.robot_instance]) * 9.81
@@ -179,14 +187,15 @@ def test_joint_commands_to_balanced_joints_are_refused_but_grippers_work(robot):
     assert_standing(robot)
 
 
-def test_a_failing_qp_is_reported_torques_held_then_damped(robot, monkeypatch):
+def test_a_failing_qp_is_reported_torques_held_then_damped(robot_inline, monkeypatch):
+    robot = robot_inline
     robot.advance(0.3)
     controller = robot.sim.controller
 
     def fail(data):
         raise QpSolveError("injected failure")
 
-    monkeypatch.setattr(controller.qp.solver, "solve", fail)
+    monkeypatch.setattr(controller.core.qp.solver, "solve", fail)
     robot.advance(0.02)
     status = robot.plan_status.last
     assert status.controller_ok is False

@@ -65,6 +65,15 @@ def robot():
     return run
 
 
+@pytest.fixture
+def robot_inline():
+    """The controller in the test's process, to look inside it (it moves the
+    robot exactly as in its own process: test_controller_process.py)."""
+    run = InProcessSim(scenario="empty", base="floating", controller_process=False)
+    run.advance(0.5)
+    return run
+
+
 def test_walks_six_steps_one_and_a_half_metres_forward(robot):
     soles, (pelvis0, _) = sole_poses(robot), pelvis_pose(robot)
     yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
@@ -76,13 +85,14 @@ def test_walks_six_steps_one_and_a_half_metres_forward(robot):
     assert pelvis_pose(robot)[0][0] > 1.3
 
 
-def test_in_single_support_only_the_stance_foot_carries_the_robot(robot):
+def test_in_single_support_only_the_stance_foot_carries_the_robot(robot_inline):
+    robot = robot_inline
     soles = sole_poses(robot)
     x0 = soles["left"].translation()[0]
     steps = [("left", [x0 + 0.2, soles["left"].translation()[1], 0.0], 0.0)]
     robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
     robot.advance(0.05)
-    controller = robot.sim.controller
+    controller = robot.sim.controller.core
     swing = next(phase for phase in controller._walk.phases if phase.swing)
     assert swing.swing == "left"
     now = robot.simulator.get_context().get_time()
@@ -102,14 +112,15 @@ def test_in_single_support_only_the_stance_foot_carries_the_robot(robot):
     assert forces["left"][2].sum() > 0.2 * weight and forces["right"][2].sum() > 0.2 * weight
 
 
-def test_the_interpolated_body_references_are_the_zmp_plan(robot):
+def test_the_interpolated_body_references_are_the_zmp_plan(robot_inline):
+    robot = robot_inline
     soles = sole_poses(robot)
     y = {side: soles[side].translation()[1] for side in soles}
     x0 = soles["left"].translation()[0]
     steps = [(side, [x0 + 0.25 * (k + 1), y[side], 0.0], 0.0) for k, side in enumerate(["left", "right"] * 2)]
     robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
     robot.advance(0.01)
-    walk = robot.sim.controller._walk
+    walk = robot.sim.controller.core._walk
     worst = np.zeros((3, 4))
     for t in np.random.default_rng(0).uniform(walk.phases[0].start, walk.duration, 500):
         exact = [np.r_[walk.com_xy.value(t).ravel(), walk.com_z.value(t)[0, 0], walk.yaw.value(t)[0, 0]],

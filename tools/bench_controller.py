@@ -12,7 +12,8 @@ share it answered is reported), and every backend by itself, on 2 s of
 standing each, so the default is chosen by data.
 Reach and walking run with the sim's LCM interface publishing state and
 status over memq://, as `drake-director sim` does; as in the product,
-nothing decodes the state messages in the sim's thread.
+nothing decodes the state messages in the sim's thread, and the balance
+controller runs in a process of its own (control/controller_process.py).
 Prints one JSON object as its last line.
 """
 
@@ -65,9 +66,10 @@ def standing(solver: str = "proxqp", seconds: float = 10.0,
     simulator = Simulator(sim.diagram)
     simulator.Initialize()
     rtf = timed_advance(simulator, seconds)
-    qp_solver = sim.controller.qp.solver
-    share = qp_solver.shortcuts / qp_solver.calls if equality_first else 0.0
-    return rtf, sim.controller.qp.solve_ms, sim.controller.status.tick_ms, share
+    timings = sim.controller.timings()
+    share = timings["shortcuts"] / timings["calls"] if equality_first else 0.0
+    sim.controller.close()
+    return rtf, timings["solve_ms"], timings["tick_ms"], share
 
 
 def reach() -> float:

@@ -1,11 +1,15 @@
-"""The robot-side balance controller as a Drake system.
+"""The robot-side balance controller: what it does each control tick.
 
 Every control period it reads the robot's state, decides what to track
-(balance in place, or a committed plan), solves the whole-body QP and holds
-the resulting torques until the next tick. Plans, stops and their status
+(balance in place, or a committed plan), solves the whole-body QP and gives
+the torques to hold until the next tick. Plans, stops and their status
 travel over LCM; a plan is checked whole before it moves the robot. If the
 QP fails, the last torques are held briefly and then the joints are damped,
 and the failure is reported, never raised.
+
+This is plain Python, not a Drake system: controller_system.py wraps it in
+the sim Diagram's LeafSystem, either in the sim's own process or in a
+process of its own (controller_process.py).
 """
 
 from __future__ import annotations
@@ -14,11 +18,10 @@ import collections
 import logging
 import time
 from dataclasses import dataclass, field
+from typing import Callable
 
-import lcm
 import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
-from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
 from scipy.spatial import ConvexHull
 
 from drake_director.control.plans import SHORT_OF_POSTURE, JointTrajectoryPlan, PlanRefused, check_joint_trajectory
@@ -32,7 +35,6 @@ from drake_director.control.walking import (
 )
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
 from drake_director.joint_map import JointMap, joints_between
-from drake_director.lcm_handle import subscribe
 from drake_director.planned_body import PlannedBody
 from drake_director.lcmtypes import footstep_plan_t, joint_trajectory_t, plan_status_t, robot_stop_t
 from drake_director.robot_config import RobotConfig
@@ -45,6 +47,12 @@ FALL_CHECK_PERIOD = 0.02
 """How often [s of sim time] the controller looks for a fall."""
 FEET_STAY_TOLERANCE = 0.01
 """How far (m; twice this in rad) a plan that moves the legs may carry a foot."""
+STATUS_PERIOD = 0.05
+"""How often [s of sim time] the plan status goes out when nothing changes."""
+MESSAGE_KINDS = ("plan", "stop", "footsteps", "gripper")
+"""What BalanceController.receive takes, one per command channel."""
+
+Publish = Callable[[str, bytes], None]
 
 
 def inside_polygon(p: np.ndarray, points: np.ndarray, margin: float = 0.0) -> bool:
@@ -71,32 +79,32 @@ class ControllerStatus:
     """Wall time of every QP tick (assembly and solve), for benchmarks."""
 
 
-class WholeBodyController(LeafSystem):
-    """Input ``state``: the robot instance's [q; v] in the sim. Output
-    ``actuation``: torques in the sim instance's actuator order (zero for the
-    servo-driven gripper joints)."""
+class BalanceController:
+    """The controller's state and its tick. ``tick`` takes the sim's robot
+    state [q; v] and returns torques in the sim instance's actuator order
+    (zero for the servo-driven gripper joints); commands come in through
+    ``receive`` and the plan status goes out through ``publish`` (channel,
+    bytes), None for no LCM."""
 
     def __init__(
         self,
         robot: RobotConfig,
         sim_joints: JointMap,
-        handle: lcm.LCM | None,
+        publish: Publish | None,
         *,
         solver: str = "proxqp",
         equality_first: bool = True,
         start_tolerance: float = 0.1,
     ):
-        super().__init__()
         self.robot = robot
         self.qp = WholeBodyQp(robot, solver, equality_first)
         self.status = ControllerStatus()
         self._ctrl = self.qp.joints
-        self._handle = handle
+        self._publish = publish
         self._start_tolerance = start_tolerance
-        period = robot.balance.control_period
         nq, nv = 7 + len(sim_joints.names), 6 + len(sim_joints.names)
         self._nq = nq
-        self._state = self.DeclareVectorInputPort("state", nq + nv)
+        self.state_size = nq + nv
         nu = len(sim_joints.actuated)
         # Map controller actuators (model order) onto the sim's actuator order;
         # the gripper actuators, absent from the controller's model, get zero.
@@ -111,16 +119,10 @@ class WholeBodyController(LeafSystem):
         self._sim_v = sim_joints.v_index[shared]
         self._q = np.zeros(self.qp.plant.num_positions())
         self._v = np.zeros(self.qp.nv)
-        self._tau = self.DeclareDiscreteState(nu)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._tick)
-        self.DeclareStateOutputPort("actuation", self._tau)
+        self._tau = np.zeros(nu)
+        """The torques last given: held while the QP fails."""
         self._inbox: collections.deque = collections.deque()
-        if handle is not None:
-            subscribe(handle, robot.channels.plan, lambda d: self._inbox.append(("plan", d)))
-            subscribe(handle, robot.channels.stop, lambda d: self._inbox.append(("stop", d)))
-            subscribe(handle, robot.channels.footsteps, lambda d: self._inbox.append(("footsteps", d)))
-            subscribe(handle, robot.channels.gripper, lambda d: self._inbox.append(("gripper", d)))
-            self.DeclarePeriodicPublishEvent(0.05, 0.0, self._publish_status)
+        self._next_status = 0.0
         self._refs: BalanceReferences | None = None
         self._plan: JointTrajectoryPlan | None = None
         self._planned_body: PlannedBody | None = None
@@ -177,6 +179,13 @@ class WholeBodyController(LeafSystem):
         )
 
     # --- messages --------------------------------------------------------------
+    def receive(self, kind: str, data: bytes) -> None:
+        """A command's bytes, handled at the next tick; ``kind`` is one of
+        MESSAGE_KINDS."""
+        if kind not in MESSAGE_KINDS:
+            raise ValueError(f"unknown command kind {kind!r}; expected one of {', '.join(MESSAGE_KINDS)}")
+        self._inbox.append((kind, data))
+
     def _handle_messages(self, t: float, q_joints: np.ndarray) -> None:
         while self._inbox:
             kind, data = self._inbox.popleft()
@@ -355,14 +364,14 @@ class WholeBodyController(LeafSystem):
             st.plan_type = plan_type
         if status == plan_status_t.EXECUTING:
             st.progress = 0.0
-        if self._handle is not None:
-            self._publish_status(None)
+        self._publish_status()
 
     # --- the tick --------------------------------------------------------------
-    def _tick(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
-        t = context.get_time()
+    def tick(self, t: float, x: np.ndarray) -> np.ndarray:
+        """One control period from the sim's robot state ``x`` at time ``t``:
+        the torques to hold until the next tick (the array is reused)."""
         self._t = t
-        q_joints = self._set_model_state(self._state.Eval(context))
+        q_joints = self._set_model_state(x)
         if self._refs is None:
             self._refs = self._initial_references(q_joints)
         self._handle_messages(t, q_joints)
@@ -371,7 +380,13 @@ class WholeBodyController(LeafSystem):
             self._check_fallen()
         self._track_plan(t, q_joints)
         self._track_walking(t, q_joints)
-        tau_out = discrete_state.get_mutable_vector(self._tau).get_mutable_value()
+        self._solve()
+        if t >= self._next_status:
+            self._next_status = t + STATUS_PERIOD - 1e-9
+            self._publish_status()
+        return self._tau
+
+    def _solve(self) -> None:
         start = time.perf_counter()
         try:
             result = self.qp.solve(self._refs)
@@ -384,17 +399,23 @@ class WholeBodyController(LeafSystem):
             if self._failures > HOLD_TICKS:
                 v = self.qp.plant.GetVelocities(self.qp.context)
                 damp = -5.0 * v[self.qp.actuated_rows]
-                tau_out[:] = np.clip(damp, -self.qp.effort_limit, self.qp.effort_limit)[self._to_sim]
-            return EventStatus.Succeeded()
+                self._tau[:] = np.clip(damp, -self.qp.effort_limit, self.qp.effort_limit)[self._to_sim]
+            return
         self.status.tick_ms.append(1e3 * (time.perf_counter() - start))
         if not self.status.controller_ok and not self._fallen:
             self.status.controller_ok = True
             self.status.reason = ""
         self._failures = 0
-        tau = result.torque[self._to_sim]
+        tau = self._tau
+        tau[:] = result.torque[self._to_sim]
         tau[self._servo_mask] = 0.0
-        tau_out[:] = tau
-        return EventStatus.Succeeded()
+
+    def timings(self) -> dict:
+        """Wall times of every QP tick and solver call [ms], and how many
+        solves the equality-constrained shortcut answered (for benchmarks)."""
+        solver = self.qp.solver
+        return {"tick_ms": list(self.status.tick_ms), "solve_ms": list(self.qp.solve_ms),
+                "shortcuts": getattr(solver, "shortcuts", 0), "calls": getattr(solver, "calls", 0)}
 
     def _integrate(self, joints, q_ref: np.ndarray, q_joints: np.ndarray) -> None:
         """The plan joints' integral action (anti-windup by its limit)."""
@@ -481,7 +502,9 @@ class WholeBodyController(LeafSystem):
             if walk.report:
                 self._report(walk.plan_id, plan_status_t.SUCCEEDED, "")
 
-    def _publish_status(self, context: Context | None) -> EventStatus:
+    def _publish_status(self) -> None:
+        if self._publish is None:
+            return
         st = self.status
         msg = plan_status_t()
         msg.utime = int(round(self._t * 1e6))
@@ -491,5 +514,4 @@ class WholeBodyController(LeafSystem):
         msg.plan_type = st.plan_type
         msg.reason = st.reason
         msg.controller_ok = st.controller_ok
-        self._handle.publish(self.robot.channels.plan_status, msg.encode())
-        return EventStatus.Succeeded()
+        self._publish(self.robot.channels.plan_status, msg.encode())

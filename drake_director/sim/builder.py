@@ -29,7 +29,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
 
 from drake_director.lcm_handle import LcmMessagePublisher, LcmPump
-from drake_director.control.controller import WholeBodyController
+from drake_director.control.controller_system import WholeBodyController
 from drake_director.joint_map import JointMap, make_joint_map
 from drake_director.lcmtypes import robot_state_t
 from drake_director.robot_config import RobotConfig, load_robot_config
@@ -117,6 +117,7 @@ def build_sim(
     control: ControlMode = "auto",
     qp_solver: str = "proxqp",
     qp_equality_first: bool = True,
+    controller_process: bool = True,
     pushes: bool = False,
     sensors: bool = True,
 ) -> Sim:
@@ -128,7 +129,9 @@ def build_sim(
     servos holding their targets; ``limp``, nothing (the plant alone);
     ``auto``, balance for a floating base and servos otherwise.
     ``qp_solver`` and ``qp_equality_first`` pick the balance QP's solver
-    (see drake_director/control/qp_solvers.py).
+    (see drake_director/control/qp_solvers.py); ``controller_process`` runs
+    that controller in a process of its own (the same motion, faster: see
+    drake_director/control/controller_process.py), else in this one.
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
     ``pushes`` adds a PushDisturbance to shove the robot with.
     ``sensors`` adds the scenario's head camera and LIDAR (they publish, so
@@ -181,7 +184,8 @@ def build_sim(
     receiver = controller = None
     if control == "balance":
         controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver,
-                                                           equality_first=qp_equality_first))
+                                                           equality_first=qp_equality_first,
+                                                           own_process=controller_process))
         controller.set_name("whole_body_controller")
         builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
         builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))

@@ -1,0 +1,254 @@
+"""The balance controller in a process of its own, ticked by the sim.
+
+Why: in one process the plant's step and the controller's tick take turns
+on one core and evict each other's caches, so each runs several times
+slower than alone. Here the controller keeps the other core and its caches
+to itself. The sim still waits for every tick's torques, so the motion is
+the one the controller gives in the sim's process.
+
+The handover has to be cheap: a system call here costs 15-45 us inside the
+loop (the caches are cold) and waking a sleeping process about 65 us, next
+to a tick of about 200 us. So the time, state and torques travel through a
+block of memory the two processes share, each side announcing its part by
+bumping a counter there, and each side watches the other's counter without
+sleeping: the sim for the torques, the child for the next tick while ticks
+come close together (the sim stepping as fast as it can rather than keeping
+to real time). Otherwise the child sleeps on a pipe, and the sim writes a
+byte to wake it. Commands in, status messages out and answers to questions
+go over child_process's connection, read only when the shared block says
+there are some. Sharing the state needs stores seen in program order
+(x86); elsewhere the state and torques go over the connection too.
+The child ends when the pipe closes: with this object, or with the sim's
+process.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import mmap
+import os
+import platform
+import select
+import subprocess
+import tempfile
+import time
+import weakref
+
+import numpy as np
+
+from drake_director.control.controller import MESSAGE_KINDS, BalanceController, ControllerStatus, Publish
+from drake_director.joint_map import JointMap
+from drake_director.robot_config import RobotConfig
+
+ORDERED_STORES = platform.machine().lower() in ("x86_64", "amd64")
+"""Whether this machine shows one process's stores to another in order."""
+# The shared block's header, then the state, then the torques (float64).
+_REQUESTS, _REPLIES, _ASLEEP, _TIME, _COMMAND, _ITEMS_IN, _ITEMS_OUT, _OK = range(8)
+_HEADER = 8
+_TICK, _STATUS, _TIMINGS = 1.0, 2.0, 3.0
+_SPIN_GAP = 1.2e-3
+"""The child watches for the next tick only while ticks come closer than this [s]."""
+_SIM_SPIN = 0.02
+"""How long [s] the sim watches for a tick's torques before it naps between looks."""
+START_TIMEOUT = 120.0
+"""How long [s] the sim waits for the controller's process to start."""
+
+
+def _watch(buf: np.ndarray, k: int, seen: float, spin: float) -> bool:
+    """Whether counter ``k`` passed ``seen`` within ``spin`` s of watching."""
+    if buf[k] != seen:
+        return True
+    end = time.perf_counter() + spin
+    while buf[k] == seen:
+        if time.perf_counter() > end:
+            return False
+    return True
+
+
+def _shared_block(fd: int, size: int) -> tuple[mmap.mmap, np.ndarray]:
+    memory = mmap.mmap(fd, 8 * size)
+    return memory, np.frombuffer(memory, dtype=np.float64)
+
+
+class ControllerProcess:
+    """A BalanceController in a child process, with BalanceController's
+    interface: ``tick``, ``receive``, ``status`` and ``timings``.
+    ``shared_state`` False sends the state and torques over the connection
+    (the default where stores are not seen in order)."""
+
+    def __init__(self, robot: RobotConfig, sim_joints: JointMap, publish: Publish | None, *,
+                 shared_state: bool = ORDERED_STORES, **options):
+        from drake_director.child_process import start_child  # a fresh interpreter: no threads inherited
+        nx, nu = 13 + 2 * len(sim_joints.names), len(sim_joints.actuated)
+        size = _HEADER + nx + nu
+        wake_r, self._wake = os.pipe()
+        with tempfile.TemporaryFile(dir="/dev/shm" if os.path.isdir("/dev/shm") else None) as file:
+            file.truncate(8 * size)
+            self._memory, self._buf = _shared_block(file.fileno(), size)
+            try:
+                self._proc, self._conn = start_child(
+                    "drake_director.control.controller_process:_serve", robot, sim_joints, publish is not None,
+                    options, shared_state, file.fileno(), wake_r, size, name="controller",
+                    fds=(file.fileno(), wake_r))
+            finally:
+                os.close(wake_r)
+        self._x = self._buf[_HEADER:_HEADER + nx]
+        self._tau = self._buf[_HEADER + nx:]
+        self._shared_state = shared_state
+        self._sent = 0.0
+        self._publish = publish
+        self._pending: list[tuple[str, bytes]] = []
+        self._started = False
+        self._closer = weakref.finalize(self, _close, self._proc, self._conn, self._wake)
+
+    # --- BalanceController's interface ------------------------------------------
+    def tick(self, t: float, x: np.ndarray) -> np.ndarray:
+        self._buf[_TIME] = t
+        items = [self._pending] if self._pending else []
+        if self._shared_state:
+            self._x[:] = x
+        else:
+            items.append(np.asarray(x, dtype=float).tobytes())
+        self._pending = []
+        replies = self._call(_TICK, items)  # [status messages if any] (+ the torques)
+        tau = self._tau.copy() if self._shared_state else np.frombuffer(replies.pop(), dtype=float)
+        for channel, data in replies[0] if replies else ():
+            self._publish(channel, data)
+        return tau
+
+    def receive(self, kind: str, data: bytes) -> None:
+        if kind not in MESSAGE_KINDS:
+            raise ValueError(f"unknown command kind {kind!r}; expected one of {', '.join(MESSAGE_KINDS)}")
+        self._pending.append((kind, bytes(data)))
+
+    @property
+    def status(self) -> ControllerStatus:
+        """As of the last tick (without the tick times: see timings)."""
+        return self._call(_STATUS, [])[0]
+
+    def timings(self) -> dict:
+        return self._call(_TIMINGS, [])[0]
+
+    def close(self) -> None:
+        self._closer()
+
+    # --- the handover ------------------------------------------------------------
+    def _call(self, command: float, items: list) -> list:
+        """Hands the child a request (the shared block's header and ``items``
+        over the connection); returns the items it sends back."""
+        if not self._closer.alive:
+            raise RuntimeError("the balance controller's process was closed; build the sim again")
+        if not self._started:
+            self._started = True
+            if not self._conn.poll(START_TIMEOUT):
+                raise RuntimeError(f"the balance controller's process did not start within {START_TIMEOUT:.0f} s")
+            ready = self._recv()
+            if ready != "ready":
+                raise RuntimeError(f"the balance controller's process did not start: {ready}")
+        buf = self._buf
+        buf[_COMMAND] = command
+        buf[_ITEMS_IN] = len(items)
+        try:
+            for item in items:
+                self._conn.send(item)
+            self._sent += 1.0
+            buf[_REQUESTS] = self._sent  # after the state: stores are seen in order
+            if buf[_ASLEEP]:
+                os.write(self._wake, b"w")
+        except OSError:
+            raise RuntimeError(self._ended()) from None
+        if not _watch(buf, _REPLIES, self._sent - 1.0, _SIM_SPIN):
+            while buf[_REPLIES] != self._sent:
+                time.sleep(2e-4)
+                if self._proc.poll() is not None:
+                    raise RuntimeError(self._ended())
+        replies = [self._recv() for _ in range(int(buf[_ITEMS_OUT]))]
+        if not buf[_OK]:
+            raise RuntimeError(f"the balance controller failed in its process:\n{replies[0]}")
+        return replies
+
+    def _recv(self):
+        try:
+            return self._conn.recv()
+        except (EOFError, OSError):
+            raise RuntimeError(self._ended()) from None
+
+    def _ended(self) -> str:
+        try:
+            code = self._proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            code = None
+        return (f"the balance controller's process ended (exit code {code}); see its log above, "
+                "then build the sim again")
+
+
+def _close(proc: subprocess.Popen, conn, wake: int) -> None:
+    os.close(wake)  # the child's pipe ends: it exits
+    conn.close()
+    try:
+        proc.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, options: dict, shared_state: bool,
+           fd: int, wake: int, size: int) -> None:
+    """The child: builds the controller, then answers ticks and questions
+    until the sim closes the pipe."""
+    memory, buf = _shared_block(fd, size)
+    os.close(fd)
+    outbox: list[tuple[str, bytes]] = []
+    try:
+        core = BalanceController(robot, sim_joints, (lambda c, d: outbox.append((c, d))) if publishes else None,
+                                 **options)
+    except Exception as e:  # noqa: BLE001 - the sim reports it at its first tick
+        conn.send(f"{type(e).__name__}: {e}")
+        return
+    conn.send("ready")
+    nx = core.state_size
+    x, tau = buf[_HEADER:_HEADER + nx], buf[_HEADER + nx:]
+    seen, gap = 0.0, np.inf
+    answered = time.perf_counter()
+    while True:
+        if not _watch(buf, _REQUESTS, seen, 2.0 * gap if gap < _SPIN_GAP else 0.0):
+            buf[_ASLEEP] = 1.0
+            while buf[_REQUESTS] == seen:
+                # (A wake-up lost between the sim's store and ours costs one timeout.)
+                if select.select([wake], [], [], 1e-3)[0] and not os.read(wake, 4096):
+                    return  # the sim closed the pipe
+            buf[_ASLEEP] = 0.0
+        seen += 1.0
+        now = time.perf_counter()
+        gap = now - answered if gap == np.inf else 0.8 * gap + 0.2 * (now - answered)
+        try:
+            items = [conn.recv() for _ in range(int(buf[_ITEMS_IN]))]
+            command = buf[_COMMAND]
+            if command == _TICK:
+                state = x if shared_state else np.frombuffer(items.pop(), dtype=float)
+                for message in items[0] if items else ():
+                    core.receive(*message)
+                torques = core.tick(float(buf[_TIME]), state)
+                replies = [list(outbox)] if outbox else []  # mostly none: no system call
+                if shared_state:
+                    tau[:] = torques
+                else:
+                    replies.append(torques.tobytes())
+                outbox.clear()
+            elif command == _STATUS:
+                replies = [dataclasses.replace(core.status, tick_ms=[])]
+            else:
+                replies = [core.timings()]
+            buf[_OK] = 1.0
+        except (EOFError, OSError):
+            return
+        except Exception:  # noqa: BLE001 - the sim raises it, with this traceback
+            import traceback
+            outbox.clear()
+            replies = [traceback.format_exc()]
+            buf[_OK] = 0.0
+        buf[_ITEMS_OUT] = len(replies)
+        for item in replies:
+            conn.send(item)
+        buf[_REPLIES] = seen  # after the torques: stores are seen in order
+        answered = time.perf_counter()

@@ -1,0 +1,81 @@
+"""The balance controller in the sim Diagram.
+
+A LeafSystem with the robot's state in and torques out, ticking at the
+controller's period. The controller itself (controller.py) runs either in
+the sim's own process or, by default, in a process of its own
+(controller_process.py): there the plant and the controller each keep one
+core and its caches, and the sim waits for every tick's torques, so the
+two give the same motion step for step.
+"""
+
+from __future__ import annotations
+
+import lcm
+import numpy as np
+from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
+
+from drake_director.control.controller import BalanceController, ControllerStatus
+from drake_director.control.controller_process import ControllerProcess
+from drake_director.joint_map import JointMap
+from drake_director.lcm_handle import subscribe
+from drake_director.robot_config import RobotConfig
+
+
+class WholeBodyController(LeafSystem):
+    """Input ``state``: the robot instance's [q; v] in the sim. Output
+    ``actuation``: torques in the sim instance's actuator order (zero for the
+    servo-driven gripper joints).
+
+    ``own_process`` runs the controller in a child process (see
+    controller_process.py); ``core`` is then None and ``status`` and
+    ``timings()`` ask the child."""
+
+    def __init__(
+        self,
+        robot: RobotConfig,
+        sim_joints: JointMap,
+        handle: lcm.LCM | None,
+        *,
+        solver: str = "proxqp",
+        equality_first: bool = True,
+        start_tolerance: float = 0.1,
+        own_process: bool = True,
+    ):
+        super().__init__()
+        publish = handle.publish if handle is not None else None
+        options = dict(solver=solver, equality_first=equality_first, start_tolerance=start_tolerance)
+        self.core: BalanceController | None = None
+        if own_process:
+            self._runner = ControllerProcess(robot, sim_joints, publish, **options)
+        else:
+            self._runner = self.core = BalanceController(robot, sim_joints, publish, **options)
+        nx = 13 + 2 * len(sim_joints.names)
+        self._state = self.DeclareVectorInputPort("state", nx)
+        self._tau = self.DeclareDiscreteState(len(sim_joints.actuated))
+        self.DeclarePeriodicDiscreteUpdateEvent(robot.balance.control_period, 0.0, self._tick)
+        self.DeclareStateOutputPort("actuation", self._tau)
+        if handle is not None:
+            channels = robot.channels
+            for kind, channel in (("plan", channels.plan), ("stop", channels.stop),
+                                  ("footsteps", channels.footsteps), ("gripper", channels.gripper)):
+                subscribe(handle, channel, lambda data, kind=kind: self._runner.receive(kind, data))
+
+    @property
+    def status(self) -> ControllerStatus:
+        """The plan status as of the last tick."""
+        return self._runner.status
+
+    def timings(self) -> dict:
+        """See BalanceController.timings."""
+        return self._runner.timings()
+
+    def close(self) -> None:
+        """Ends the controller's process, if it has one (it also ends when
+        this system is garbage collected, or with the sim's process)."""
+        if self.core is None:
+            self._runner.close()
+
+    def _tick(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
+        tau = self._runner.tick(context.get_time(), self._state.Eval(context))
+        discrete_state.get_mutable_vector(self._tau).SetFromVector(np.asarray(tau))
+        return EventStatus.Succeeded()
