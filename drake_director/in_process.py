@@ -32,7 +32,10 @@ class InProcessSystem:
 
         self.lcm = make_lcm("memq://")
         self.scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, base=base)
-        self.sim = build_sim(self.scenario, self.lcm, sensors=sensors)
+        # The balance controller stays in this process: the app's and the
+        # planner's threads share the GIL with the sim's, and a sim waiting
+        # for a controller process would hold it from them.
+        self.sim = build_sim(self.scenario, self.lcm, sensors=sensors, controller_process=False)
         self.robot = self.sim.robot
         self.simulator = Simulator(self.sim.diagram)
         self.simulator.Initialize()

@@ -114,6 +114,11 @@ class BalanceSettings:
     """Tuning of the whole-body QP balance controller (see drake_director/control)."""
 
     control_period: float = 0.002
+    control_delay: float = 0.001
+    """How long [s] after the state it answers a tick's torques apply: a real
+    controller's latency, one plant step here. In the sim the controller's
+    own process computes the tick meanwhile, while the plant steps (0: the
+    sim waits for the torques at each tick)."""
     mu: float = 0.7
     """Friction coefficient the controller assumes (below the sim's)."""
     com: TaskGains = field(default_factory=lambda: TaskGains(kp=60.0, kd=16.0, weight=100.0))
@@ -151,6 +156,9 @@ class BalanceSettings:
     def validate(self) -> None:
         if not 0.0 < self.control_period <= 0.01:
             raise field_problem("control_period", f"{self.control_period} s is outside (0, 0.01]")
+        if not 0.0 <= self.control_delay < self.control_period:
+            raise field_problem("control_delay", f"{self.control_delay} s is outside [0, control_period "
+                                f"{self.control_period} s); one plant step is usual")
         if not 0.0 <= self.moving_base_com_margin < 0.2:
             raise field_problem("moving_base_com_margin", f"{self.moving_base_com_margin} m is outside [0, 0.2)")
 

@@ -4,13 +4,17 @@ the sim."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
+
+import drake_director.sim.builder as builder
 
 from drake_director.control.controller import BalanceController
 from drake_director.control.controller_process import ControllerProcess
 from drake_director.lcmtypes import plan_status_t
-from drake_director.robot_config import load_robot_config
+from drake_director.robot_config import BalanceSettings, load_robot_config
 from sim_helpers import InProcessSim
 from walking_helpers import footstep_message, sole_poses
 
@@ -46,7 +50,18 @@ def _session(controller_process: bool) -> tuple[list[np.ndarray], list[tuple]]:
     return states, statuses
 
 
-def test_its_own_process_moves_the_robot_as_in_the_sims():
+@pytest.mark.parametrize("delay", [0.001, 0.0])
+def test_its_own_process_moves_the_robot_as_in_the_sims(delay, monkeypatch):
+    """With the control delay (the robot's default) the sim collects each
+    tick's torques a plant step later; with none it waits for them."""
+    load = builder.load_robot_config
+
+    def with_delay(path):
+        robot = load(path)
+        assert robot.balance.control_delay == 0.001
+        return dataclasses.replace(robot, balance=dataclasses.replace(robot.balance, control_delay=delay))
+
+    monkeypatch.setattr(builder, "load_robot_config", with_delay)
     inline_states, inline_statuses = _session(False)
     states, statuses = _session(True)
     assert len(states) == len(inline_states) == 65
@@ -111,3 +126,8 @@ def test_state_and_torques_over_the_connection_match_the_shared_block():
         np.testing.assert_allclose(piped.tick(0.002 * k, x_k), tau, rtol=0, atol=1e-9)
     shared.close()
     piped.close()
+
+
+def test_a_control_delay_of_a_whole_period_or_more_is_refused():
+    with pytest.raises(Exception, match="control_delay.*outside \\[0, control_period"):
+        BalanceSettings(control_delay=0.002).validate()

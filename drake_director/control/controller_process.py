@@ -2,9 +2,10 @@
 
 Why: in one process the plant's step and the controller's tick take turns
 on one core and evict each other's caches, so each runs several times
-slower than alone. Here the controller keeps the other core and its caches
-to itself. The sim still waits for every tick's torques, so the motion is
-the one the controller gives in the sim's process.
+slower than alone. Here the controller has the other core and its caches
+to itself, and with the robot's control delay it computes a tick while the
+plant takes its next step (with no delay, the sim waits for the torques).
+Either way the motion is the one the controller gives in the sim's process.
 
 The handover has to be cheap: a system call here costs 15-45 us inside the
 loop (the caches are cold) and waking a sleeping process about 65 us, next
@@ -98,11 +99,19 @@ class ControllerProcess:
         self._sent = 0.0
         self._publish = publish
         self._pending: list[tuple[str, bytes]] = []
+        self._in_flight = False
+        self._torques: np.ndarray | None = None
         self._started = False
         self._closer = weakref.finalize(self, _close, self._proc, self._conn, self._wake)
 
     # --- BalanceController's interface ------------------------------------------
     def tick(self, t: float, x: np.ndarray) -> np.ndarray:
+        self.send(t, x)
+        return self.collect()
+
+    def send(self, t: float, x: np.ndarray) -> None:
+        """Starts a tick and returns at once: ``collect`` gives its torques."""
+        self._collect_in_flight()
         self._buf[_TIME] = t
         items = [self._pending] if self._pending else []
         if self._shared_state:
@@ -110,11 +119,25 @@ class ControllerProcess:
         else:
             items.append(np.asarray(x, dtype=float).tobytes())
         self._pending = []
-        replies = self._call(_TICK, items)  # [status messages if any] (+ the torques)
-        tau = self._tau.copy() if self._shared_state else np.frombuffer(replies.pop(), dtype=float)
+        self._send(_TICK, items)
+        self._in_flight = True
+
+    def collect(self) -> np.ndarray:
+        """The torques of the tick last sent (waiting for them)."""
+        self._collect_in_flight()
+        if self._torques is None:
+            raise RuntimeError("no controller tick was sent to collect")
+        tau, self._torques = self._torques, None
+        return tau
+
+    def _collect_in_flight(self) -> None:
+        if not self._in_flight:
+            return
+        self._in_flight = False
+        replies = self._receive_replies()  # [status messages if any] (+ the torques)
+        self._torques = self._tau.copy() if self._shared_state else np.frombuffer(replies.pop(), dtype=float)
         for channel, data in replies[0] if replies else ():
             self._publish(channel, data)
-        return tau
 
     def receive(self, kind: str, data: bytes) -> None:
         if kind not in MESSAGE_KINDS:
@@ -124,18 +147,22 @@ class ControllerProcess:
     @property
     def status(self) -> ControllerStatus:
         """As of the last tick (without the tick times: see timings)."""
-        return self._call(_STATUS, [])[0]
+        self._collect_in_flight()
+        self._send(_STATUS, [])
+        return self._receive_replies()[0]
 
     def timings(self) -> dict:
-        return self._call(_TIMINGS, [])[0]
+        self._collect_in_flight()
+        self._send(_TIMINGS, [])
+        return self._receive_replies()[0]
 
     def close(self) -> None:
         self._closer()
 
     # --- the handover ------------------------------------------------------------
-    def _call(self, command: float, items: list) -> list:
-        """Hands the child a request (the shared block's header and ``items``
-        over the connection); returns the items it sends back."""
+    def _send(self, command: float, items: list) -> None:
+        """Hands the child a request: the shared block's header, and ``items``
+        over the connection."""
         if not self._closer.alive:
             raise RuntimeError("the balance controller's process was closed; build the sim again")
         if not self._started:
@@ -157,6 +184,11 @@ class ControllerProcess:
                 os.write(self._wake, b"w")
         except OSError:
             raise RuntimeError(self._ended()) from None
+
+    def _receive_replies(self) -> list:
+        """Waits for the child's answer to the last request: the items it
+        sends back."""
+        buf = self._buf
         if not _watch(buf, _REPLIES, self._sent - 1.0, _SIM_SPIN):
             while buf[_REPLIES] != self._sent:
                 time.sleep(2e-4)

@@ -1,11 +1,11 @@
 """The balance controller in the sim Diagram.
 
 A LeafSystem with the robot's state in and torques out, ticking at the
-controller's period. The controller itself (controller.py) runs either in
-the sim's own process or, by default, in a process of its own
-(controller_process.py): there the plant and the controller each keep one
-core and its caches, and the sim waits for every tick's torques, so the
-two give the same motion step for step.
+controller's period. Each tick's torques apply the robot's control delay
+(one plant step) after the state they answer. The controller itself
+(controller.py) runs either in the sim's own process or, by default, in a
+process of its own (controller_process.py), where it computes while the
+plant takes that step; the motion is the same either way.
 """
 
 from __future__ import annotations
@@ -28,7 +28,10 @@ class WholeBodyController(LeafSystem):
 
     ``own_process`` runs the controller in a child process (see
     controller_process.py); ``core`` is then None and ``status`` and
-    ``timings()`` ask the child."""
+    ``timings()`` ask the child. The robot's ``balance.control_delay``
+    applies each tick's torques that long after the state they answer, as a
+    real robot's controller answers after its sensors: in its own process the
+    controller computes meanwhile, while the plant takes its next step."""
 
     def __init__(
         self,
@@ -42,6 +45,7 @@ class WholeBodyController(LeafSystem):
         own_process: bool = True,
     ):
         super().__init__()
+        period, delay = robot.balance.control_period, robot.balance.control_delay
         publish = handle.publish if handle is not None else None
         options = dict(solver=solver, equality_first=equality_first, start_tolerance=start_tolerance)
         self.core: BalanceController | None = None
@@ -52,7 +56,13 @@ class WholeBodyController(LeafSystem):
         nx = 13 + 2 * len(sim_joints.names)
         self._state = self.DeclareVectorInputPort("state", nx)
         self._tau = self.DeclareDiscreteState(len(sim_joints.actuated))
-        self.DeclarePeriodicDiscreteUpdateEvent(robot.balance.control_period, 0.0, self._tick)
+        if delay == 0.0:
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._tick)
+        else:
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._send)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, delay, self._collect)
+        self._computed: np.ndarray | None = None
+        """In this process, with a delay: the torques computed, not yet applied."""
         self.DeclareStateOutputPort("actuation", self._tau)
         if handle is not None:
             channels = robot.channels
@@ -78,4 +88,22 @@ class WholeBodyController(LeafSystem):
     def _tick(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
         tau = self._runner.tick(context.get_time(), self._state.Eval(context))
         discrete_state.get_mutable_vector(self._tau).SetFromVector(np.asarray(tau))
+        return EventStatus.Succeeded()
+
+    def _send(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
+        """With a delay: the tick starts from this state (the torques held)."""
+        if self.core is None:
+            self._runner.send(context.get_time(), self._state.Eval(context))
+        else:
+            self._computed = self.core.tick(context.get_time(), self._state.Eval(context)).copy()
+        return EventStatus.Succeeded()
+
+    def _collect(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
+        """With a delay: the tick's torques apply from now."""
+        if self.core is None:
+            tau = self._runner.collect()
+        else:
+            tau, self._computed = self._computed, None
+        if tau is not None:  # (None: the sim started between a tick and its torques)
+            discrete_state.get_mutable_vector(self._tau).SetFromVector(np.asarray(tau))
         return EventStatus.Succeeded()
