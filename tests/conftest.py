@@ -1,9 +1,11 @@
 """Shared fixtures: reference data, the IK solver and standing posture, the
-LCM sandbox, an isolated HOME."""
+LCM sandbox, an isolated HOME, and no controller process left behind."""
 
 from __future__ import annotations
 
+import gc
 import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -61,3 +63,17 @@ def isolated_home(tmp_path_factory, monkeypatch):
         path.mkdir(mode=0o700)
         monkeypatch.setenv(var, str(path))
     return home
+
+
+@pytest.fixture(autouse=True)
+def controller_processes_end_with_their_test():
+    """A sim on an LCM handle is never garbage: the handle's subscription
+    callbacks hold its systems, and the handle is not one the collector can
+    look into. So each balance controller's process a test started (150 MB
+    each) is closed when the test ends."""
+    yield
+    module = sys.modules.get("drake_director.control.controller_process")
+    if module is not None:
+        for obj in gc.get_objects():
+            if isinstance(obj, module.ControllerProcess):
+                obj.close()

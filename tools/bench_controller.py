@@ -81,6 +81,7 @@ def reach() -> float:
     run.send_plan(1, names, [0.0, 2.0], [q0, [-0.1, -0.5, 1.0, 1.0]])
     rtf = timed_advance(run.simulator, 3.0)
     run.lcm.handle_timeout(0)
+    run.sim.controller.close()  # (the LCM handle keeps the sim alive)
     return rtf
 
 
@@ -98,6 +99,7 @@ def walking() -> float:
     run.advance(0.5)
     if run.plan_status.last.status != plan_status_t.SUCCEEDED:
         raise SystemExit(f"bench_controller: the walk did not succeed: {run.plan_status.last.reason}")
+    run.sim.controller.close()
     return rtf
 
 

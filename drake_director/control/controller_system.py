@@ -10,6 +10,8 @@ plant takes that step; the motion is the same either way.
 
 from __future__ import annotations
 
+import weakref
+
 import lcm
 import numpy as np
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
@@ -19,6 +21,12 @@ from drake_director.control.controller_process import ControllerProcess
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
 from drake_director.robot_config import RobotConfig
+
+
+def _deliver(receive: weakref.WeakMethod, kind: str, data: bytes) -> None:
+    method = receive()
+    if method is not None:  # (a message after its sim is gone: dropped)
+        method(kind, data)
 
 
 class WholeBodyController(LeafSystem):
@@ -65,10 +73,13 @@ class WholeBodyController(LeafSystem):
         """In this process, with a delay: the torques computed, not yet applied."""
         self.DeclareStateOutputPort("actuation", self._tau)
         if handle is not None:
+            # The handle outlives this system and would keep it (and the
+            # controller's process) alive through a strong reference.
+            receive = weakref.WeakMethod(self._runner.receive)
             channels = robot.channels
             for kind, channel in (("plan", channels.plan), ("stop", channels.stop),
                                   ("footsteps", channels.footsteps), ("gripper", channels.gripper)):
-                subscribe(handle, channel, lambda data, kind=kind: self._runner.receive(kind, data))
+                subscribe(handle, channel, lambda data, kind=kind: _deliver(receive, kind, data))
 
     @property
     def status(self) -> ControllerStatus:
