@@ -77,8 +77,10 @@ def test_its_own_process_moves_the_robot_as_in_the_sims(delay, monkeypatch):
 
 def test_it_answers_for_the_controller_and_ends_with_the_sim():
     run = InProcessSim(scenario="empty", base="floating")
-    run.advance(0.2)
     controller = run.sim.controller
+    controller.wait_until_started()
+    assert controller.timings()["calls"] == 0
+    run.advance(0.2)
     assert controller.core is None
     timings = controller.timings()
     assert len(timings["tick_ms"]) == 100 and timings["calls"] == 100  # t = 0 to 0.198 s

@@ -13,7 +13,10 @@ standing each, so the default is chosen by data.
 Reach and walking run with the sim's LCM interface publishing state and
 status over memq://, as `drake-director sim` does; as in the product,
 nothing decodes the state messages in the sim's thread, and the balance
-controller runs in a process of its own (control/controller_process.py).
+controller runs in a process of its own (control/controller_process.py),
+its torques applying one plant step after the state they answer (the
+robot's control delay). That process's start (about a second, once per
+sim) is timed apart from the closed loop, as controller_start_s.
 Prints one JSON object as its last line.
 """
 
@@ -58,18 +61,22 @@ def plant_alone() -> float:
 
 
 def standing(solver: str = "proxqp", seconds: float = 10.0,
-             equality_first: bool = True) -> tuple[float, list[float], list[float], float]:
-    """Real-time factor, solve times, tick times and the share of solves
-    the equality-constrained minimizer answered."""
+             equality_first: bool = True) -> tuple[float, list[float], list[float], float, float]:
+    """Real-time factor, solve times, tick times, the share of solves the
+    equality-constrained minimizer answered, and the seconds from building
+    the sim to a controller ready to tick."""
+    start = time.perf_counter()
     sim = build_sim(load_scenario("empty", base="floating"), None, qp_solver=solver,
                     qp_equality_first=equality_first)
     simulator = Simulator(sim.diagram)
     simulator.Initialize()
+    sim.controller.wait_until_started()  # once per sim: timed apart, as controller_start_s
+    start_s = time.perf_counter() - start
     rtf = timed_advance(simulator, seconds)
     timings = sim.controller.timings()
     share = timings["shortcuts"] / timings["calls"] if equality_first else 0.0
     sim.controller.close()
-    return rtf, timings["solve_ms"], timings["tick_ms"], share
+    return rtf, timings["solve_ms"], timings["tick_ms"], share, start_s
 
 
 def reach() -> float:
@@ -113,11 +120,12 @@ def main() -> int:
     # host's speed drifts over a run, so each case's median sees the same
     # mix of fast and slow moments, and the standing-to-plant ratio is taken
     # per round (paired) before its median.
-    plant, stand, reach_runs, walk_runs, solve, tick, shares = [], [], [], [], [], [], []
+    plant, stand, reach_runs, walk_runs, solve, tick, shares, startup = [], [], [], [], [], [], [], []
     for _ in range(RUNS):
         plant.append(plant_alone())
-        rtf, s, t, share = standing()
+        rtf, s, t, share, start_s = standing()
         stand.append(rtf)
+        startup.append(start_s)
         solve.append(s)
         tick.append(t)
         shares.append(share)
@@ -127,7 +135,7 @@ def main() -> int:
     tick = np.concatenate(tick)
     backends = {}
     for name in SOLVERS:
-        _, s, _, _ = standing(name, 2.0, equality_first=False)
+        _, s, _, _, _ = standing(name, 2.0, equality_first=False)
         backends[name] = round(float(np.median(s)), 3)
     out = {}
     noise = {}
@@ -142,6 +150,7 @@ def main() -> int:
     out["qp_tick_p50_ms"] = round(float(np.percentile(tick, 50)), 3)
     out["qp_tick_p95_ms"] = round(float(np.percentile(tick, 95)), 3)
     out["qp_equality_only_share"] = round(float(np.mean(shares)), 3)
+    out["controller_start_s"] = round(statistics.median(startup), 3)
     out["solver_p50_ms"] = backends
     out["noise_pct"] = noise
     out["control_period_s"] = 0.002

@@ -159,19 +159,25 @@ class ControllerProcess:
     def close(self) -> None:
         self._closer()
 
+    def wait_until_started(self) -> None:
+        """Returns once the child has built its controller (the first tick
+        waits for this anyway); raises if it could not."""
+        if self._started:
+            return
+        self._started = True
+        if not self._conn.poll(START_TIMEOUT):
+            raise RuntimeError(f"the balance controller's process did not start within {START_TIMEOUT:.0f} s")
+        ready = self._recv()
+        if ready != "ready":
+            raise RuntimeError(f"the balance controller's process did not start: {ready}")
+
     # --- the handover ------------------------------------------------------------
     def _send(self, command: float, items: list) -> None:
         """Hands the child a request: the shared block's header, and ``items``
         over the connection."""
         if not self._closer.alive:
             raise RuntimeError("the balance controller's process was closed; build the sim again")
-        if not self._started:
-            self._started = True
-            if not self._conn.poll(START_TIMEOUT):
-                raise RuntimeError(f"the balance controller's process did not start within {START_TIMEOUT:.0f} s")
-            ready = self._recv()
-            if ready != "ready":
-                raise RuntimeError(f"the balance controller's process did not start: {ready}")
+        self.wait_until_started()
         buf = self._buf
         buf[_COMMAND] = command
         buf[_ITEMS_IN] = len(items)

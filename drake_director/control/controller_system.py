@@ -90,6 +90,12 @@ class WholeBodyController(LeafSystem):
         """See BalanceController.timings."""
         return self._runner.timings()
 
+    def wait_until_started(self) -> None:
+        """Returns once the controller is ready to tick (its process, if it
+        has one, takes about a second to start; the first tick waits too)."""
+        if self.core is None:
+            self._runner.wait_until_started()
+
     def close(self) -> None:
         """Ends the controller's process, if it has one (it also ends when
         this system is garbage collected, or with the sim's process)."""
