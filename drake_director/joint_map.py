@@ -41,6 +41,15 @@ class JointMap:
     def index(self) -> dict[str, int]:
         return {n: i for i, n in enumerate(self.names)}
 
+    @property
+    def num_positions(self) -> int:
+        """The instance's positions: the base's 7 (if floating), one per joint."""
+        return (7 if self.floating_base else 0) + len(self.names)
+
+    @property
+    def num_velocities(self) -> int:
+        return (6 if self.floating_base else 0) + len(self.names)
+
     def clamp(self, q: np.ndarray) -> np.ndarray:
         return np.clip(q, self.lower, self.upper)
 

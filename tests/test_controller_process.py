@@ -98,7 +98,7 @@ def test_a_controller_that_cannot_start_says_why():
     process = ControllerProcess(load_robot_config(run.scenario.robot_path()), run.sim.joints, None,
                                 solver="no_such_solver")
     with pytest.raises(RuntimeError, match="did not start: .*no_such_solver"):
-        process.tick(0.0, np.zeros(13 + 2 * len(run.sim.joints.names)))
+        process.tick(0.0, np.zeros(run.sim.joints.num_positions + run.sim.joints.num_velocities))
     process.close()
 
 

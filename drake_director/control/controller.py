@@ -102,7 +102,7 @@ class BalanceController:
         self._ctrl = self.qp.joints
         self._publish = publish
         self._start_tolerance = start_tolerance
-        nq, nv = 7 + len(sim_joints.names), 6 + len(sim_joints.names)
+        nq, nv = sim_joints.num_positions, sim_joints.num_velocities
         self._nq = nq
         self.state_size = nq + nv
         nu = len(sim_joints.actuated)

@@ -80,7 +80,7 @@ class ControllerProcess:
     def __init__(self, robot: RobotConfig, sim_joints: JointMap, publish: Publish | None, *,
                  shared_state: bool = ORDERED_STORES, **options):
         from drake_director.child_process import start_child  # a fresh interpreter: no threads inherited
-        nx, nu = 13 + 2 * len(sim_joints.names), len(sim_joints.actuated)
+        nx, nu = sim_joints.num_positions + sim_joints.num_velocities, len(sim_joints.actuated)
         size = _HEADER + nx + nu
         wake_r, self._wake = os.pipe()
         with tempfile.TemporaryFile(dir="/dev/shm" if os.path.isdir("/dev/shm") else None) as file:

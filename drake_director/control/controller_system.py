@@ -61,7 +61,7 @@ class WholeBodyController(LeafSystem):
             self._runner = ControllerProcess(robot, sim_joints, publish, **options)
         else:
             self._runner = self.core = BalanceController(robot, sim_joints, publish, **options)
-        nx = 13 + 2 * len(sim_joints.names)
+        nx = sim_joints.num_positions + sim_joints.num_velocities
         self._state = self.DeclareVectorInputPort("state", nx)
         self._tau = self.DeclareDiscreteState(len(sim_joints.actuated))
         if delay == 0.0:
