@@ -1,5 +1,7 @@
 """The controller's QP solvers: the equality-constrained shortcut is exact
-when no inequality is active and hands over to the QP solver otherwise."""
+when no inequality is active, or only lower bounds of the diagonal
+variables (held there, an active-set step), and hands over to the QP
+solver otherwise."""
 
 import numpy as np
 import pytest
@@ -49,13 +51,28 @@ def test_with_no_inequality_active_the_equality_minimizer_is_the_answer():
     np.testing.assert_allclose(s.inner.solve(d), x, atol=1e-3)
 
 
-@pytest.mark.parametrize("active", ["bound", "inequality"])
+def test_a_diagonal_variable_below_its_lower_bound_is_held_there_exactly():
+    d = problem(1)
+    x_eq = equality_minimizer(d)
+    d.lb = d.lb.copy()
+    d.lb[-1] = x_eq[-1] + 0.5  # the last diagonal variable must not go below its free optimum + 0.5
+    s = solver()
+    x = s.solve(d)
+    assert s.shortcuts == 1 and s.calls == 1
+    assert x[-1] == d.lb[-1]
+    np.testing.assert_allclose(d.A @ x, d.b, atol=1e-9)
+    np.testing.assert_allclose(x, s.inner.solve(d), atol=1e-3)  # the QP solver's answer
+    cost = lambda y: 0.5 * y @ d.H @ y + d.g @ y  # noqa: E731
+    assert cost(x) > cost(x_eq)
+
+
+@pytest.mark.parametrize("active", ["upper bound", "inequality"])
 def test_an_active_constraint_hands_the_problem_to_the_qp_solver(active):
     d = problem(1)
     x_eq = equality_minimizer(d)
-    if active == "bound":  # the last diagonal variable must not go below its free optimum + 0.5
-        d.lb = d.lb.copy()
-        d.lb[-1] = x_eq[-1] + 0.5
+    if active == "upper bound":  # the last diagonal variable must stay 0.5 below its free optimum
+        d.ub = d.ub.copy()
+        d.ub[-1] = x_eq[-1] - 0.5
     else:
         d.u = d.u.copy()
         d.u[0] = (d.C @ x_eq)[0] - 0.5
@@ -63,8 +80,8 @@ def test_an_active_constraint_hands_the_problem_to_the_qp_solver(active):
     x = s.solve(d)
     assert s.shortcuts == 0 and s.calls == 1
     np.testing.assert_allclose(d.A @ x, d.b, atol=1e-3)
-    if active == "bound":
-        assert x[-1] == pytest.approx(d.lb[-1], abs=1e-3)
+    if active == "upper bound":
+        assert x[-1] == pytest.approx(d.ub[-1], abs=1e-3)
     else:
         assert (d.C @ x)[0] == pytest.approx(d.u[0], abs=1e-3)
     # The constraint costs something: the free minimizer, which breaks it, is cheaper.
@@ -92,8 +109,8 @@ def test_dependent_equalities_fall_back_rather_than_guess():
 def test_after_a_miss_the_shortcut_waits_before_it_is_tried_again():
     free = problem(4)
     bound = problem(4)
-    bound.lb = bound.lb.copy()
-    bound.lb[-1] = equality_minimizer(free)[-1] + 0.5
+    bound.ub = bound.ub.copy()
+    bound.ub[-1] = equality_minimizer(free)[-1] - 0.5
     s = make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN, n_coupled=N_COUPLED)
     s.solve(bound)  # a miss
     for _ in range(8):  # the default wait: the QP solver answers, and answers right
@@ -123,3 +140,27 @@ def test_a_hessian_without_the_promised_structure_is_refused():
     full = make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN)
     np.testing.assert_allclose(full.solve(d), equality_minimizer(d), atol=1e-9)
     assert full.shortcuts == 1
+
+
+def test_held_weights_give_the_qp_solution_or_hand_over():
+    """Pyramid-like weights (lower bound 0) in random problems: whenever the
+    shortcut answers, holding some weights at zero, its answer is the QP's
+    solution; when holding them would not be optimal it hands over."""
+    held_answers = handed_over = 0
+    for seed in range(200):
+        d = problem(100 + seed)
+        d.lb = np.concatenate([np.full(N_COUPLED, -1e3), np.zeros(N_DIAG)])
+        free = equality_minimizer(d)
+        if free[N_COUPLED:].min() >= 0.0:
+            continue  # nothing to hold
+        s = solver()
+        x = s.solve(d)
+        reference = make_qp_solver("proxqp", N_COUPLED + N_DIAG, N_EQ, N_IN, equality_first=False)
+        np.testing.assert_allclose(x, reference.solve(d), atol=2e-3)
+        if s.shortcuts:
+            held_answers += 1
+            assert np.all(x[N_COUPLED:] >= 0.0) and np.any(x[N_COUPLED:] == 0.0)
+            np.testing.assert_allclose(d.A @ x, d.b, atol=1e-9)
+        else:
+            handed_over += 1
+    assert held_answers > 20 and handed_over > 0, (held_answers, handed_over)

@@ -130,13 +130,23 @@ class EqualityFirst:
     no cost coupling to the others (the controller's pyramid weights, which
     carry only regularization), so they are eliminated in closed form.
 
+    When that minimizer breaks only lower bounds of the diagonal variables
+    (pyramid weights that would pull: the centre of pressure near a foot's
+    edge), those are held at their bounds and the reduced problem solved
+    again, up to ``active_set_steps`` times: the result is the QP's exact
+    solution if it keeps every constraint and the held bounds' multipliers
+    are not negative (the KKT conditions for that active set), else
+    ``inner`` solves.
+
     Constraints stay active for long runs of ticks (a foot's edge carrying
     the robot through a step), so after a miss the shortcut waits
     ``retry_after`` ticks before it is tried again.
     """
 
-    def __init__(self, inner, n_coupled: int, tolerance: float = 1e-9, retry_after: int = 8):
+    def __init__(self, inner, n_coupled: int, tolerance: float = 1e-9, retry_after: int = 8,
+                 active_set_steps: int = 2):
         self.name = inner.name
+        self._active_set_steps = active_set_steps
         self.inner = inner
         self._k = n_coupled
         self._tolerance = tolerance
@@ -152,14 +162,34 @@ class EqualityFirst:
         if self._wait > 0:
             self._wait -= 1
             return self.inner.solve(d)
-        x = self._equality_minimizer(d)
-        if x is not None and self._feasible(x, d):
-            self.shortcuts += 1
-            return x
+        held = None
+        for _ in range(1 + self._active_set_steps):
+            x = self._equality_minimizer(d, held)
+            if x is None:
+                break
+            if self._feasible(x, d):
+                if held is None or self._held_multipliers_hold(x, d, held):
+                    self.shortcuts += 1
+                    return x
+                break
+            # Only pyramid weights below their bounds: hold those there and try again.
+            low = x[self._k:] < d.lb[self._k:] - self._tolerance
+            if not low.any() or not self._feasible(x, d, but_diagonal_lower=True):
+                break
+            held = low if held is None else held | low
         self._wait = self._retry_after
         return self.inner.solve(d)
 
-    def _equality_minimizer(self, d: QpData) -> np.ndarray | None:
+    def _held_multipliers_hold(self, x: np.ndarray, d: QpData, held: np.ndarray) -> bool:
+        """The held lower bounds' multipliers, D z + g_z + A_z' lam, are not
+        negative: moving a held weight up would not lower the cost."""
+        k = self._k
+        mu = d.H.diagonal()[k:][held] * x[k:][held] + d.g[k:][held] + d.A[:, k:][:, held].T @ self._lam
+        return bool(mu.min() >= -self._tolerance * max(1.0, np.abs(mu).max()))
+
+    def _equality_minimizer(self, d: QpData, held: np.ndarray | None = None) -> np.ndarray | None:
+        """The minimizer subject to A x = b alone, with the diagonal variables
+        marked in ``held`` fixed at their lower bounds."""
         # (Few numpy calls, method forms: inside the control loop each call's
         # overhead, not its arithmetic, is what costs.)
         k, m = self._k, d.A.shape[0]
@@ -169,6 +199,13 @@ class EqualityFirst:
         # With x = [y; z], H = blockdiag(H_y, D): z = -(g_z + A_z' lam) / D,
         # which leaves [[H_y, A_y'], [A_y, -A_z D^-1 A_z']] [y; lam] = [-g_y; b + A_z D^-1 g_z].
         A_y, A_z, g_z = d.A[:, :k], d.A[:, k:], d.g[k:]
+        if held is not None:  # a held variable's column moves to the right-hand side
+            free = ~held
+            z_held = d.lb[k:][held]
+            b = d.b - A_z[:, held] @ z_held
+            A_z, g_z, diag = A_z[:, free], g_z[free], diag[free]
+        else:
+            b = d.b
         A_zD = A_z / diag
         K = self._K
         if K is None:  # the structure is the caller's problem's, not its numbers': check it once
@@ -184,23 +221,30 @@ class EqualityFirst:
         np.matmul(A_zD, -A_z.T, out=K[k:, k:])
         rhs = self._rhs
         np.negative(d.g[:k], out=rhs[:k])
-        np.add(d.b, A_zD @ g_z, out=rhs[k:])
+        np.add(b, A_zD @ g_z, out=rhs[k:])
         _, _, w, info = _dgesv(K, rhs, overwrite_a=True)
         if info != 0:  # singular: A without full row rank; let the solver decide
             return None
         x = np.empty(d.H.shape[0])
         x[:k] = w[:k]
-        np.divide(-(g_z + A_z.T @ w[k:]), diag, out=x[k:])
+        self._lam = w[k:]
+        if held is None:
+            np.divide(-(g_z + A_z.T @ w[k:]), diag, out=x[k:])
+        else:
+            x[k:][free] = -(g_z + A_z.T @ w[k:]) / diag
+            x[k:][held] = z_held
         return x
 
-    def _feasible(self, x: np.ndarray, d: QpData) -> bool:
+    def _feasible(self, x: np.ndarray, d: QpData, but_diagonal_lower: bool = False) -> bool:
         """Within tolerance of every bound and inequality. (A NaN in x fails:
         numpy's min passes it on, and x's own bounds come first. A x = b
         needs no check: LU with pivoting leaves a small residual however
-        ill-conditioned the system, and an exactly singular one is caught.)"""
+        ill-conditioned the system, and an exactly singular one is caught.)
+        ``but_diagonal_lower``: all but the diagonal variables' lower bounds."""
         tol = self._tolerance
         Cx = d.C @ x
-        return bool(min((x - d.lb).min(), (d.ub - x).min(), (Cx - d.l).min(), (d.u - Cx).min()) >= -tol)
+        lower = (x[:self._k] - d.lb[:self._k]) if but_diagonal_lower else (x - d.lb)
+        return bool(min(lower.min(), (d.ub - x).min(), (Cx - d.l).min(), (d.u - Cx).min()) >= -tol)
 
 
 SOLVERS = ("proxqp", "osqp", "daqp")
