@@ -33,6 +33,16 @@ def start_child(target: str, *args, name: str = "", fds: tuple[int, ...] = ()) -
     return proc, conn
 
 
+def end_child(proc: subprocess.Popen, timeout: float = 5.0) -> int:
+    """Waits for a child told to stop (or whose connection closed) to exit,
+    killing it after ``timeout`` seconds; returns its exit code."""
+    try:
+        return proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return proc.wait()
+
+
 def _main(argv: list[str]) -> int:
     target, fd = argv[0], int(argv[1])
     module, function = target.split(":")
@@ -48,4 +58,4 @@ if __name__ == "__main__":
     sys.exit(_main(sys.argv[1:]))
 
 
-__all__ = ["start_child"]
+__all__ = ["end_child", "start_child"]

@@ -67,10 +67,10 @@ def isolated_home(tmp_path_factory, monkeypatch):
 
 @pytest.fixture(autouse=True)
 def controller_processes_end_with_their_test():
-    """A sim on an LCM handle is never garbage: the handle's subscription
-    callbacks hold its systems, and the handle is not one the collector can
-    look into. So each balance controller's process a test started (150 MB
-    each) is closed when the test ends."""
+    """A sim is never garbage: Drake's C++ side holds its Python systems'
+    event callbacks, which the collector cannot see. So each balance
+    controller's process a test started (150 MB each) is closed when the
+    test ends."""
     yield
     module = sys.modules.get("drake_director.control.controller_process")
     if module is not None:

@@ -27,7 +27,7 @@ def robot():
 @pytest.fixture
 def robot_inline():
     """The controller in the test's process, to look inside it (it moves the
-    robot exactly as in its own process: test_controller_process.py)."""
+    robot as in its own process: test_controller_process.py)."""
     return InProcessSim(scenario="empty", base="floating", controller_process=False)
 
 

@@ -58,20 +58,22 @@ def assert_walked_to(run, soles0, pelvis0, steps, status):
     assert xy[2] > 0.8
 
 
-@pytest.fixture
-def robot():
-    run = InProcessSim(scenario="empty", base="floating")
+def standing_robot(controller_process: bool = True) -> InProcessSim:
+    run = InProcessSim(scenario="empty", base="floating", controller_process=controller_process)
     run.advance(0.5)
     return run
+
+
+@pytest.fixture
+def robot():
+    return standing_robot()
 
 
 @pytest.fixture
 def robot_inline():
     """The controller in the test's process, to look inside it (it moves the
-    robot exactly as in its own process: test_controller_process.py)."""
-    run = InProcessSim(scenario="empty", base="floating", controller_process=False)
-    run.advance(0.5)
-    return run
+    robot as in its own process: test_controller_process.py)."""
+    return standing_robot(controller_process=False)
 
 
 def test_walks_six_steps_one_and_a_half_metres_forward(robot):
@@ -110,6 +112,10 @@ def test_in_single_support_only_the_stance_foot_carries_the_robot(robot_inline):
     # Back on both feet, both carry weight again.
     forces = controller.qp.solve(controller._refs).contact_forces
     assert forces["left"][2].sum() > 0.2 * weight and forces["right"][2].sum() > 0.2 * weight
+    # The benchmark's counts cover every stance's solver, single support too.
+    timings = robot.sim.controller.timings()
+    assert timings["calls"] == len(timings["tick_ms"]) + 2  # (+ the two solves above)
+    assert 0 < timings["shortcuts"] <= timings["calls"]
 
 
 def test_the_interpolated_body_references_are_the_zmp_plan(robot_inline):

@@ -88,7 +88,7 @@ def reach() -> float:
     run.send_plan(1, names, [0.0, 2.0], [q0, [-0.1, -0.5, 1.0, 1.0]])
     rtf = timed_advance(run.simulator, 3.0)
     run.lcm.handle_timeout(0)
-    run.sim.controller.close()  # (the LCM handle keeps the sim alive)
+    run.sim.controller.close()  # (a sim is never garbage: see WholeBodyController.close)
     return rtf
 
 

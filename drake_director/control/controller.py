@@ -412,10 +412,12 @@ class BalanceController:
 
     def timings(self) -> dict:
         """Wall times of every QP tick and solver call [ms], and how many
-        solves the equality-constrained shortcut answered (for benchmarks)."""
-        solver = self.qp.solver
+        solves (of every stance) the equality-constrained shortcut answered
+        (for benchmarks; 0 of 0 with the shortcut off)."""
+        solvers = self.qp.solvers
         return {"tick_ms": list(self.status.tick_ms), "solve_ms": list(self.qp.solve_ms),
-                "shortcuts": getattr(solver, "shortcuts", 0), "calls": getattr(solver, "calls", 0)}
+                "shortcuts": sum(getattr(s, "shortcuts", 0) for s in solvers),
+                "calls": sum(getattr(s, "calls", 0) for s in solvers)}
 
     def _integrate(self, joints, q_ref: np.ndarray, q_joints: np.ndarray) -> None:
         """The plan joints' integral action (anti-windup by its limit)."""

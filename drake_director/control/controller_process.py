@@ -19,8 +19,8 @@ byte to wake it. Commands in, status messages out and answers to questions
 go over child_process's connection, read only when the shared block says
 there are some. Sharing the state needs stores seen in program order
 (x86); elsewhere the state and torques go over the connection too.
-The child ends when the pipe closes: with this object, or with the sim's
-process.
+The child ends when the pipe closes: on ``close``, or with the sim's
+process (a sim is never garbage: see WholeBodyController.close).
 """
 
 from __future__ import annotations
@@ -122,11 +122,10 @@ class ControllerProcess:
         self._send(_TICK, items)
         self._in_flight = True
 
-    def collect(self) -> np.ndarray:
-        """The torques of the tick last sent (waiting for them)."""
+    def collect(self) -> np.ndarray | None:
+        """The torques of the tick last sent, waiting for them (None: none
+        was sent since the last collect)."""
         self._collect_in_flight()
-        if self._torques is None:
-            raise RuntimeError("no controller tick was sent to collect")
         tau, self._torques = self._torques, None
         return tau
 
@@ -221,13 +220,10 @@ class ControllerProcess:
 
 
 def _close(proc: subprocess.Popen, conn, wake: int) -> None:
+    from drake_director.child_process import end_child
     os.close(wake)  # the child's pipe ends: it exits
     conn.close()
-    try:
-        proc.wait(timeout=5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
+    end_child(proc)
 
 
 def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, options: dict, shared_state: bool,

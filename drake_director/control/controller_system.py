@@ -10,8 +10,6 @@ plant takes that step; the motion is the same either way.
 
 from __future__ import annotations
 
-import weakref
-
 import lcm
 import numpy as np
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
@@ -21,12 +19,6 @@ from drake_director.control.controller_process import ControllerProcess
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
 from drake_director.robot_config import RobotConfig
-
-
-def _deliver(receive: weakref.WeakMethod, kind: str, data: bytes) -> None:
-    method = receive()
-    if method is not None:  # (a message after its sim is gone: dropped)
-        method(kind, data)
 
 
 class WholeBodyController(LeafSystem):
@@ -73,13 +65,10 @@ class WholeBodyController(LeafSystem):
         """In this process, with a delay: the torques computed, not yet applied."""
         self.DeclareStateOutputPort("actuation", self._tau)
         if handle is not None:
-            # The handle outlives this system and would keep it (and the
-            # controller's process) alive through a strong reference.
-            receive = weakref.WeakMethod(self._runner.receive)
             channels = robot.channels
             for kind, channel in (("plan", channels.plan), ("stop", channels.stop),
                                   ("footsteps", channels.footsteps), ("gripper", channels.gripper)):
-                subscribe(handle, channel, lambda data, kind=kind: _deliver(receive, kind, data))
+                subscribe(handle, channel, lambda data, kind=kind: self._runner.receive(kind, data))
 
     @property
     def status(self) -> ControllerStatus:
@@ -97,8 +86,10 @@ class WholeBodyController(LeafSystem):
             self._runner.wait_until_started()
 
     def close(self) -> None:
-        """Ends the controller's process, if it has one (it also ends when
-        this system is garbage collected, or with the sim's process)."""
+        """Ends the controller's process, if it has one; otherwise it ends
+        with the sim's process. (A Diagram of Python systems is never
+        garbage: Drake's C++ side holds their event callbacks, which the
+        collector cannot see.)"""
         if self.core is None:
             self._runner.close()
 
@@ -121,6 +112,6 @@ class WholeBodyController(LeafSystem):
             tau = self._runner.collect()
         else:
             tau, self._computed = self._computed, None
-        if tau is not None:  # (None: the sim started between a tick and its torques)
+        if tau is not None:  # (None: the sim started between a tick and its torques; hold them)
             discrete_state.get_mutable_vector(self._tau).SetFromVector(np.asarray(tau))
         return EventStatus.Succeeded()

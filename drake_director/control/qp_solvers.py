@@ -164,11 +164,11 @@ class EqualityFirst:
             return self.inner.solve(d)
         held = None
         for _ in range(1 + self._active_set_steps):
-            x = self._equality_minimizer(d, held)
+            x, lam = self._equality_minimizer(d, held)
             if x is None:
                 break
             if self._feasible(x, d):
-                if held is None or self._held_multipliers_hold(x, d, held):
+                if held is None or self._held_multipliers_hold(x, lam, d, held):
                     self.shortcuts += 1
                     return x
                 break
@@ -180,22 +180,24 @@ class EqualityFirst:
         self._wait = self._retry_after
         return self.inner.solve(d)
 
-    def _held_multipliers_hold(self, x: np.ndarray, d: QpData, held: np.ndarray) -> bool:
+    def _held_multipliers_hold(self, x: np.ndarray, lam: np.ndarray, d: QpData, held: np.ndarray) -> bool:
         """The held lower bounds' multipliers, D z + g_z + A_z' lam, are not
         negative: moving a held weight up would not lower the cost."""
         k = self._k
-        mu = d.H.diagonal()[k:][held] * x[k:][held] + d.g[k:][held] + d.A[:, k:][:, held].T @ self._lam
+        mu = d.H.diagonal()[k:][held] * x[k:][held] + d.g[k:][held] + d.A[:, k:][:, held].T @ lam
         return bool(mu.min() >= -self._tolerance * max(1.0, np.abs(mu).max()))
 
-    def _equality_minimizer(self, d: QpData, held: np.ndarray | None = None) -> np.ndarray | None:
+    def _equality_minimizer(self, d: QpData, held: np.ndarray | None = None
+                            ) -> tuple[np.ndarray | None, np.ndarray | None]:
         """The minimizer subject to A x = b alone, with the diagonal variables
-        marked in ``held`` fixed at their lower bounds."""
+        marked in ``held`` fixed at their lower bounds, and the equalities'
+        multipliers; (None, None) where there is none to trust."""
         # (Few numpy calls, method forms: inside the control loop each call's
         # overhead, not its arithmetic, is what costs.)
         k, m = self._k, d.A.shape[0]
         diag = d.H.diagonal()[k:]
         if k < d.H.shape[0] and diag.min() <= 0.0:
-            return None
+            return None, None
         # With x = [y; z], H = blockdiag(H_y, D): z = -(g_z + A_z' lam) / D,
         # which leaves [[H_y, A_y'], [A_y, -A_z D^-1 A_z']] [y; lam] = [-g_y; b + A_z D^-1 g_z].
         A_y, A_z, g_z = d.A[:, :k], d.A[:, k:], d.g[k:]
@@ -224,16 +226,15 @@ class EqualityFirst:
         np.add(b, A_zD @ g_z, out=rhs[k:])
         _, _, w, info = _dgesv(K, rhs, overwrite_a=True)
         if info != 0:  # singular: A without full row rank; let the solver decide
-            return None
+            return None, None
         x = np.empty(d.H.shape[0])
         x[:k] = w[:k]
-        self._lam = w[k:]
         if held is None:
             np.divide(-(g_z + A_z.T @ w[k:]), diag, out=x[k:])
         else:
             x[k:][free] = -(g_z + A_z.T @ w[k:]) / diag
             x[k:][held] = z_held
-        return x
+        return x, w[k:]
 
     def _feasible(self, x: np.ndarray, d: QpData, but_diagonal_lower: bool = False) -> bool:
         """Within tolerance of every bound and inequality. (A NaN in x fails:

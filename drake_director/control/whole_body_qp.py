@@ -256,6 +256,11 @@ class WholeBodyQp:
         warm-started from its own last solution)."""
         return self._layout.solver
 
+    @property
+    def solvers(self) -> list:
+        """Every stance's solver so far."""
+        return [layout.solver for layout in self._layouts.values()]
+
     def _layout_for(self, stance: dict[str, bool]) -> _Layout:
         key = tuple(bool(stance.get(side)) for side in self.sides)
         layout = self._layouts.get(key)

@@ -10,7 +10,6 @@ where they are called, for scripts and tests that have no UI to keep alive.
 
 from __future__ import annotations
 
-import subprocess
 import threading
 from typing import Any, Callable
 
@@ -81,12 +80,9 @@ class ProcessCompute:
         return value
 
     def close(self) -> None:
+        from drake_director.child_process import end_child
         self._conn.close()  # the worker's recv ends: it exits
-        try:
-            self._proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            self._proc.kill()
-            self._proc.wait()
+        end_child(self._proc)
 
 
 __all__ = ["ProcessCompute", "inline"]

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import itertools
-import subprocess
 import threading
 import time
 from concurrent.futures import Future
@@ -333,11 +332,8 @@ class ViewProcess:
         self._post(("close",))
         self._queue.close()
         self._threads[0].join(timeout=timeout)
-        try:
-            self._proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self._proc.kill()
-            self._proc.wait()
+        from drake_director.child_process import end_child
+        end_child(self._proc, timeout)
         self._conn.close()
 
 
