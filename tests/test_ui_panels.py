@@ -152,6 +152,46 @@ def test_shortcuts_answer_and_continue(qtbot, panel):
     assert "rejected" in queue.message
 
 
+def test_task_names_show_the_parameters_they_follow(qtbot):
+    from drake_director.ui.task_panel import TaskPanel
+
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    app = App(robot, make_lcm("memq://"), pump=False, request_affordances=False, fitters=False)
+    try:
+        queue = app.load_task_sequence("valve")
+        widget = TaskPanel(app)
+        qtbot.addWidget(widget)
+        tab = widget.queue_tabs["valve"]
+        assert "plan footsteps to valve stance_left" in tab.task_names()
+        assert "close left gripper" in tab.task_names()
+        assert not any("{" in name for name in tab.task_names())
+        queue.context.params.set("hand", "right")  # from the core (any thread): the tree follows
+        qtbot.waitUntil(lambda: "plan footsteps to valve stance_right" in tab.task_names(), timeout=5000)
+        assert "close right gripper" in tab.task_names() and "close left gripper" not in tab.task_names()
+    finally:
+        app.close()
+
+
+def test_long_messages_wrap_and_keep_the_prompt_buttons_on_screen(qtbot, panel):
+    widget, tab, queue = panel
+    widget.resize(900, 600)
+    tab.buttons["continue"].click()
+    qtbot.waitUntil(lambda: tab.accept_button.isEnabled(), timeout=5000)
+    long = "fit of valve failed: nothing in front of the wall looks like a valve; click on either side of it. " * 6
+    for _ in range(3):
+        tab.write(long, error=True)
+    tab.state.setText(f"paused: {long}")
+    tab.prompt.setText(long)
+    qtbot.wait(50)
+    # The window asks for no more than it had, and Accept and Reject stay inside it.
+    assert widget.minimumSizeHint().width() <= 900 and widget.sizeHint().width() <= 900
+    assert widget.width() == 900
+    for button in (tab.accept_button, tab.reject_button):
+        right = button.mapTo(widget, button.rect().bottomRight())
+        assert button.isVisible() and 0 < right.x() < widget.width() and 0 < right.y() < widget.height()
+    assert tab.log.horizontalScrollBar().maximum() == 0  # the log wraps; nothing to scroll sideways
+
+
 def test_the_scene_browser_follows_the_model_and_edits_it(qtbot):
     import threading
 
@@ -231,7 +271,7 @@ def test_clicks_on_the_camera_view_become_the_rays_and_hints_a_fit_uses(qtbot):
     # The fitter's camera model is the clicked frame's: the same ray.
     model = CameraModel.from_message(hints["camera"])
     np.testing.assert_allclose(model.pixel_to_ray(*hints["clicks"][0])[1], direction, atol=1e-9)
-    # A third click starts a new pair; a right click clears; a new frame clears.
+    # A third click starts a new pair; a right click clears.
     qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(10, 10))
     assert len(view.clicks) == 1
     qtbot.mouseClick(view, Qt.MouseButton.RightButton, pos=QPoint(10, 10))
@@ -255,3 +295,58 @@ def test_the_screenshot_tool_writes_the_panels(tmp_path):
     for name in ("task_panel.png", "scene_browser.png", "camera_view.png"):
         data = (tmp_path / name).read_bytes()
         assert data.startswith(b"\x89PNG") and len(data) > 5_000
+
+
+def _frame(camera, utime_s: float, shade: int = 0):
+    import numpy as np
+
+    from drake_director.lcmtypes import image_t
+    from drake_director.sensor_messages import image_message
+
+    pixels = np.full((480, 640, 3), shade, dtype=np.uint8)
+    pixels[:, :, 1] = np.arange(640, dtype=np.uint8)[None, :] // 3
+    return image_message("head_camera", utime_s, camera, pixels, image_t.FORMAT_RGB8)
+
+
+def test_clicks_stay_across_new_frames_until_used_replaced_or_cleared(qtbot):
+    from pydrake.math import RigidTransform, RollPitchYaw
+    from PySide6.QtCore import QPoint, Qt
+
+    from drake_director.perception.camera_model import CameraModel
+    from drake_director.sensor_settings import CameraSettings
+    from drake_director.ui.camera_view import CameraView
+
+    def camera_at(x: float) -> CameraModel:
+        return CameraModel.from_settings(CameraSettings(), RigidTransform(RollPitchYaw(-1.8, 0.0, -1.57),
+                                                                          [x, 0.0, 1.6]))
+    view = CameraView()
+    qtbot.addWidget(view)
+    view.resize(640, 480)
+    view.show()
+    first = _frame(camera_at(0.1), 1.0)
+    view.show_frame(first)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(200, 240))
+    # Frames keep coming at 2 Hz while the operator moves to the other side: the click stays.
+    for k in range(4):
+        view.show_frame(_frame(camera_at(0.1 + 0.0005 * k), 1.5 + 0.5 * k))  # the head sways under a millimetre
+        qtbot.wait(20)
+    assert view.frame.utime == 3_000_000 and not view.held
+    # The square the pair will bracket follows the pointer (left and right: a square, not a sliver).
+    qtbot.mouseMove(view, QPoint(420, 250))
+    lo, hi = view.bracket()
+    assert abs((hi[0] - lo[0]) - 220) < 1.5 and abs((hi[1] - lo[1]) - 220) < 1.5
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(420, 250))
+    hints = view.hints()
+    assert hints["camera"] is first and [tuple(round(x) for x in c) for c in hints["clicks"]] == [(200, 240),
+                                                                                               (420, 250)]
+    # The head turns: the view holds the clicks' frame rather than move them onto another view.
+    turned = _frame(camera_at(0.3), 3.5, shade=90)
+    view.show_frame(turned)
+    assert view.held and view.frame.utime == 3_000_000 and len(view.clicks) == 2
+    # Handed to a fit, the clicks are used: the newest frame shows, the clicks greyed until replaced.
+    used = view.take_hints()
+    assert used["camera"] is first and view.used and not view.held and view.frame is turned
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(100, 100))  # a new pair begins
+    assert len(view.clicks) == 1 and not view.used and view.hints()["camera"] is turned
+    qtbot.mouseClick(view, Qt.MouseButton.RightButton, pos=QPoint(10, 10))
+    assert view.clicks == [] and view.bracket() is None

@@ -17,6 +17,8 @@ import asyncio
 import concurrent.futures
 import dataclasses
 import inspect
+import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, ClassVar
 
@@ -49,6 +51,23 @@ class Template:
 
     def __str__(self) -> str:
         return self.text
+
+
+_PLACEHOLDER = re.compile(r"\{(\w+)\}")
+
+
+def fill_in(text: str, values: Mapping[str, Any]) -> str:
+    """``text`` with each ``{name}`` of a known parameter replaced by its
+    value (numbers as %g), unknown ones left as they are: how a task's name
+    built from ``Param`` or ``Template`` fields reads for the operator
+    ("plan footsteps to valve stance_left")."""
+
+    def value(match: re.Match) -> str:
+        if match.group(1) not in values:
+            return match.group(0)
+        v = values[match.group(1)]
+        return f"{v:g}" if isinstance(v, float) else str(v)
+    return _PLACEHOLDER.sub(value, text)
 
 
 @dataclass(kw_only=True)
@@ -202,4 +221,5 @@ async def _await(yielded: Any, ctx: "TaskContext") -> Any:
     raise TaskFailed(f"a task yielded {yielded!r}; yield None, seconds, a task or a future")
 
 
-__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "Template", "as_task", "choice", "execute", "number"]
+__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "Template", "as_task", "choice", "execute",
+           "fill_in", "number"]

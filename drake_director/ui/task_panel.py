@@ -18,6 +18,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QPushButton,
+    QSizePolicy,
     QSplitter,
     QTabWidget,
     QTextEdit,
@@ -29,6 +30,7 @@ from PySide6.QtWidgets import (
 from PySide6.QtCore import Qt
 
 from drake_director.core.task_queue import QueueError, QueueEvent, TaskQueue
+from drake_director.core.tasks import fill_in
 from drake_director.ui.property_form import PropertyForm
 from drake_director.ui.qt_bridge import EventBridge
 
@@ -49,8 +51,9 @@ class QueueTab(QWidget):
         self.tree = QTreeWidget()
         self.tree.setHeaderLabels(["task", "status"])
         self._build_tree()
-        self.prompt = QLabel("")
-        self.prompt.setWordWrap(True)
+        # Messages of any length wrap inside the window: a long one must not
+        # widen it and push Accept off the screen.
+        self.prompt = _wrapping_label()
         self.accept_button, self.reject_button = QPushButton("Accept"), QPushButton("Reject")
         self.accept_button.clicked.connect(lambda: self.answer("accept"))
         self.reject_button.clicked.connect(lambda: self.answer("reject"))
@@ -62,9 +65,10 @@ class QueueTab(QWidget):
         self.buttons["step"].clicked.connect(self.step)
         self.buttons["skip"].clicked.connect(self.skip)
         self.buttons["run_selected"].clicked.connect(self.run_selected)
-        self.state = QLabel("")
+        self.state = _wrapping_label()
         self.log = QTextEdit()
         self.log.setReadOnly(True)
+        self.log.setLineWrapMode(QTextEdit.LineWrapMode.WidgetWidth)
 
         centre = QVBoxLayout()
         centre.addWidget(self.tree, 1)
@@ -118,11 +122,18 @@ class QueueTab(QWidget):
         self._bridge = EventBridge(self._on_event, self)
         self._disconnect = queue.connect(self._bridge.listener)
         self.destroyed.connect(lambda *_: self._disconnect())
+        if queue.context.params is not None:
+            # A parameter's new value shows in the task names that use it.
+            self._params_bridge = EventBridge(lambda _change: self._label_tree(), self)
+            unlisten = queue.context.params.connect(self._params_bridge.listener)
+            self.destroyed.connect(lambda *_: unlisten())
+        self._label_tree()
         self._refresh()
 
     # -- the tree ------------------------------------------------------------------------
     def _build_tree(self) -> None:
         groups: dict[str, QTreeWidgetItem] = {}
+        self._names: list[tuple[QTreeWidgetItem, str]] = []  # (item, its name with {param} placeholders)
         for index, entry in enumerate(self.queue.entries):
             parts = entry.path.split("/")
             parent = None
@@ -132,13 +143,26 @@ class QueueTab(QWidget):
                     item = QTreeWidgetItem([parts[depth - 1], ""])
                     (parent.addChild(item) if parent is not None else self.tree.addTopLevelItem(item))
                     groups[key] = item
+                    self._names.append((item, parts[depth - 1]))
                 parent = groups[key]
             leaf = QTreeWidgetItem([parts[-1], entry.status])
             leaf.setData(0, Qt.ItemDataRole.UserRole, index)
             (parent.addChild(leaf) if parent is not None else self.tree.addTopLevelItem(leaf))
             self.items[index] = leaf
+            self._names.append((leaf, parts[-1]))
         self.tree.expandAll()
+
+    def _label_tree(self) -> None:
+        """Task names with the sequence's parameter values filled in."""
+        params = self.queue.context.params
+        values = params.values() if params is not None else {}
+        for item, name in self._names:
+            item.setText(0, fill_in(name, values))
         self.tree.resizeColumnToContents(0)
+
+    def task_names(self) -> list[str]:
+        """The tree's task names as shown, in queue order."""
+        return [self.items[index].text(0) for index in sorted(self.items)]
 
     def _paint(self, index: int) -> None:
         entry, item = self.queue.entries[index], self.items[index]
@@ -214,6 +238,15 @@ class QueueTab(QWidget):
 
     def run_macro(self, name: str) -> None:
         self._guard(lambda: self.app.macro_queue(self.queue.name, name).start())
+
+
+def _wrapping_label() -> QLabel:
+    """A label that wraps its text to the width it is given and never asks
+    for more."""
+    label = QLabel("")
+    label.setWordWrap(True)
+    label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+    return label
 
 
 class TaskPanel(QWidget):
