@@ -12,8 +12,9 @@ from drake_director.core.task_library import (ApprovePlan, CommitPlan, FinishTur
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup, Template
 
-CLICK_HINT = ("Click just outside the valve's rim on either side in the camera view, press 'Clicks to tasks', "
-              "then accept.")
+CLICK_HINT = ("Click just outside the valve's rim on either side in the camera view: left and right of it, above "
+              "and below, or at opposite corners (the dashed square is where the fit looks). Then press "
+              "'Clicks to tasks' and accept.")
 
 
 def _fit(name: str, sweep_after) -> list:

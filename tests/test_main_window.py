@@ -199,3 +199,54 @@ def test_console_jobs_and_camera_hints(rig, qtbot):
     assert "floating" in window.controller_label.text() and "x real time" in window.controller_label.text()
     assert "LCM: state" in window.rates_label.text()
     assert window.url.text().startswith("http://127.0.0.1:")
+
+
+@pytest.fixture
+def seeing_rig(qtbot):
+    """The demo's valve scenario with the head's camera and LIDAR on."""
+    from drake_director.ui.operator_ui import OperatorUi
+
+    rig = CoreRig("valve", sensors=True)
+    ui = OperatorUi(rig.app)
+    qtbot.addWidget(ui.window)
+    ui.show()
+    rig.ui = ui
+    yield rig
+    ui.close()
+    rig.close()
+
+
+def test_a_person_brackets_the_valve_three_ways_with_seconds_and_frames_between_the_clicks(seeing_rig, qtbot):
+    from PySide6.QtCore import QPoint
+
+    from drake_director.perception.clouds import BRACKETS, bracket_clicks
+    from drake_director.valve_scenarios import valve_truth
+
+    rig, window, app = seeing_rig, seeing_rig.ui.window, seeing_rig.app
+    view = window.camera
+    pump(rig, lambda: app.sensors.latest_cloud() is not None and view.frame is not None, sim_limit=10.0,
+         what="a LIDAR sweep and a camera frame")
+    truth = valve_truth(rig.sim.sim.plant, rig.sim.plant_context()).X_WV
+
+    def click(pixel) -> None:
+        point = view.to_widget(*pixel)
+        qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=QPoint(round(point.x()), round(point.y())))
+
+    window.fitter.setCurrentText("valve")
+    window.fit_name.setText("valve")
+    for how in BRACKETS:
+        # Where a person clicks: just outside the rim as seen, this way round.
+        a, b = bracket_clicks(view.camera, truth.translation(), truth.rotation().col(2), 0.18 + 0.04, how)
+        click(a)
+        first_frame, wall_start = view.frame.utime, time.monotonic()
+        pump(rig, lambda: time.monotonic() - wall_start >= 2.0 and view.frame.utime >= first_frame + 1_000_000,
+             what="two seconds and two new frames")
+        assert len(view.clicks) == 1, how  # the first click outlived the new frames
+        click(b)
+        window.fit_button.click()
+        pump(rig, lambda: window.fit_message.text().startswith(("fitted", "fit of")) or
+             "c0392b" in window.fit_message.styleSheet(), sim_limit=30.0, what=f"the fit from {how} clicks")
+        assert window.fit_message.text().startswith("fitted valve"), (how, window.fit_message.text())
+        fitted = app.affordances.get("valve").pose()
+        assert np.linalg.norm(fitted.translation() - truth.translation()) < 0.015, how
+        assert view.used  # the fit took the clicks; the next click begins a new pair

@@ -58,3 +58,26 @@ class CameraModel:
         with np.errstate(divide="ignore", invalid="ignore"):
             uv = np.stack([self.fx * p_C[:, 0] / z + self.cx, self.fy * p_C[:, 1] / z + self.cy], axis=1)
         return uv, z
+
+    def same_view(self, other: "CameraModel", position_tolerance: float = 0.003,
+                  angle_tolerance_deg: float = 0.2) -> bool:
+        """Whether a pixel means the same ray in both (same intrinsics, the
+        camera moved less than the tolerances): a click made on one frame
+        stands on the other."""
+        if (self.width, self.height, self.fx, self.fy, self.cx, self.cy) != \
+                (other.width, other.height, other.fx, other.fy, other.cx, other.cy):
+            return False
+        moved = self.X_WC.InvertAndCompose(other.X_WC)
+        return bool(np.linalg.norm(moved.translation()) <= position_tolerance and
+                    abs(moved.rotation().ToAngleAxis().angle()) <= math.radians(angle_tolerance_deg))
+
+
+def bracket_box(a: tuple[float, float], b: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """The image square two clicks bracket (its low and high corners): centred
+    between the clicks, its side the larger of their horizontal and vertical
+    separations. Clicks left and right of an object, above and below it, or
+    at opposite corners of it all give the square around it: the ways a
+    person reads "click on either side"."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    centre, half = 0.5 * (a + b), 0.5 * float(np.max(np.abs(a - b)))
+    return centre - half, centre + half

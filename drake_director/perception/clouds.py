@@ -7,9 +7,9 @@ import open3d as o3d
 from scipy.spatial import cKDTree
 
 from drake_director.core.fitting import FitError
-from drake_director.perception.camera_model import CameraModel
+from drake_director.perception.camera_model import CameraModel, bracket_box
 
-__all__ = ["FitError", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region", "dominant_plane",
+__all__ = ["BRACKETS", "FitError", "bracket_clicks", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region", "dominant_plane",
            "plane_frame", "plane_noise", "seed_from_click", "to_o3d"]
 
 
@@ -34,11 +34,11 @@ def check_cloud(points: np.ndarray, minimum: int = 50) -> np.ndarray:
 
 def crop_to_image_box(points: np.ndarray, camera: CameraModel, a: tuple[float, float],
                       b: tuple[float, float], margin: float = 0.1, max_depth: float = 8.0) -> np.ndarray:
-    """Points whose projection falls in the box spanned by two clicks
-    (grown by ``margin`` of its size), in front of the camera."""
+    """Points whose projection falls in the square two clicks bracket
+    (``bracket_box``, grown by ``margin`` of its size), in front of the camera."""
     for u, v in (a, b):
         camera.pixel_to_ray(u, v)  # raises for a click outside the image
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    lo, hi = bracket_box(a, b)
     grow = margin * (hi - lo) + 2.0
     lo, hi = lo - grow, hi + grow
     uv, z = camera.project(points)
@@ -47,15 +47,33 @@ def crop_to_image_box(points: np.ndarray, camera: CameraModel, a: tuple[float, f
     return points[keep]
 
 
-def bracket_clicks(camera: CameraModel, centre: np.ndarray, normal: np.ndarray, half_size: float
-                   ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Two clicks at opposite corners of a square (half side ``half_size``)
-    about ``centre`` in the plane normal to ``normal``, as an operator
-    brackets a round object in the image (the inverse of crop_to_image_box);
-    kept inside the image."""
+BRACKETS = ("corners", "left_right", "top_bottom")
+"""The ways an operator brackets a round object with two clicks."""
+
+
+def bracket_clicks(camera: CameraModel, centre: np.ndarray, normal: np.ndarray, half_size: float,
+                   how: str = "corners") -> tuple[tuple[float, float], tuple[float, float]]:
+    """Two clicks about a round object of radius ``half_size`` (centre, and
+    the normal of its plane), as an operator brackets it in the image: at
+    opposite corners of the square about it in its plane (``corners``: the
+    inverse of crop_to_image_box), or level with its centre just left and
+    right of its outline as seen (``left_right``), or straight above and
+    below it (``top_bottom``). Kept inside the image."""
+    if how not in BRACKETS:
+        raise ValueError(f"bracket '{how}' is not one of {', '.join(BRACKETS)}")
     R = plane_frame(np.asarray(normal, dtype=float))
-    diagonal = half_size * (R[:, 0] + R[:, 1])
-    uv, _ = camera.project(np.array([centre + diagonal, centre - diagonal]))
+    if how == "corners":
+        diagonal = half_size * (R[:, 0] + R[:, 1])
+        uv, _ = camera.project(np.array([centre + diagonal, centre - diagonal]))
+    else:
+        # The outline as seen: the object's rim projected, its extremes along u or v.
+        angles = np.linspace(0.0, 2.0 * np.pi, 360, endpoint=False)
+        rim = centre + half_size * (np.outer(np.cos(angles), R[:, 0]) + np.outer(np.sin(angles), R[:, 1]))
+        outline, _ = camera.project(rim)
+        (uc, vc), = camera.project(np.asarray(centre, dtype=float)[None, :])[0]
+        axis = 0 if how == "left_right" else 1
+        low, high = outline[:, axis].min(), outline[:, axis].max()
+        uv = np.array([[low, vc], [high, vc]]) if axis == 0 else np.array([[uc, low], [uc, high]])
     uv = np.clip(uv, 0, [camera.width - 1, camera.height - 1])
     return (float(uv[0, 0]), float(uv[0, 1])), (float(uv[1, 0]), float(uv[1, 1]))
 

@@ -1,6 +1,8 @@
-"""The paper's valve fit: two clicks on the camera image bracket the valve;
-the LIDAR points inside that box, off the wall behind it, are fitted with a
-ring (a torus: the rim's tube about the wheel's axis).
+"""The paper's valve fit: two clicks on the camera image bracket the valve
+(left and right of it, above and below, or at opposite corners: the square
+``bracket_box`` makes of them); the LIDAR points inside that square, off
+the wall behind it, are fitted with a ring (a torus: the rim's tube about
+the wheel's axis).
 
 Steps: crop the cloud to the clicked box; remove the wall (the dominant
 plane), keep what stands in front of it; take the cluster nearest the box's
@@ -19,7 +21,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from scipy.optimize import least_squares
 
-from drake_director.perception.camera_model import CameraModel
+from drake_director.perception.camera_model import CameraModel, bracket_box
 from drake_director.perception.clouds import (
     FitError,
     check_cloud,
@@ -114,7 +116,8 @@ def fit_valve(points: np.ndarray, camera: CameraModel, click_a: tuple[float, flo
         n = -n
     # The clicks bracket the valve: a ring much smaller than the box is a
     # fit to part of it (a half-hidden rim, spokes), not the valve.
-    half_box_px = 0.25 * (abs(click_a[0] - click_b[0]) + abs(click_a[1] - click_b[1]))
+    lo, hi = bracket_box(click_a, click_b)
+    half_box_px = 0.5 * float(hi[0] - lo[0])
     _, depth = camera.project(c[None, :])
     box_radius = half_box_px * float(depth[0]) / (0.5 * (camera.fx + camera.fy))
     if not MIN_FILL * box_radius <= R <= MAX_FILL * box_radius:

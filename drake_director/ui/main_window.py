@@ -192,7 +192,7 @@ class MainWindow(QMainWindow):
         affordance joins the scene, or its refusal shows in red."""
         name, fitter = self.fit_name.text().strip() or self.fitter.currentText(), self.fitter.currentText()
         try:
-            hints = self.camera.hints() if fitter in ("valve", "door", "drill") else {}
+            hints = self.camera.take_hints() if fitter in ("valve", "door", "drill") else {}
         except ValueError as e:
             self._fit_said(str(e), error=True)
             return
@@ -212,7 +212,7 @@ class MainWindow(QMainWindow):
 
     def clicks_to_tasks(self) -> None:
         try:
-            hints = self.camera.hints()
+            hints = self.camera.take_hints()
         except ValueError as e:
             self._fit_said(str(e), error=True)
             return
