@@ -1,9 +1,11 @@
 # The DRC valve task: a wall in front of the robot with a hand wheel on a
-# damped revolute joint (valve::valve_joint). Move the valve by editing the
+# damped revolute joint (valve::valve_joint). As in the paper's valve task
+# the robot starts a few metres away, the valve in its head camera's view,
+# and walks to it (the `valve` task sequence). Move the valve by editing the
 # X_PC of its weld: the pose of the valve mount on the wall's front face
 # (wall frame: x out of the face, y along it, z up from the floor).
 name: valve
-description: Wall with a valve wheel within reach of the nominal stance.
+description: Wall 2.2 m ahead with a valve wheel in the head camera's view; walk to it and turn it.
 robot: package://drake_director_models/atlas/robot.yaml
 base: floating
 directives:
@@ -20,7 +22,7 @@ directives:
       parent: world
       child: wall::wall
       X_PC:
-        translation: [1.0, 0.0, 0.0]
+        translation: [2.2, 0.0, 0.0]
         rotation: !Rpy { deg: [0.0, 0.0, 180.0] }
   - add_model:
       name: valve

@@ -16,7 +16,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 
-from drake_director.scenario import load_scenario
+from drake_director.scenario import Scenario, load_scenario
 
 
 @dataclass
@@ -86,6 +86,13 @@ def demo_processes(scenario: str, *, base: str, meshcat_port: int | None, headle
     return specs
 
 
+def demo_scenario(scenario: str, base: str = "floating") -> Scenario:
+    """The world the demo's sim starts: the named scenario as its file has it
+    (for the valve, the robot a few metres from the wall, the valve in view:
+    where the valve sequence begins)."""
+    return load_scenario(scenario, base=base)
+
+
 def default_sequences(scenario: str) -> list[str]:
     """The task sequence named like the scenario, when there is one."""
     from drake_director.paths import TASK_SEQUENCES_DIR
@@ -98,7 +105,7 @@ def run_demo(scenario: str, *, base: str = "floating", meshcat_port: int | None 
     from drake_director.ui.operator_ui import has_display
 
     out = out or sys.stdout
-    load_scenario(scenario)  # a bad scenario fails here, before any process starts
+    demo_scenario(scenario, base)  # a bad scenario fails here, before any process starts
     if not headless and not has_display():
         print("drake-director demo: no display found (DISPLAY, WAYLAND_DISPLAY and QT_QPA_PLATFORM unset): "
               "running headless, without the operator UI.", file=out, flush=True)

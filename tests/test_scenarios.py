@@ -44,8 +44,8 @@ def test_valve_is_a_damped_revolute_joint_at_the_configured_pose(tmp_path):
     assert joint.default_damping() > 0.0
     context = plant.CreateDefaultContext()
     X_WM = plant.GetFrameByName("mount", plant.GetModelInstanceByName("valve")).CalcPoseInWorld(context)
-    # Wall at x = 1 facing the robot; valve 1.1 m up, 0.15 m to the right.
-    np.testing.assert_allclose(X_WM.translation(), [1.0, 0.15, 1.1], atol=1e-9)
+    # Wall 2.2 m ahead facing the robot; valve 1.1 m up, 0.15 m to the right.
+    np.testing.assert_allclose(X_WM.translation(), [2.2, 0.15, 1.1], atol=1e-9)
     # Its axis (mount z) points back at the robot, along -x.
     np.testing.assert_allclose(X_WM.rotation().col(2), [-1.0, 0.0, 0.0], atol=1e-9)
 
@@ -55,7 +55,7 @@ def test_valve_is_a_damped_revolute_joint_at_the_configured_pose(tmp_path):
     plant2 = build_sim(load_scenario(moved), None).plant
     X2 = plant2.GetFrameByName("mount", plant2.GetModelInstanceByName("valve")).CalcPoseInWorld(
         plant2.CreateDefaultContext())
-    np.testing.assert_allclose(X2.translation(), [1.0, -0.3, 0.8], atol=1e-9)
+    np.testing.assert_allclose(X2.translation(), [2.2, -0.3, 0.8], atol=1e-9)
 
 
 def test_the_valve_wheel_turns_against_its_damping():

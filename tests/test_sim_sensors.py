@@ -11,6 +11,9 @@ from drake_director.sensor_messages import decode_cloud, decode_image
 from lcm_helpers import Collector
 from sim_helpers import InProcessSim
 
+WALL_X = 2.2
+"""The valve scenario's wall face, ahead of the robot [m]."""
+
 
 def test_the_head_publishes_camera_frames_and_lidar_sweeps_and_answers_requests():
     run = InProcessSim(scenario="valve", base="floating", sensors=True)
@@ -29,11 +32,12 @@ def test_the_head_publishes_camera_frames_and_lidar_sweeps_and_answers_requests(
     X_WC = run.sim.plant.GetFrameByName("left_camera_optical_frame").CalcPoseInWorld(run.plant_context())
     camera = CameraModel.from_message(depth.last)
     np.testing.assert_allclose(camera.X_WC.GetAsMatrix4(), X_WC.GetAsMatrix4(), atol=1e-3)
-    # Depth along the central ray matches the wall (its face at x = 1.0 - 0.0 in front of the robot).
+    # Depth along the central ray matches what it meets first: the wall's face (x = 2.2) or the floor.
     d = decode_image(depth.last)
     origin, direction = camera.pixel_to_ray(camera.cx, camera.cy)
-    expected = (1.0 - origin[0]) / direction[0]
-    assert abs(float(d[240, 320]) - expected) < 0.01
+    expected = min((WALL_X - origin[0]) / direction[0], -origin[2] / direction[2] if direction[2] < 0 else np.inf)
+    range_along_ray = float(d[240, 320]) / (camera.X_WC.rotation().col(2) @ direction)
+    assert abs(range_along_ray - expected) < 0.01
 
     # One complete sweep (6.0125 s) in the world frame.
     assert len(sweeps.messages) == 1
@@ -41,7 +45,7 @@ def test_the_head_publishes_camera_frames_and_lidar_sweeps_and_answers_requests(
     assert sweep.frame == "world" and sweep.start_utime == 0 and abs(sweep.utime - 6_025_000) <= 1
     points = decode_cloud(sweep)
     assert len(points) == sweep.num_points > 50_000
-    wall = points[np.abs(points[:, 0] - 1.0) < 0.03]
+    wall = points[np.abs(points[:, 0] - WALL_X) < 0.03]
     ground = points[np.abs(points[:, 2]) < 0.03]
     assert len(wall) > 5_000 and len(ground) > 20_000
     robot_x = run.sim.plant.GetFrameByName("pelvis").CalcPoseInWorld(run.plant_context()).translation()

@@ -24,7 +24,7 @@ RIM_RADIUS = 0.18
 def near_valve(tmp_path) -> InProcessSim:
     """The valve scenario with the wall moved within the left arm's reach."""
     text = (ROOT / "diagrams" / "valve.scenario.yaml").read_text()
-    text = text.replace("translation: [1.0, 0.0, 0.0]", "translation: [0.8, 0.0, 0.0]")
+    text = text.replace("translation: [2.2, 0.0, 0.0]", "translation: [0.8, 0.0, 0.0]")
     text = text.replace("translation: [0.0, -0.15, 1.1]", "translation: [0.0, -0.3, 0.9]")
     path = Path(tmp_path) / "valve_near.scenario.yaml"
     path.write_text(text)

@@ -151,3 +151,24 @@ def test_the_same_run_repeats_step_for_step():
     assert state_a.utime == state_b.utime
     np.testing.assert_allclose(state_a.joint_position, state_b.joint_position, rtol=0.0, atol=1e-9)
     np.testing.assert_allclose(state_a.base_position, state_b.base_position, rtol=0.0, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_the_demo_turns_the_valve_from_its_own_start_with_an_operator_who_only_approves(tmp_path):
+    """What `drake-director demo valve` starts (its scenario, its default
+    sequence), run headless by the approvals-only operator file."""
+    from conftest import ROOT
+    from drake_director.demo import default_sequences, demo_scenario
+
+    scenario = demo_scenario("valve")
+    (sequence,) = default_sequences("valve")
+    script = load_operator_script(ROOT / "task_sequences" / "operators" / "valve_approve.yaml")
+    run = HeadlessRun(scenario, script, out_dir=tmp_path / "demo")
+    try:
+        result = run.run(sequence, sim_limit=240.0)
+    finally:
+        run.close()
+    assert result.state == "finished", result.message
+    assert abs(result.valve_turned_deg - 90.0) <= TURN_TOLERANCE_DEG, result.valve_turned_deg
+    # Only approvals: every prompt accepted, nothing clicked, nudged or resumed.
+    assert result.actions["click"] == result.actions["nudge"] == result.actions["resume"] == 0
