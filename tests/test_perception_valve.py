@@ -10,7 +10,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_director.perception.camera_model import CameraModel
-from drake_director.perception.clouds import FitError
+from drake_director.perception.clouds import BRACKETS, FitError, bracket_clicks
 from drake_director.perception.fit_valve import fit_valve
 from drake_director.perception.lidar import SpinningLidar
 from drake_director.perception.trials import run_trials
@@ -157,3 +157,24 @@ def test_the_automatic_fit_says_when_no_valve_is_in_view(scene_and_cloud):
         valve_clicks(points[near], scene.camera)
     with pytest.raises(FitError, match="take a LIDAR sweep"):
         valve_clicks(np.zeros((0, 3)), scene.camera)
+
+
+@pytest.mark.parametrize("how", BRACKETS)
+def test_any_two_clicks_that_bracket_the_valve_fit_it(how):
+    """Left and right of the rim, above and below it, or at opposite corners:
+    the ways a person reads "click on either side", each a few pixels off."""
+    failures = []
+    for k in range(8):
+        rng = np.random.default_rng(300 + k)
+        scene = random_valve_scene(rng)
+        points = sweep(scene, LidarSettings(seed=k))
+        a, b = bracket_clicks(scene.camera, scene.centre, scene.axis, 0.18 + rng.uniform(0.02, 0.07), how)
+        a, b = (tuple(np.add(c, rng.uniform(-6.0, 6.0, 2))) for c in (a, b))
+        try:
+            position, angle = valve_error(fit_valve(points, scene.camera, a, b), scene)
+        except FitError as error:
+            failures.append(f"scene {k}: {error}")
+            continue
+        if position > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE_DEG:
+            failures.append(f"scene {k}: {position * 1e3:.1f} mm, {angle:.2f} deg off")
+    assert not failures, "\n".join(failures)
