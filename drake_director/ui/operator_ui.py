@@ -1,9 +1,10 @@
 """``drake-director ui``: one operator instance.
 
 ``OperatorUi`` wires a view over an App: the Meshcat scene on its own
-thread, the main window and the task panel. ``run_ui`` is the command: it
-makes the App on LCM, loads the task sequences, shows the windows and runs
-Qt until the windows close, SIGINT/SIGTERM, or ``duration``.
+thread, the main window and the task panel, placed side by side on the
+primary screen (``side_by_side``). ``run_ui`` is the command: it makes the
+App on LCM, loads the task sequences, shows the windows and runs Qt until
+the windows close, SIGINT/SIGTERM, or ``duration``.
 """
 
 from __future__ import annotations
@@ -15,9 +16,13 @@ import signal
 import sys
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from drake_director.core.compute import ProcessCompute, inline
 from drake_director.robot_config import RobotConfig
+
+if TYPE_CHECKING:
+    from PySide6.QtCore import QRect, QSize
 
 FIT_MODULES = tuple(f"drake_director.perception.{m}" for m in
                     ("fit_valve", "fit_platform", "fit_door", "fit_drill", "fit_surfaces", "fit_objects"))
@@ -37,6 +42,42 @@ def has_display() -> bool:
     """Whether Qt can open windows here (a display, or an offscreen platform)."""
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or
                 os.environ.get("QT_QPA_PLATFORM")) or sys.platform in ("darwin", "win32")
+
+
+MAIN_WINDOW_SIZE = (1400, 900)  # what each window is given when the screen has room
+TASK_PANEL_SIZE = (1100, 650)
+MAIN_SHARE = 0.6                # of the screen's width, when it is too narrow for both
+WINDOW_GAP = 8                  # px between the windows' frames
+FRAME = (4, 32, 4, 4)           # left, top, right, bottom: room for a window manager's borders and title bar
+
+
+def side_by_side(available: QRect, main_minimum: QSize | None = None,
+                 panel_minimum: QSize | None = None) -> tuple[QRect, QRect]:
+    """Where the main window and the task panel go on a screen whose free
+    area (``QScreen.availableGeometry``) is ``available``: the main window on
+    the left, the task panel to its right, both wholly inside it, frames
+    included. Each gets its preferred size, or less on a small screen, where
+    the main window takes ``MAIN_SHARE`` of the width, but never less than
+    its minimum; on a screen too narrow for both minimums the task panel
+    (where the operator answers) overlaps the main window's right side rather
+    than leave the screen. The rects are the windows' contents, what
+    ``QWidget.setGeometry`` takes."""
+    from PySide6.QtCore import QRect, QSize
+
+    main_minimum, panel_minimum = main_minimum or QSize(0, 0), panel_minimum or QSize(0, 0)
+    left, top, right, bottom = FRAME
+    sides, height = left + right, available.height() - top - bottom
+    width = available.width()
+    main_outer = min(MAIN_WINDOW_SIZE[0] + sides, round(MAIN_SHARE * (width - WINDOW_GAP)))
+    main_outer = min(max(main_outer, main_minimum.width() + sides), width)
+    panel_outer = min(TASK_PANEL_SIZE[0] + sides, width - WINDOW_GAP - main_outer)
+    panel_outer = min(max(panel_outer, panel_minimum.width() + sides), width)
+    x, y = available.x(), available.y() + top
+    panel_x = min(x + main_outer + WINDOW_GAP, x + width - panel_outer)
+    main = QRect(x + left, y, main_outer - sides, min(max(MAIN_WINDOW_SIZE[1], main_minimum.height()), height))
+    panel = QRect(panel_x + left, y, panel_outer - sides,
+                  min(max(TASK_PANEL_SIZE[1], panel_minimum.height()), height))
+    return main, panel
 
 
 class OperatorUi:
@@ -70,8 +111,6 @@ class OperatorUi:
         path = app.robot.postures_path()
         postures = list(load_postures(path, app.robot.joint_names)) if path is not None else []
         self.window = MainWindow(app, self.scene, task_panel=self.task_panel, postures=postures)
-        self.window.resize(1400, 900)
-        self.task_panel.resize(1100, 650)
         # Everything built so far lives as long as the UI: leave it out of the
         # cyclic collector, whose full passes over pydrake, open3d and Qt's
         # objects would otherwise stop every thread for tens of milliseconds.
@@ -83,7 +122,24 @@ class OperatorUi:
         self.task_panel.add_queue(queue)
         return queue
 
+    def place_windows(self) -> None:
+        """The main window and the task panel side by side on the primary
+        screen (any platform with a screen, offscreen too), each at least its
+        minimum size (which the loaded sequences' tabs set)."""
+        from PySide6.QtGui import QGuiApplication
+
+        screen = QGuiApplication.primaryScreen()
+        if screen is None:  # no screen at all: the preferred sizes, where Qt puts them
+            self.window.resize(*MAIN_WINDOW_SIZE)
+            self.task_panel.resize(*TASK_PANEL_SIZE)
+            return
+        main, panel = side_by_side(screen.availableGeometry(), self.window.minimumSizeHint(),
+                                   self.task_panel.minimumSizeHint())
+        self.window.setGeometry(main)
+        self.task_panel.setGeometry(panel)
+
     def show(self) -> None:
+        self.place_windows()
         self.window.show()
         self.task_panel.show()
 
@@ -142,4 +198,4 @@ def run_ui(options: UiOptions) -> int:
     return 0
 
 
-__all__ = ["OperatorUi", "UiOptions", "has_display", "robot_of_scenario", "run_ui"]
+__all__ = ["OperatorUi", "UiOptions", "has_display", "robot_of_scenario", "run_ui", "side_by_side"]

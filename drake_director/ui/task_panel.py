@@ -2,8 +2,8 @@
 tab per loaded task sequence; the task tree with each task's status and the
 current one highlighted; the active prompt with Accept and Reject; Pause,
 Continue, Step, Skip and Run-from-selected; the sequence's parameters
-(editors generated from its property set) on the left, its button macros on
-the right, the log at the bottom with failures in red.
+(editors generated from its property set) and its button macros on the
+left, the log at the bottom with failures in red.
 
 Every button calls the same core method a script would; the panel only
 listens to queue events (bridged onto the UI thread) and never waits.
@@ -18,7 +18,6 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QPushButton,
-    QSizePolicy,
     QSplitter,
     QTabWidget,
     QTextEdit,
@@ -33,6 +32,7 @@ from drake_director.core.task_queue import QueueError, QueueEvent, TaskQueue
 from drake_director.core.tasks import fill_in
 from drake_director.ui.property_form import PropertyForm
 from drake_director.ui.qt_bridge import EventBridge
+from drake_director.ui.sizing import scrolling, wrapping_label
 
 STATUS_COLORS = {"pending": "#7f8c8d", "running": "#2471a3", "succeeded": "#1e8449", "failed": "#c0392b",
                  "skipped": "#a6acaf"}
@@ -53,7 +53,7 @@ class QueueTab(QWidget):
         self._build_tree()
         # Messages of any length wrap inside the window: a long one must not
         # widen it and push Accept off the screen.
-        self.prompt = _wrapping_label()
+        self.prompt = wrapping_label()
         self.accept_button, self.reject_button = QPushButton("Accept"), QPushButton("Reject")
         self.accept_button.clicked.connect(lambda: self.answer("accept"))
         self.reject_button.clicked.connect(lambda: self.answer("reject"))
@@ -65,7 +65,7 @@ class QueueTab(QWidget):
         self.buttons["step"].clicked.connect(self.step)
         self.buttons["skip"].clicked.connect(self.skip)
         self.buttons["run_selected"].clicked.connect(self.run_selected)
-        self.state = _wrapping_label()
+        self.state = wrapping_label()
         self.log = QTextEdit()
         self.log.setReadOnly(True)
         self.log.setLineWrapMode(QTextEdit.LineWrapMode.WidgetWidth)
@@ -93,25 +93,23 @@ class QueueTab(QWidget):
                        if queue.context.params is not None else None)
         if self.params is not None:
             left_layout.addWidget(self.params)
-        left_layout.addStretch(1)
-        right = QWidget()
-        right_layout = QVBoxLayout(right)
-        right_layout.addWidget(QLabel("<b>Macros</b>"))
+        # The macros under the parameters: one side column leaves the tree room on a shared screen.
+        left_layout.addWidget(QLabel("<b>Macros</b>"))
         self.macros: dict[str, QPushButton] = {}
         sequence = getattr(app, "sequences", {}).get(queue.name)
         for macro in (sequence.macros if sequence is not None else []):
             button = QPushButton(macro.name)
             button.setToolTip(macro.doc)
             button.clicked.connect(lambda _=False, m=macro.name: self.run_macro(m))
-            right_layout.addWidget(button)
+            left_layout.addWidget(button)
             self.macros[macro.name] = button
-        right_layout.addStretch(1)
+        left_layout.addStretch(1)
 
         top = QSplitter()
-        top.addWidget(left)
+        top.addWidget(scrolling(left))  # a long parameter list scrolls
         top.addWidget(centre_widget)
-        top.addWidget(right)
         top.setStretchFactor(1, 1)
+        top.setSizes([250, 500])
         vertical = QSplitter(Qt.Orientation.Vertical)
         vertical.addWidget(top)
         vertical.addWidget(self.log)
@@ -238,15 +236,6 @@ class QueueTab(QWidget):
 
     def run_macro(self, name: str) -> None:
         self._guard(lambda: self.app.macro_queue(self.queue.name, name).start())
-
-
-def _wrapping_label() -> QLabel:
-    """A label that wraps its text to the width it is given and never asks
-    for more."""
-    label = QLabel("")
-    label.setWordWrap(True)
-    label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-    return label
 
 
 class TaskPanel(QWidget):

@@ -88,12 +88,12 @@ class TeleopPanel(QWidget):
         self.step.setToolTip("step of a move; a turn is 5 rad per m of step (0.1 rad at 2 cm)")
         goal.addWidget(QLabel("hand"), 0, 0)
         goal.addWidget(self.hand, 0, 1)
-        goal.addWidget(self.step, 0, 2, 1, 4)
+        goal.addWidget(self.step, 0, 2, 1, 2)
         self.nudge_buttons: dict[str, QPushButton] = {}
         for k, name in enumerate(NUDGES):
             button = QPushButton(name)
             button.clicked.connect(lambda _=False, n=name: self.nudge(n))
-            goal.addWidget(button, 1 + k // 6, k % 6)
+            goal.addWidget(button, 1 + k // 4, k % 4)  # two +/- pairs a row: narrow enough for a side dock
             self.nudge_buttons[name] = button
 
         self.sliders: dict[str, QSlider] = {}
