@@ -35,6 +35,7 @@ from drake_director.ui.jobs import JobsWidget
 from drake_director.ui.playback_panel import PlaybackPanel
 from drake_director.ui.qt_bridge import EventBridge
 from drake_director.ui.scene_browser import SceneBrowser
+from drake_director.ui.sizing import scrolling
 from drake_director.ui.teleop_panel import TeleopPanel
 
 NUDGE_M, NUDGE_RAD = 0.01, np.radians(2.0)
@@ -83,12 +84,15 @@ class MainWindow(QMainWindow):
         url_row.addWidget(self.open_button)
         layout.addLayout(url_row)
         layout.addWidget(self.camera, 1)
-        fit_row = QHBoxLayout()
-        for w in (self.request_button, QLabel("fit"), self.fitter, QLabel("as"), self.fit_name, self.fit_button,
-                  self.hints_button):
+        fit_row, hand_over_row = QHBoxLayout(), QHBoxLayout()
+        for w in (self.request_button, QLabel("fit"), self.fitter, QLabel("as"), self.fit_name):
             fit_row.addWidget(w)
         fit_row.addStretch(1)
+        for w in (self.fit_button, self.hints_button):
+            hand_over_row.addWidget(w)
+        hand_over_row.addStretch(1)
         layout.addLayout(fit_row)
+        layout.addLayout(hand_over_row)
         layout.addWidget(self.fit_message)
         self.setCentralWidget(centre)
 
@@ -105,12 +109,15 @@ class MainWindow(QMainWindow):
                                    ("Console", self.console, Qt.DockWidgetArea.BottomDockWidgetArea)):
             dock = QDockWidget(name, self)
             dock.setObjectName(name)
-            dock.setWidget(widget)
+            # The teleop and playback panels scroll when their dock is smaller than they are.
+            dock.setWidget(scrolling(widget) if widget in (self.teleop, self.playback) else widget)
             self.addDockWidget(area, dock)
             self.docks[name] = dock
         self.tabifyDockWidget(self.docks["Teleop"], self.docks["Plan playback"])
-        self.browser.setMinimumWidth(330)  # room for the property editors' values
+        self.browser.setMinimumWidth(280)  # room for the property editors' values
         self.docks["Teleop"].raise_()
+        self.resizeDocks([self.docks["Scene"], self.docks["Teleop"]], [280, 400], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.docks["Console"]], [160], Qt.Orientation.Vertical)
         view = self.menuBar().addMenu("&View")
         for dock in self.docks.values():
             view.addAction(dock.toggleViewAction())
