@@ -72,16 +72,21 @@ class QueueTab(QWidget):
 
         centre = QVBoxLayout()
         centre.addWidget(self.tree, 1)
+        # Room for a four-line prompt, the buttons at its top: they stay where
+        # the operator's pointer is from one prompt to the next.
+        self.prompt.setMinimumHeight(4 * self.prompt.fontMetrics().lineSpacing())
+        self.prompt.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         prompt_row = QHBoxLayout()
         prompt_row.addWidget(self.prompt, 1)
-        prompt_row.addWidget(self.accept_button)
-        prompt_row.addWidget(self.reject_button)
+        prompt_row.addWidget(self.accept_button, 0, Qt.AlignmentFlag.AlignTop)
+        prompt_row.addWidget(self.reject_button, 0, Qt.AlignmentFlag.AlignTop)
         centre.addLayout(prompt_row)
         controls = QHBoxLayout()
         for button in self.buttons.values():
             controls.addWidget(button)
-        controls.addWidget(self.state, 1)
+        controls.addStretch(1)
         centre.addLayout(controls)
+        centre.addWidget(self.state)  # the queue's state and message, on a line of its own
         centre_widget = QWidget()
         centre_widget.setLayout(centre)
 
@@ -170,6 +175,8 @@ class QueueTab(QWidget):
         font.setBold(entry.status == "running")
         item.setFont(0, font)
         item.setBackground(0, QBrush(QColor("#d6eaf8")) if entry.status == "running" else QBrush())
+        if entry.status == "running":
+            self.tree.scrollToItem(item)  # the running task stays in view as the queue moves down the tree
 
     def _refresh(self) -> None:
         for index in self.items:
