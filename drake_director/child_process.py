@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -44,6 +45,9 @@ def end_child(proc: subprocess.Popen, timeout: float = 5.0) -> int:
 
 
 def _main(argv: list[str]) -> int:
+    # Ctrl-C in a terminal reaches the whole process group; a child is ended by
+    # its parent (a closed connection, end_child), not by the operator's key.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     target, fd = argv[0], int(argv[1])
     module, function = target.split(":")
     conn = Connection(fd)
