@@ -44,7 +44,7 @@ def test_valve_is_a_damped_revolute_joint_at_the_configured_pose(tmp_path):
     assert joint.default_damping() > 0.0
     context = plant.CreateDefaultContext()
     X_WM = plant.GetFrameByName("mount", plant.GetModelInstanceByName("valve")).CalcPoseInWorld(context)
-    # Wall 2.2 m ahead facing the robot; valve 1.1 m up, 0.15 m to the right.
+    # Wall 2.2 m ahead facing the robot; valve 1.1 m up, 0.15 m to its left.
     np.testing.assert_allclose(X_WM.translation(), [2.2, 0.15, 1.1], atol=1e-9)
     # Its axis (mount z) points back at the robot, along -x.
     np.testing.assert_allclose(X_WM.rotation().col(2), [-1.0, 0.0, 0.0], atol=1e-9)

@@ -29,8 +29,9 @@ def wall_and_mount(distance, yaw_deg, lateral, height):
 
 
 def test_each_trial_puts_the_valve_where_its_values_say():
-    # The valve centre's place on its mount, from the scenario as written (wall 1 m ahead, valve 0.15 m left, 1.1 m up).
-    X_mount_center = wall_and_mount(1.0, 0.0, 0.15, 1.1).inverse() @ truth_of(load_scenario("valve")).X_WV
+    # The valve centre's place on its mount, from the scenario as written (wall 2.2 m ahead, valve 0.15 m left,
+    # 1.1 m up).
+    X_mount_center = wall_and_mount(2.2, 0.0, 0.15, 1.1).inverse() @ truth_of(load_scenario("valve")).X_WV
     seen = []
     for seed in (1, 2, 3):
         world, trial = randomize_valve(seed)
