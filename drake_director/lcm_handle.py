@@ -10,6 +10,7 @@ viewer messages still go out through a DrakeLcm on the same URL.
 from __future__ import annotations
 
 import os
+import time
 from typing import Callable
 
 import lcm
@@ -63,15 +64,21 @@ class LcmPump(LeafSystem):
 
 
 class LcmMessagePublisher(LeafSystem):
-    """Publishes the lcm message on its abstract input every ``period`` s."""
+    """Publishes the lcm message on its abstract input every ``period`` s;
+    ``account`` (with an ``add(part, seconds)``), when given, is told the wall
+    time of each, as ``publish``."""
 
-    def __init__(self, handle: lcm.LCM, channel: str, message_type: type, period: float):
+    def __init__(self, handle: lcm.LCM, channel: str, message_type: type, period: float, account=None):
         super().__init__()
+        self._account = account
         self._handle = handle
         self._channel = channel
         self._input = self.DeclareAbstractInputPort("message", AbstractValue.Make(message_type()))
         self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
 
     def _publish(self, context: Context) -> EventStatus:
+        started = time.perf_counter()
         self._handle.publish(self._channel, self._input.Eval(context).encode())
+        if self._account is not None:
+            self._account.add("publish", time.perf_counter() - started)
         return EventStatus.Succeeded()

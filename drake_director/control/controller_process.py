@@ -12,13 +12,19 @@ loop (the caches are cold) and waking a sleeping process about 65 us, next
 to a tick of about 200 us. So the time, state and torques travel through a
 block of memory the two processes share, each side announcing its part by
 bumping a counter there, and each side watches the other's counter without
-sleeping: the sim for the torques, the child for the next tick while ticks
-come close together (the sim stepping as fast as it can rather than keeping
-to real time). Otherwise the child sleeps on a pipe, and the sim writes a
-byte to wake it. Commands in, status messages out and answers to questions
-go over child_process's connection, read only when the shared block says
-there are some. Sharing the state needs stores seen in program order
-(x86); elsewhere the state and torques go over the connection too.
+sleeping: the sim for the torques (briefly: a child that is late has most
+likely lost its core, and on a busy machine the sim's watching could be what
+keeps it from one; the sim then sleeps on a pipe the child writes to), the
+child for the next tick while ticks come close together (the sim stepping as
+fast as it can rather than keeping to real time) and it finds a core
+whenever it wants one (else its watching takes one from the sim). Otherwise
+the child sleeps on a pipe, and the sim writes a byte to wake it. The header
+also counts the child's ticks, the time it spent on them and the time it
+waited for a core (``load``), for the sim's status. Commands in, status
+messages out and answers to questions go over child_process's connection,
+read only when the shared block says there are some. Sharing the state needs
+stores seen in program order (x86); elsewhere the state and torques go over
+the connection too.
 The child ends when the pipe closes: on ``close``, or with the sim's
 process (a sim is never garbage: see WholeBodyController.close).
 """
@@ -40,17 +46,25 @@ import numpy as np
 from drake_director.control.controller import MESSAGE_KINDS, BalanceController, ControllerStatus, Publish
 from drake_director.joint_map import JointMap
 from drake_director.robot_config import RobotConfig
+from drake_director.sim.wall_account import ControllerLoad, thread_schedstat
 
 ORDERED_STORES = platform.machine().lower() in ("x86_64", "amd64")
 """Whether this machine shows one process's stores to another in order."""
 # The shared block's header, then the state, then the torques (float64).
-_REQUESTS, _REPLIES, _ASLEEP, _TIME, _COMMAND, _ITEMS_IN, _ITEMS_OUT, _OK = range(8)
-_HEADER = 8
+(_REQUESTS, _REPLIES, _ASLEEP, _TIME, _COMMAND, _ITEMS_IN, _ITEMS_OUT, _OK, _SIM_ASLEEP, _TICKS, _BUSY,
+ _CPU_WAIT) = range(12)
+_HEADER = 12
 _TICK, _STATUS, _TIMINGS = 1.0, 2.0, 3.0
 _SPIN_GAP = 1.2e-3
 """The child watches for the next tick only while ticks come closer than this [s]."""
-_SIM_SPIN = 0.02
-"""How long [s] the sim watches for a tick's torques before it naps between looks."""
+_SIM_SPIN = 3e-4
+"""How long [s] the sim watches for a tick's torques before it sleeps until the child says they are there
+(a tick takes about 0.2 ms, and normally ends while the plant steps)."""
+_SCHEDSTAT_TICKS = 50
+"""The child reads its time waiting for a core every this many ticks."""
+_CROWDED = 0.05
+"""The child stops watching for ticks (until its next read) when it waited for a core more than this share
+of the time since the last read: the machine has no core to spare, and its watching would take one from the sim."""
 START_TIMEOUT = 120.0
 """How long [s] the sim waits for the controller's process to start."""
 
@@ -83,16 +97,20 @@ class ControllerProcess:
         nx, nu = sim_joints.num_positions + sim_joints.num_velocities, len(sim_joints.actuated)
         size = _HEADER + nx + nu
         wake_r, self._wake = os.pipe()
+        self._replied, replied_w = os.pipe()
+        os.set_blocking(self._replied, False)
+        os.set_blocking(replied_w, False)
         with tempfile.TemporaryFile(dir="/dev/shm" if os.path.isdir("/dev/shm") else None) as file:
             file.truncate(8 * size)
             self._memory, self._buf = _shared_block(file.fileno(), size)
             try:
                 self._proc, self._conn = start_child(
                     "drake_director.control.controller_process:_serve", robot, sim_joints, publish is not None,
-                    options, shared_state, file.fileno(), wake_r, size, name="controller",
-                    fds=(file.fileno(), wake_r))
+                    options, shared_state, file.fileno(), wake_r, replied_w, size, name="controller",
+                    fds=(file.fileno(), wake_r, replied_w))
             finally:
                 os.close(wake_r)
+                os.close(replied_w)
         self._x = self._buf[_HEADER:_HEADER + nx]
         self._tau = self._buf[_HEADER + nx:]
         self._shared_state = shared_state
@@ -102,7 +120,9 @@ class ControllerProcess:
         self._in_flight = False
         self._torques: np.ndarray | None = None
         self._started = False
-        self._closer = weakref.finalize(self, _close, self._proc, self._conn, self._wake)
+        self.asleep = 0.0
+        """Seconds the sim slept waiting for torques (see load)."""
+        self._closer = weakref.finalize(self, _close, self._proc, self._conn, self._wake, self._replied)
 
     # --- BalanceController's interface ------------------------------------------
     def tick(self, t: float, x: np.ndarray) -> np.ndarray:
@@ -155,6 +175,13 @@ class ControllerProcess:
         self._send(_TIMINGS, [])
         return self._receive_replies()[0]
 
+    def load(self) -> ControllerLoad:
+        """The child's ticks so far, the seconds it computed them and waited
+        for a core (read without asking it), and the seconds the sim slept
+        waiting for its torques."""
+        buf = self._buf
+        return ControllerLoad(int(buf[_TICKS]), float(buf[_BUSY]), float(buf[_CPU_WAIT]), self.asleep)
+
     def close(self) -> None:
         self._closer()
 
@@ -195,10 +222,16 @@ class ControllerProcess:
         sends back."""
         buf = self._buf
         if not _watch(buf, _REPLIES, self._sent - 1.0, _SIM_SPIN):
+            start = time.perf_counter()
+            buf[_SIM_ASLEEP] = 1.0
             while buf[_REPLIES] != self._sent:
-                time.sleep(2e-4)
-                if self._proc.poll() is not None:
+                # (A wake-up lost between the child's store and ours costs one timeout.)
+                if select.select([self._replied], [], [], 1e-3)[0]:
+                    os.read(self._replied, 4096)
+                elif self._proc.poll() is not None:
                     raise RuntimeError(self._ended())
+            buf[_SIM_ASLEEP] = 0.0
+            self.asleep += time.perf_counter() - start
         replies = [self._recv() for _ in range(int(buf[_ITEMS_OUT]))]
         if not buf[_OK]:
             raise RuntimeError(f"the balance controller failed in its process:\n{replies[0]}")
@@ -219,15 +252,16 @@ class ControllerProcess:
                 "then build the sim again")
 
 
-def _close(proc: subprocess.Popen, conn, wake: int) -> None:
+def _close(proc: subprocess.Popen, conn, wake: int, replied: int) -> None:
     from drake_director.child_process import end_child
     os.close(wake)  # the child's pipe ends: it exits
     conn.close()
     end_child(proc)
+    os.close(replied)
 
 
 def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, options: dict, shared_state: bool,
-           fd: int, wake: int, size: int) -> None:
+           fd: int, wake: int, replied: int, size: int) -> None:
     """The child: builds the controller, then answers ticks and questions
     until the sim closes the pipe."""
     memory, buf = _shared_block(fd, size)
@@ -244,8 +278,9 @@ def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, opti
     x, tau = buf[_HEADER:_HEADER + nx], buf[_HEADER + nx:]
     seen, gap = 0.0, np.inf
     answered = time.perf_counter()
+    crowded, read_at, waited = False, answered, thread_schedstat()[1]
     while True:
-        if not _watch(buf, _REQUESTS, seen, 2.0 * gap if gap < _SPIN_GAP else 0.0):
+        if not _watch(buf, _REQUESTS, seen, 2.0 * gap if gap < _SPIN_GAP and not crowded else 0.0):
             buf[_ASLEEP] = 1.0
             while buf[_REQUESTS] == seen:
                 # (A wake-up lost between the sim's store and ours costs one timeout.)
@@ -262,7 +297,15 @@ def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, opti
                 state = x if shared_state else np.frombuffer(items.pop(), dtype=float)
                 for message in items[0] if items else ():
                     core.receive(*message)
+                started = time.perf_counter()
                 torques = core.tick(float(buf[_TIME]), state)
+                buf[_BUSY] += time.perf_counter() - started
+                buf[_TICKS] += 1.0
+                if buf[_TICKS] % _SCHEDSTAT_TICKS == 0:
+                    now, wait = time.perf_counter(), thread_schedstat()[1]
+                    crowded = wait - waited > _CROWDED * (now - read_at)
+                    read_at, waited = now, wait
+                    buf[_CPU_WAIT] = wait
                 replies = [list(outbox)] if outbox else []  # mostly none: no system call
                 if shared_state:
                     tau[:] = torques
@@ -285,4 +328,9 @@ def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, opti
         for item in replies:
             conn.send(item)
         buf[_REPLIES] = seen  # after the torques: stores are seen in order
+        if buf[_SIM_ASLEEP]:
+            try:
+                os.write(replied, b"r")
+            except BlockingIOError:
+                pass  # the pipe is full of wake-ups already
         answered = time.perf_counter()

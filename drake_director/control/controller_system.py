@@ -10,6 +10,8 @@ plant takes that step; the motion is the same either way.
 
 from __future__ import annotations
 
+import time
+
 import lcm
 import numpy as np
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem
@@ -19,6 +21,7 @@ from drake_director.control.controller_process import ControllerProcess
 from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
 from drake_director.robot_config import RobotConfig
+from drake_director.sim.wall_account import ControllerLoad, WallAccount
 
 
 class WholeBodyController(LeafSystem):
@@ -31,7 +34,9 @@ class WholeBodyController(LeafSystem):
     ``timings()`` ask the child. The robot's ``balance.control_delay``
     applies each tick's torques that long after the state they answer, as a
     real robot's controller answers after its sensors: in its own process the
-    controller computes meanwhile, while the plant takes its next step."""
+    controller computes meanwhile, while the plant takes its next step.
+    ``account``, when given, gets the wall time the sim waits for torques
+    (``controller_wait``); ``load`` tells the controller's own work."""
 
     def __init__(
         self,
@@ -43,8 +48,12 @@ class WholeBodyController(LeafSystem):
         equality_first: bool = True,
         start_tolerance: float = 0.1,
         own_process: bool = True,
+        account: WallAccount | None = None,
     ):
         super().__init__()
+        self._account = account or WallAccount()
+        self._load = ControllerLoad()
+        """In this process: the ticks computed and their time."""
         period, delay = robot.balance.control_period, robot.balance.control_delay
         publish = handle.publish if handle is not None else None
         options = dict(solver=solver, equality_first=equality_first, start_tolerance=start_tolerance)
@@ -79,6 +88,11 @@ class WholeBodyController(LeafSystem):
         """See BalanceController.timings."""
         return self._runner.timings()
 
+    def load(self) -> ControllerLoad:
+        """The ticks so far, the seconds spent computing them and (in its own
+        process) the seconds that process waited for a core."""
+        return self._runner.load() if self.core is None else ControllerLoad(**vars(self._load))
+
     def wait_until_started(self) -> None:
         """Returns once the controller is ready to tick (its process, if it
         has one, takes about a second to start; the first tick waits too)."""
@@ -94,7 +108,14 @@ class WholeBodyController(LeafSystem):
             self._runner.close()
 
     def _tick(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
-        tau = self._runner.tick(context.get_time(), self._state.Eval(context))
+        x = self._state.Eval(context)
+        started = time.perf_counter()
+        tau = self._runner.tick(context.get_time(), x)
+        elapsed = time.perf_counter() - started
+        self._account.add("controller_wait", elapsed)
+        if self.core is not None:
+            self._load.ticks += 1
+            self._load.busy += elapsed
         discrete_state.get_mutable_vector(self._tau).SetFromVector(np.asarray(tau))
         return EventStatus.Succeeded()
 
@@ -103,13 +124,21 @@ class WholeBodyController(LeafSystem):
         if self.core is None:
             self._runner.send(context.get_time(), self._state.Eval(context))
         else:
-            self._computed = self.core.tick(context.get_time(), self._state.Eval(context)).copy()
+            x = self._state.Eval(context)
+            started = time.perf_counter()
+            self._computed = self.core.tick(context.get_time(), x).copy()
+            elapsed = time.perf_counter() - started
+            self._account.add("controller_wait", elapsed)
+            self._load.ticks += 1
+            self._load.busy += elapsed
         return EventStatus.Succeeded()
 
     def _collect(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
         """With a delay: the tick's torques apply from now."""
         if self.core is None:
+            started = time.perf_counter()
             tau = self._runner.collect()
+            self._account.add("controller_wait", time.perf_counter() - started)
         else:
             tau, self._computed = self._computed, None
         if tau is not None:  # (None: the sim started between a tick and its torques; hold them)

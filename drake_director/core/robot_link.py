@@ -14,6 +14,9 @@ from drake_director.lcmtypes import gripper_command_t, plan_status_t, robot_stat
 from drake_director.robot_config import Channels, RobotConfig
 
 
+SIM_STATUSES_KEPT = 20
+
+
 class RobotLink:
     def __init__(self, handle: lcm.LCM, robot: RobotConfig):
         self._handle = handle
@@ -23,6 +26,7 @@ class RobotLink:
         self._state: robot_state_t | None = None
         self._status: plan_status_t | None = None
         self._sim_status: sim_status_t | None = None
+        self._sim_statuses: collections.deque[sim_status_t] = collections.deque(maxlen=SIM_STATUSES_KEPT)
         self._arrivals: dict[str, collections.deque] = {c: collections.deque(maxlen=200) for c in ("state", "status")}
         subscribe(handle, self._channels.state, self._on_state)
         subscribe(handle, self._channels.plan_status, self._on_status)
@@ -48,13 +52,23 @@ class RobotLink:
 
     def _on_sim_status(self, data: bytes) -> None:
         try:
-            self._sim_status = sim_status_t.decode(data)
+            msg = sim_status_t.decode(data)
         except (ValueError, IndexError):
             return
+        with self._lock:
+            self._sim_status = msg
+            self._sim_statuses.append(msg)
 
     def sim_status(self) -> sim_status_t | None:
         """The robot side's health (real-time rate, refused commands), or None."""
         return self._sim_status
+
+    def recent_sim_statuses(self) -> list[sim_status_t]:
+        """The last SIM_STATUSES_KEPT sim statuses, oldest first (two seconds
+        of sim time at the sim's 10 Hz): one status covers too short a time to
+        judge the real-time rate by."""
+        with self._lock:
+            return list(self._sim_statuses)
 
     def state(self) -> robot_state_t | None:
         """The latest robot state (None until the first arrives)."""

@@ -8,13 +8,21 @@ from io import BytesIO
 import struct
 
 class sim_status_t(object):
-    """ Health of the simulated robot process, published at a few Hz of sim time. """
+    """
+    Health of the simulated robot process, published at a few Hz of sim time.
+    
+    Where the wall time of a sim second went, over the last status period
+    [wall ms per sim second]: step_ms + controller_wait_ms + sensors_ms +
+    publish_ms + idle_ms = 1000 / realtime_rate. cpu_wait_ms is the part of
+    it the sim's thread was ready to run but had no core (a busy machine).
+    At real time, a part's ms are also its share of the sim's thread in 1/10 %.
+    """
 
-    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection"]
+    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection", "step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms", "controller_period_ms", "controller_tick_ms", "controller_cpu_wait_ms"]
 
-    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string"]
+    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string", "double", "double", "double", "double", "double", "double", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, None, None, None, None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -43,6 +51,62 @@ class sim_status_t(object):
         """ LCM Type: int64_t """
         self.last_rejection = ""
         """ LCM Type: string """
+        self.step_ms = 0.0
+        """
+        why the last refused command was refused
+        LCM Type: double
+        """
+
+        self.controller_wait_ms = 0.0
+        """
+        the plant's steps and the rest of the Diagram
+        LCM Type: double
+        """
+
+        self.sensors_ms = 0.0
+        """
+        waiting for the controller process's torques
+        LCM Type: double
+        """
+
+        self.publish_ms = 0.0
+        """
+        head camera rendering, LIDAR ray casting, their messages
+        LCM Type: double
+        """
+
+        self.idle_ms = 0.0
+        """
+        robot state and status messages
+        LCM Type: double
+        """
+
+        self.cpu_wait_ms = 0.0
+        """
+        asleep, keeping to real time (ahead of it)
+        LCM Type: double
+        """
+
+        self.controller_period_ms = 0.0
+        """
+        ready to run, waiting for a core (within the parts above)
+        The balance controller (0 without one). In its own process it computes
+        while the plant steps: the sim waits only for what outlasts that.
+        LCM Type: double
+        """
+
+        self.controller_tick_ms = 0.0
+        """
+        one tick's sim time [ms]
+        LCM Type: double
+        """
+
+        self.controller_cpu_wait_ms = 0.0
+        """
+        the mean wall time of its ticks' computation [ms]
+        LCM Type: double
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -65,6 +129,7 @@ class sim_status_t(object):
         buf.write(struct.pack('>I', len(__last_rejection_encoded)+1))
         buf.write(__last_rejection_encoded)
         buf.write(b"\0")
+        buf.write(struct.pack(">ddddddddd", self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms))
 
     @staticmethod
     def decode(data: bytes):
@@ -87,12 +152,13 @@ class sim_status_t(object):
         self.realtime_rate, self.commands_accepted, self.commands_rejected = struct.unpack(">dqq", buf.read(24))
         __last_rejection_len = struct.unpack('>I', buf.read(4))[0]
         self.last_rejection = buf.read(__last_rejection_len)[:-1].decode('utf-8', 'replace')
+        self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms = struct.unpack(">ddddddddd", buf.read(72))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if sim_status_t in parents: return 0
-        tmphash = (0x63ab75bbf52d2656) & 0xffffffffffffffff
+        tmphash = (0x6200f3bae2a92dcd) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

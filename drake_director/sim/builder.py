@@ -40,6 +40,7 @@ from drake_director.sim.robot_interface import (
     RobotStateEncoder,
     SimStatusPublisher,
 )
+from drake_director.sim.wall_account import WallAccount
 from drake_director.typed_yaml import ConfigError
 
 ControlMode = Literal["auto", "balance", "servo", "limp"]
@@ -63,6 +64,8 @@ class Sim:
     """Nominal joint positions, in robot-file order."""
     sensors: dict = field(default_factory=dict)
     """The sensor publishers by sensor name (head_camera, lidar)."""
+    account: WallAccount = field(default_factory=WallAccount)
+    """Where the systems add their wall time (the sim status reports it)."""
 
 
 def add_robot(parser: Parser, robot: RobotConfig) -> ModelInstanceIndex:
@@ -182,17 +185,18 @@ def build_sim(
     plant.SetDefaultPositions(instance, q0)
 
     receiver = controller = None
+    account = WallAccount()
     if control == "balance":
         controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver,
                                                            equality_first=qp_equality_first,
-                                                           own_process=controller_process))
+                                                           own_process=controller_process, account=account))
         controller.set_name("whole_body_controller")
         builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
         builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
     if lcm is not None:
         receiver = _add_lcm_interface(builder, plant, scenario, robot, instance, joints,
                                       lcm, None if joints.floating_base else X_WB, q_nominal,
-                                      servo_joints)
+                                      servo_joints, account, controller)
     elif control != "limp":
         act = joints.actuated_to_joint
         hold = builder.AddSystem(
@@ -202,7 +206,7 @@ def build_sim(
     sensor_systems = {}
     if sensors and lcm is not None:
         from drake_director.sim.sensors import add_sensors  # open3d and the renderer: only when used
-        sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm)
+        sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm, account)
     pusher = None
     if pushes:  # a Python system the plant evaluates every step: only when wanted
         pusher = builder.AddSystem(PushDisturbance())
@@ -220,7 +224,7 @@ def build_sim(
     diagram = builder.Build()
     diagram.set_name(f"drake_director_sim_{scenario.name}")
     return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal,
-               sensor_systems)
+               sensor_systems, account)
 
 
 def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
@@ -234,14 +238,14 @@ def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
 
 
 def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
-                       X_WB_fixed, q_nominal, servo_joints) -> JointCommandReceiver:
+                       X_WB_fixed, q_nominal, servo_joints, account, controller) -> JointCommandReceiver:
     builder.AddSystem(LcmPump(lcm, scenario.lcm.command_poll_period)).set_name("lcm_pump")
     encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
     encoder.set_name("robot_state_encoder")
     builder.Connect(plant.get_state_output_port(instance), encoder.GetInputPort("state"))
     builder.Connect(plant.get_net_actuation_output_port(instance), encoder.GetInputPort("actuation"))
     publisher = builder.AddSystem(
-        LcmMessagePublisher(lcm, robot.channels.state, robot_state_t, scenario.lcm.robot_state_period)
+        LcmMessagePublisher(lcm, robot.channels.state, robot_state_t, scenario.lcm.robot_state_period, account)
     )
     publisher.set_name("robot_state_publisher")
     builder.Connect(encoder.get_output_port(), publisher.get_input_port())
@@ -253,7 +257,8 @@ def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
     builder.Connect(receiver.GetOutputPort("desired_state"), plant.get_desired_state_input_port(instance))
     status = builder.AddSystem(
         SimStatusPublisher(lcm, robot.channels.sim_status, scenario.name, scenario.base,
-                           scenario.lcm.sim_status_period, receiver)
+                           scenario.lcm.sim_status_period, receiver, account, controller,
+                           robot.balance.control_period if controller is not None else 0.0)
     )
     status.set_name("sim_status_publisher")
     builder.Connect(receiver.GetOutputPort("counters"), status.get_input_port())

@@ -3,7 +3,8 @@
 RobotStateEncoder turns the plant's state into robot_state_t messages (sent by
 an LcmMessagePublisher); JointCommandReceiver turns joint_command_t messages
 into the plant's PD targets, refusing bad commands without stopping the sim;
-SimStatusPublisher reports the receiver's counters and the real-time rate.
+SimStatusPublisher reports the receiver's counters, the real-time rate and
+where the wall time of a sim second went.
 The encoding convention is documented in drake_director/lcmtypes/*.lcm.
 """
 
@@ -25,6 +26,7 @@ from drake_director.joint_map import JointMap
 from drake_director.lcm_handle import subscribe
 from drake_director.lcmtypes import gripper_command_t, joint_command_t, robot_state_t, sim_status_t
 from drake_director.robot_config import RobotConfig
+from drake_director.sim.wall_account import ControllerLoad, WallAccount, thread_schedstat
 
 _log = logging.getLogger(__name__)
 
@@ -210,7 +212,11 @@ def decode_gripper_command(data: bytes, robot: RobotConfig, joints: JointMap):
 
 
 class SimStatusPublisher(LeafSystem):
-    """Publishes sim_status_t: command counters and the measured real-time rate."""
+    """Publishes sim_status_t: command counters, the measured real-time rate
+    and, over each period, the wall time of a sim second by part: what the
+    sim's systems added to ``account``, the controller's ``load()`` (when
+    there is a ``controller`` ticking every ``controller_period`` s), and the
+    kernel's account of this thread (it runs on the sim's thread)."""
 
     def __init__(
         self,
@@ -220,6 +226,9 @@ class SimStatusPublisher(LeafSystem):
         base_mode: str,
         period: float,
         receiver: JointCommandReceiver,
+        account: WallAccount | None = None,
+        controller=None,
+        controller_period: float = 0.0,
     ):
         super().__init__()
         self._handle = handle
@@ -227,20 +236,55 @@ class SimStatusPublisher(LeafSystem):
         self._scenario = scenario
         self._base_mode = base_mode
         self._receiver = receiver
+        self._account = account or WallAccount()
+        self._controller = controller
+        self._controller_period = controller_period
         self._counters = self.DeclareVectorInputPort("counters", 2)
         self._last_wall: float | None = None
         self._last_sim = 0.0
+        self._last_parts = dict(self._account.seconds)
+        self._last_sched = (0.0, 0.0)
+        self._last_load = ControllerLoad()
         self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
 
+    def _split(self, msg: sim_status_t, wall: float, sim: float) -> None:
+        """Fills the wall time split of the last ``wall`` s, ``sim`` s of sim time."""
+        parts, sched = dict(self._account.seconds), thread_schedstat()
+        load = self._controller.load() if self._controller is not None else ControllerLoad()
+        spent = {k: parts[k] - self._last_parts[k] for k in parts}
+        on_core, cpu_wait = (now - before for now, before in zip(sched, self._last_sched))
+        last = self._last_load
+        self._last_parts, self._last_sched, self._last_load = parts, sched, load
+        if sim <= 0.0 or sched == (0.0, 0.0):  # (no schedstat here: leave the split out)
+            return
+        per_sim_s = 1000.0 / sim
+        # Off a core and not waiting for one: asleep, keeping to real time, or
+        # waiting for the controller's torques (which counts as waiting).
+        idle = max(0.0, wall - on_core - cpu_wait - (load.sim_asleep - last.sim_asleep))
+        msg.controller_wait_ms = spent["controller_wait"] * per_sim_s
+        msg.sensors_ms = spent["sensors"] * per_sim_s
+        msg.publish_ms = spent["publish"] * per_sim_s
+        msg.idle_ms = idle * per_sim_s
+        msg.step_ms = max(0.0, wall - sum(spent.values()) - idle) * per_sim_s
+        msg.cpu_wait_ms = cpu_wait * per_sim_s
+        if self._controller is not None:
+            msg.controller_period_ms = self._controller_period * 1000.0
+            ticks = load.ticks - last.ticks
+            msg.controller_tick_ms = (load.busy - last.busy) * 1000.0 / ticks if ticks > 0 else 0.0
+            msg.controller_cpu_wait_ms = (load.cpu_wait - last.cpu_wait) * per_sim_s
+
     def _publish(self, context: Context) -> EventStatus:
+        started = time.perf_counter()
         now = time.monotonic()
         t = context.get_time()
         rate = 0.0
         if self._last_wall is not None and now > self._last_wall:
             rate = (t - self._last_sim) / (now - self._last_wall)
-        self._last_wall, self._last_sim = now, t
         accepted, rejected = self._counters.Eval(context)
         msg = sim_status_t()
+        first = self._last_wall is None  # (the first status only starts the account)
+        self._split(msg, 0.0 if first else now - self._last_wall, 0.0 if first else t - self._last_sim)
+        self._last_wall, self._last_sim = now, t
         msg.utime = int(round(t * 1e6))
         msg.scenario = self._scenario
         msg.base_mode = self._base_mode
@@ -249,6 +293,7 @@ class SimStatusPublisher(LeafSystem):
         msg.commands_rejected = int(rejected)
         msg.last_rejection = self._receiver.last_rejection
         self._handle.publish(self._channel, msg.encode())
+        self._account.add("publish", time.perf_counter() - started)
         return EventStatus.Succeeded()
 
 

@@ -10,6 +10,8 @@ it completes. A sensor_request_t naming a sensor gets its latest data now.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from lcm import LCM
 from pydrake.common.value import AbstractValue
@@ -37,6 +39,7 @@ from drake_director.perception.raycast_world import RaycastWorld, body_key
 from drake_director.robot_config import RobotConfig
 from drake_director.sensor_messages import cloud_message, image_message
 from drake_director.sensor_settings import CameraSettings, SensorSettings
+from drake_director.sim.wall_account import WallAccount
 
 RENDERER = "vtk"
 CHECK_PERIOD = 0.05
@@ -44,11 +47,14 @@ CHECK_PERIOD = 0.05
 
 
 class CameraPublisher(LeafSystem):
-    """Publishes the RgbdSensor's colour and depth images with the camera model."""
+    """Publishes the RgbdSensor's colour and depth images with the camera model
+    (their rendering and publishing adds to ``account``'s sensors)."""
 
-    def __init__(self, name: str, settings: CameraSettings, lcm: LCM, channel: str, request_channel: str):
+    def __init__(self, name: str, settings: CameraSettings, lcm: LCM, channel: str, request_channel: str,
+                 account: WallAccount | None = None):
         super().__init__()
         self.name, self.settings, self.lcm, self.channel = name, settings, lcm, channel
+        self._account = account or WallAccount()
         self.DeclareAbstractInputPort("color", AbstractValue.Make(ImageRgba8U()))
         self.DeclareAbstractInputPort("depth", AbstractValue.Make(ImageDepth32F()))
         self.DeclareAbstractInputPort("X_WC", AbstractValue.Make(RigidTransform()))
@@ -72,6 +78,7 @@ class CameraPublisher(LeafSystem):
         if slot == self._slot and not self._requested:
             return
         self._requested, self._slot = False, slot
+        started = time.perf_counter()
         model = CameraModel.from_settings(self.settings, self.get_input_port(2).Eval(context))
         rgba = self.get_input_port(0).Eval(context).data
         depth = self.get_input_port(1).Eval(context).data[:, :, 0]
@@ -80,14 +87,17 @@ class CameraPublisher(LeafSystem):
         self.lcm.publish(self.channel + "_DEPTH", image_message(self.name, t, model, depth.astype("<f4"),
                                                                 image_t.FORMAT_DEPTH32F).encode())
         self.frames_published += 1
+        self._account.add("sensors", time.perf_counter() - started)
 
 
 class LidarPublisher(LeafSystem):
-    """One LIDAR line per period from the sensor frame's pose; sweeps out on LCM."""
+    """One LIDAR line per period from the sensor frame's pose; sweeps out on LCM
+    (their time adds to ``account``'s sensors)."""
 
     def __init__(self, name: str, lidar: SpinningLidar, plant: MultibodyPlant, sensor_frame: str,
-                 lcm: LCM, channel: str, request_channel: str):
+                 lcm: LCM, channel: str, request_channel: str, account: WallAccount | None = None):
         super().__init__()
+        self._account = account or WallAccount()
         self.name, self.lidar, self.lcm, self.channel = name, lidar, lcm, channel
         frame = plant.GetFrameByName(sensor_frame)
         self._sensor_body = frame.body().index()
@@ -110,6 +120,7 @@ class LidarPublisher(LeafSystem):
             self.lcm.publish(self.channel, self.last_sweep.encode())
 
     def _line(self, context) -> None:
+        started = time.perf_counter()
         t = context.get_time()
         s = self.lidar.settings
         sweep = int(np.floor(s.spin_rate * t / np.pi + 1e-9))
@@ -122,6 +133,7 @@ class LidarPublisher(LeafSystem):
         poses = {key: X_WB[b] for b, key in self._bodies}
         self._lines.append(self.lidar.measure(np.array([t]), [X_WS], poses))
         self._origins.append(X_WS.translation())
+        self._account.add("sensors", time.perf_counter() - started)
 
     def _finish(self, t_end: float) -> None:
         points = np.concatenate(self._lines) if self._lines else np.zeros((0, 3))
@@ -135,8 +147,9 @@ class LidarPublisher(LeafSystem):
 
 def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
                 robot: RobotConfig, instance: ModelInstanceIndex, settings: SensorSettings,
-                lcm: LCM) -> dict[str, LeafSystem]:
-    """Adds the robot file's head camera and LIDAR (those the scenario enables)."""
+                lcm: LCM, account: WallAccount | None = None) -> dict[str, LeafSystem]:
+    """Adds the robot file's head camera and LIDAR (those the scenario enables);
+    their wall time adds to ``account``."""
     added: dict[str, LeafSystem] = {}
     channels = robot.channels
     camera = robot.sensors.get("head_camera")
@@ -154,7 +167,7 @@ def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: Sce
         sensor.set_name("head_camera_sensor")
         builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
         publisher = builder.AddSystem(CameraPublisher(
-            "head_camera", s, lcm, channels.camera_prefix + "HEAD_CAMERA", channels.sensor_request))
+            "head_camera", s, lcm, channels.camera_prefix + "HEAD_CAMERA", channels.sensor_request, account))
         publisher.set_name("head_camera_publisher")
         builder.Connect(sensor.color_image_output_port(), publisher.get_input_port(0))
         builder.Connect(sensor.depth_image_32F_output_port(), publisher.get_input_port(1))
@@ -165,7 +178,7 @@ def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: Sce
         world = RaycastWorld.from_scene_graph(plant, scene_graph.model_inspector(), exclude=[instance])
         publisher = builder.AddSystem(LidarPublisher(
             "lidar", SpinningLidar(settings.lidar, world), plant, lidar.frame, lcm,
-            channels.lidar_sweep, channels.sensor_request))
+            channels.lidar_sweep, channels.sensor_request, account))
         publisher.set_name("lidar_publisher")
         builder.Connect(plant.get_body_poses_output_port(), publisher.get_input_port(0))
         added["lidar"] = publisher

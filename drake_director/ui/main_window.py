@@ -35,6 +35,7 @@ from drake_director.ui.jobs import JobsWidget
 from drake_director.ui.playback_panel import PlaybackPanel
 from drake_director.ui.qt_bridge import EventBridge
 from drake_director.ui.scene_browser import SceneBrowser
+from drake_director.ui.sim_health import combined, short_of_time
 from drake_director.ui.sizing import scrolling
 from drake_director.ui.teleop_panel import TeleopPanel
 
@@ -158,14 +159,19 @@ class MainWindow(QMainWindow):
             self.controller_label.setStyleSheet("color: #c0392b")
         else:
             text = f"robot: t={state.utime / 1e6:.1f} s"
-            sim = link.sim_status()
+            recent = link.recent_sim_statuses()
+            sim = combined(recent) if recent else None
+            short = None
             if sim is not None:
                 text += f", {sim.base_mode}, {sim.realtime_rate:.2f}x real time"
+                short = short_of_time(sim)
+                if short is not None:
+                    text += f": {short}"
                 if sim.commands_rejected:
                     text += f", {sim.commands_rejected} command(s) refused: {sim.last_rejection}"
             self.controller_label.setText(text)
             self.controller_label.setStyleSheet("color: #c0392b" if sim is not None and sim.commands_rejected
-                                                else "")
+                                                else "color: #b9770e" if short is not None else "")
         if status is None:
             self.plan_label.setText("plan: no status")
         else:
