@@ -27,8 +27,12 @@ from drake_director.ui.robot_drawing import RobotDrawing
 ROOT = "/drake_director"
 SLIDERS = ("x", "y", "z", "yaw")
 TELEOP_OPACITY = 0.35
-CLOUD_PIECE = 4000
-"""Points per Meshcat object of a drawn sweep."""
+OPACITY_RESEND_CHECKS = 10
+"""The robot's opacity goes to the browsers at least every this many seconds (checks), besides on a connection."""
+DRAW_TOLERANCE = 5e-4
+"""A robot state that moves no position (joint [rad], base [m], base quaternion) further than this from the
+drawn one is not drawn again: half a millimetre or a milliradian is under a pixel at the usual view, and each
+drawing makes every browser render the scene anew (a standing robot sways by less, all the time)."""
 
 
 class OperatorScene:
@@ -46,7 +50,10 @@ class OperatorScene:
         self.drawn_at = 0.0
         self.drawn_at_wall = 0.0
         self.drawn_cloud = -1
-        self._cloud_pieces = 0
+        self._drawn_q: np.ndarray | None = None
+        self._connections, self._opacity_checks = -1, 0
+        self.states_drawn = 0
+        """How many states were sent to Meshcat (not those within DRAW_TOLERANCE of the drawing)."""
         self.playback: PlanPlayback | None = None
         self.playback_plan: Plan | None = None
         self.teleop_active = False
@@ -67,35 +74,45 @@ class OperatorScene:
 
     # -- the robot (Meshcat thread) ---------------------------------------------------------
     def _draw_state(self) -> None:
+        """Shows the newest state: drawn, or already shown to within DRAW_TOLERANCE
+        (drawn_utime is the newest state shown either way)."""
         state = self.app.robot_link.state()
         if state is None or state.utime == self.drawn_utime:
             return
-        self.robot.show_state(state)
-        if self.teleop_active:
-            self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
+        q = self.robot.q_from_state(state)
+        if self._drawn_q is None or q.shape != self._drawn_q.shape or \
+                np.max(np.abs(q - self._drawn_q)) > DRAW_TOLERANCE:
+            self.robot.show(q)
+            if self.teleop_active:
+                self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY)
+            self._drawn_q = q
+            self.states_drawn += 1
         self.drawn_utime, self.drawn_at, self.drawn_at_wall = state.utime, time.monotonic(), time.time()
 
     def _resend_opacity(self) -> None:
         """A browser that connects later is sent the scene, but not the
-        opacity of meshes drawn before it came: send it again now and then."""
+        opacity of meshes drawn before it came: send it again when the
+        browsers connected change, and now and then (each sending makes every
+        browser render the scene anew)."""
+        connections = self.meshcat.GetNumActiveConnections()
+        self._opacity_checks += 1
+        if connections == self._connections and self._opacity_checks % OPACITY_RESEND_CHECKS:
+            return
+        self._connections = connections
         self.meshcat.SetProperty(self.robot.prefix, "modulated_opacity", TELEOP_OPACITY if self.teleop_active else 1.0)
         self.meshcat.SetProperty(self.plan_ghost.prefix, "modulated_opacity", self.plan_ghost.alpha)
 
     def _draw_cloud(self) -> None:
-        """A new sweep goes to Meshcat in pieces, one job each: Meshcat packs a
-        big cloud with the GIL held, and a piece at a time keeps the UI's
-        thread from waiting for the whole of it."""
+        """A new sweep goes to Meshcat as one object: every object a browser
+        receives makes it render the scene again, and a browser without a GPU
+        pays 0.1 s of CPU a render, taken from the sim on a small machine
+        (packing the 60k points holds this thread about 4 ms)."""
         msg = self.app.sensors.latest_cloud()
         if msg is None or msg.utime == self.drawn_cloud:
             return
         self.drawn_cloud = msg.utime
         points = decimate_cloud(decode_cloud(msg), self.max_cloud_points)
-        pieces = max(1, -(-len(points) // CLOUD_PIECE))
-        for k, piece in enumerate(np.array_split(points, pieces)):
-            self.host.post(draw_cloud, self.meshcat, piece, f"{ROOT}/lidar/{k}", key=("cloud", k))
-        for k in range(pieces, self._cloud_pieces):
-            self.host.post(self.meshcat.Delete, f"{ROOT}/lidar/{k}", key=("cloud", k))
-        self._cloud_pieces = pieces
+        self.host.post(draw_cloud, self.meshcat, points, f"{ROOT}/lidar", key="cloud")
 
     # -- teleop -------------------------------------------------------------------------------
     def _on_teleop(self, kind: str, value) -> None:
