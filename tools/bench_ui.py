@@ -18,8 +18,20 @@ each state the 3D view reports drawn gives one sample: the wall time of its
 drawing minus its utime (LCM, the App's pump, the stream to the view
 process at 60 Hz, and the draw).
 
+Demo: the demo as a user has it (``drake-director demo valve``'s processes,
+as demo.py starts them: the sim, floating base, with its controller's
+process, the planner, and the real ``drake-director ui`` with its 3D view
+process, offscreen) and one headless Chromium on the Meshcat URL, at the
+niceness a user's browser has (0, its own session). After ``settle``
+seconds, the sim's rate over ``window`` wall seconds comes from its own
+SIM_STATUS messages: sim time (utime) gained over the wall time between
+their arrivals. Beside it: each process's CPU over the window, in percent
+of one core, and the sim's own account of a sim second's wall time.
+
 JSON keys: max_ui_stall_ms, ui_stall_p99_ms, state_to_meshcat_ms (median),
-state_to_meshcat_p95_ms, and the counts of what ran.
+state_to_meshcat_p95_ms, the counts of what ran, demo_realtime_rate (and its
+worst 1 s status), demo_cpu_pct (per process), demo_sim_split_ms (the sim's
+wall ms per sim second by part).
 """
 
 from __future__ import annotations
@@ -202,6 +214,141 @@ def latency_phase(qapp, duration: float) -> dict:
             "state_to_meshcat_p95_ms": round(float(np.percentile(samples, 95)), 2), "states_drawn": len(samples)}
 
 
+class _Lines:
+    """The demo's relayed output, kept (the UI prints its Meshcat URL there)."""
+
+    def __init__(self):
+        self.lines: list[str] = []
+
+    def write(self, text: str) -> None:
+        self.lines.extend(line for line in text.splitlines() if line)
+
+    def flush(self) -> None:
+        pass
+
+    def find(self, prefix: str) -> str | None:
+        return next((line for line in list(self.lines) if prefix in line), None)
+
+
+def _free_port() -> int:
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _process_tree(proc) -> list:
+    import psutil
+    try:
+        root = psutil.Process(proc.pid)
+        return [root, *root.children(recursive=True)]
+    except psutil.Error:
+        return []
+
+
+def _cpu_seconds(processes) -> float:
+    import psutil
+    total = 0.0
+    for p in processes:
+        try:
+            t = p.cpu_times()
+            total += t.user + t.system
+        except psutil.Error:
+            pass
+    return total
+
+
+def demo_groups(supervisor, browser) -> dict[str, list]:
+    """The demo's processes by role: sim, controller (the sim's child), planner,
+    ui, view (the UI's 3D view process), ui_workers (the fits' process) and
+    browser (Chromium and its Playwright driver)."""
+    sim = _process_tree(supervisor.processes["sim"])
+    ui = _process_tree(supervisor.processes["ui"])
+
+    def cmdline(p) -> str:
+        try:
+            return " ".join(p.cmdline())
+        except Exception:  # noqa: BLE001 - gone
+            return ""
+    view = [p for p in ui[1:] if "view_process" in cmdline(p)]
+    return {"sim": sim[:1], "controller": sim[1:], "planner": _process_tree(supervisor.processes["planner"]),
+            "ui": ui[:1], "view": view, "ui_workers": [p for p in ui[1:] if p not in view],
+            "browser": _process_tree(browser)}
+
+
+def demo_phase(window: float, settle: float, browser_niceness: int = 0) -> dict:
+    """The demo's sim rate with the UI and one browser attached (see the module's doc)."""
+    from drake_director.demo import Supervisor, default_sequences, demo_processes
+    from drake_director.lcm_handle import make_lcm, subscribe
+    from drake_director.lcmtypes import sim_status_t
+    from drake_director.ui.headless_browser import viewer_process
+    from drake_director.ui.operator_ui import robot_of_scenario
+
+    os.chdir(ROOT)  # the processes run this tree's package
+    scenario = "valve"
+    port = _free_port()
+    statuses: list[tuple[float, sim_status_t]] = []
+    stop = threading.Event()
+    handle = make_lcm()
+    subscribe(handle, robot_of_scenario(scenario).channels.sim_status,
+              lambda data: statuses.append((time.monotonic(), sim_status_t.decode(data))))
+
+    def listen():
+        while not stop.is_set():
+            handle.handle_timeout(100)
+    listener = threading.Thread(target=listen, daemon=True)
+    listener.start()
+    out = _Lines()
+    supervisor = Supervisor(demo_processes(scenario, base="floating", meshcat_port=port, headless=False,
+                                           sequences=default_sequences(scenario)), out=out)
+    supervisor.start()
+    try:
+        deadline = time.monotonic() + 240.0
+        while out.find("meshcat: ") is None or not statuses:
+            if supervisor.first_exited() is not None or time.monotonic() > deadline:
+                raise RuntimeError("the demo did not start:\n" + "\n".join(out.lines[-30:]))
+            time.sleep(0.2)
+        url = out.find("meshcat: ").split("meshcat: ", 1)[1].strip()
+        with viewer_process(url, niceness=browser_niceness) as browser:
+            time.sleep(settle)
+            groups = demo_groups(supervisor, browser)
+            cpu0 = {name: _cpu_seconds(ps) for name, ps in groups.items()}
+            start, n0 = time.monotonic(), len(statuses)
+            time.sleep(window)
+            wall = time.monotonic() - start
+            cpu1 = {name: _cpu_seconds(ps) for name, ps in groups.items()}
+            window_statuses = statuses[n0:]
+            exited = supervisor.first_exited()
+            if exited is not None:
+                raise RuntimeError(f"the demo's {exited} exited:\n" + "\n".join(out.lines[-30:]))
+    finally:
+        supervisor.stop()
+        stop.set()
+        listener.join(timeout=5)
+    (w0, s0), (w1, s1) = window_statuses[0], window_statuses[-1]
+    rate = (s1.utime - s0.utime) / 1e6 / (w1 - w0)
+    cpu = {name: round(100.0 * (cpu1[name] - cpu0[name]) / wall, 1) for name in groups}
+    cpu["total"] = round(sum(cpu.values()), 1)
+    result = {"demo_realtime_rate": round(rate, 3),
+              "demo_worst_status_rate": round(min(s.realtime_rate for _, s in window_statuses), 3),
+              "demo_window_s": round(w1 - w0, 1), "demo_cpu_pct": cpu,
+              "demo_cpus": os.cpu_count()}
+    split = demo_sim_split(window_statuses)
+    if split:
+        result["demo_sim_split_ms"] = split
+    print(f"bench_ui: demo at {rate:.3f}x real time over {w1 - w0:.0f} s; CPU % of a core: {cpu}",
+          file=sys.stderr)
+    return result
+
+
+def demo_sim_split(statuses) -> dict:
+    """The sim's own account (sim_status_t), averaged over the window: wall ms per sim second by part, and
+    the controller's ms per tick."""
+    fields = [f for f in ("step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms",
+                          "controller_tick_ms", "controller_cpu_wait_ms") if hasattr(statuses[0][1], f)]
+    return {f: round(statistics.fmean(getattr(s, f) for _, s in statuses), 1) for f in fields}
+
+
 def main() -> int:
     if os.environ.get("DRAKE_DIRECTOR_LCM_SANDBOX") != "1":
         sandbox = ROOT / "tools" / "lcm_sandbox.py"
@@ -210,14 +357,29 @@ def main() -> int:
     import argparse
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="seconds of each phase (default 20)")
+    parser.add_argument("--demo-window", type=float, default=60.0,
+                        help="wall seconds over which the demo's real-time rate is measured (default 60)")
+    parser.add_argument("--demo-settle", type=float, default=15.0,
+                        help="wall seconds the demo runs with the browser attached before measuring (default 15)")
+    parser.add_argument("--only", choices=("stall", "latency", "demo"), help="run one phase only")
     args = parser.parse_args()
-    from PySide6.QtWidgets import QApplication
-    qapp = QApplication.instance() or QApplication([])
-    out = {**stall_phase(qapp, args.duration), **latency_phase(qapp, min(args.duration, 10.0))}
+    out = {}
+    if args.only in (None, "demo"):  # first: the UI phases' Qt application stays in this process
+        out.update(demo_phase(args.demo_window, args.demo_settle))
+    if args.only in (None, "stall", "latency"):
+        from PySide6.QtWidgets import QApplication
+        qapp = QApplication.instance() or QApplication([])
+        if args.only in (None, "stall"):
+            out.update(stall_phase(qapp, args.duration))
+        if args.only in (None, "latency"):
+            out.update(latency_phase(qapp, min(args.duration, 10.0)))
     out["notes"] = ("stall: worst lateness of a 2 ms UI-thread timer while the planner (own process), a fit (the "
                     "UI's worker process) and teleop work and sensors arrive; latency: state publication (wall "
                     "utime) to its drawing by the 3D view process, Chromium connected. Headless Chromium's session "
-                    "(software WebGL here, a GPU on an operator's machine) runs at autogroup nice 10")
+                    "(software WebGL here, a GPU on an operator's machine) runs at autogroup nice 10; demo: the demo's "
+                    "processes (sim, controller, planner, ui, its 3D view) and a Chromium at nice 0 in its own "
+                    "session; demo_realtime_rate = sim seconds per wall second over the window, from SIM_STATUS "
+                    "utimes; demo_cpu_pct = each process's CPU over the window (100 = one core)")
     print(json.dumps(out))
     return 0
 
