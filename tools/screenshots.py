@@ -3,10 +3,11 @@
 
 Usage: python tools/screenshots.py [--out DIR]
 The task panel (the reach_and_grasp sequence asking its first question),
-the scene browser with a valve selected, the head camera view with two
-clicks, and, on the valve scenario simulated in this process, the main
-window with a teleop plan in review and the Meshcat 3D view of it in
-headless Chromium (the robot translucent, the teleop goal opaque).
+the scene browser with a valve selected, and, on the valve scenario
+simulated in this process, the head camera view with two clicks left and
+right of the valve and the square they bracket, the main window with a
+teleop plan in review and the Meshcat 3D view of it in headless Chromium
+(the robot translucent, the teleop goal opaque).
 """
 
 from __future__ import annotations
@@ -37,17 +38,11 @@ def main() -> int:
 
     import numpy as np
     from pydrake.math import RigidTransform, RotationMatrix
-    from PySide6.QtCore import QPoint, Qt
-    from PySide6.QtGui import QMouseEvent
     from PySide6.QtWidgets import QApplication
 
     from drake_director.core.app import App
     from drake_director.lcm_handle import make_lcm
-    from drake_director.perception.scene_kit import random_door_scene
     from drake_director.robot_config import load_robot_config
-    from drake_director.sensor_messages import image_message
-    from drake_director.lcmtypes import image_t
-    from drake_director.ui.camera_view import CameraView
     from drake_director.ui.scene_browser import SceneBrowser
     from drake_director.ui.task_panel import TaskPanel
 
@@ -74,27 +69,6 @@ def main() -> int:
         written.append(args.out / "scene_browser.png")
         browser.grab().save(str(written[-1]))
 
-        # The camera view on a rendered-by-ray-casting depth picture of a door scene.
-        scene = random_door_scene(np.random.default_rng(1))
-        cam = scene.camera
-        v, u = np.mgrid[0:cam.height, 0:cam.width]
-        rays = [cam.pixel_to_ray(float(a), float(b))[1] for a, b in zip(u.ravel()[::1], v.ravel()[::1])]
-        depth = scene.world.cast(np.tile(cam.X_WC.translation(), (len(rays), 1)), np.array(rays), {})
-        shade = np.clip(255 * (1.0 - (depth - 0.5) / 4.0), 0, 255)
-        shade[~np.isfinite(depth)] = 40
-        pixels = np.repeat(shade.reshape(cam.height, cam.width, 1), 3, axis=2).astype(np.uint8)
-        view = CameraView()
-        view.resize(cam.width, cam.height)
-        view.show()
-        view.show_frame(image_message("head_camera", 0.0, cam, pixels, image_t.FORMAT_RGB8))
-        for x, y in ((250, 150), (390, 330)):
-            pos = QPoint(x, y)
-            view.mousePressEvent(QMouseEvent(QMouseEvent.Type.MouseButtonPress, pos, view.mapToGlobal(pos),
-                                             Qt.MouseButton.LeftButton, Qt.MouseButton.LeftButton,
-                                             Qt.KeyboardModifier.NoModifier))
-        settle(qapp, 0.2)
-        written.append(args.out / "camera_view.png")
-        view.grab().save(str(written[-1]))
     finally:
         app.close()
     written += main_window_and_3d_view(qapp, args.out)
@@ -107,7 +81,11 @@ def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
     import numpy as np
     from pydrake.math import RigidTransform, RotationMatrix
 
+    from PySide6.QtCore import Qt
+    from PySide6.QtGui import QMouseEvent
+
     from drake_director.in_process import InProcessSystem
+    from drake_director.perception.clouds import bracket_clicks
     from drake_director.ui.headless_browser import meshcat_page, wait_for_node
     from drake_director.ui.operator_ui import OperatorUi
 
@@ -117,6 +95,8 @@ def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
         ui = OperatorUi(system.app)
         ui.load_sequence("reach_and_grasp")
         ui.show()
+        ui.window.resize(1400, 900)  # (the offscreen screen is smaller than a desktop's)
+        ui.window.arrange_docks()
         plant = system.sim.plant
         context = plant.GetMyContextFromRoot(system.simulator.get_context())
         center = plant.GetFrameByName("valve_center").CalcPoseInWorld(context).translation()
@@ -125,6 +105,17 @@ def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
         for _ in range(75):  # a camera frame and the first sweep (a half turn takes 6 s)
             system.advance(0.1)
             qapp.processEvents()
+        # The camera view: two clicks left and right of the valve, and the square they bracket.
+        view = ui.window.camera
+        for pixel in bracket_clicks(view.camera, center, np.array([-1.0, 0.0, 0.0]), 0.22, "left_right"):
+            point = view.to_widget(*pixel).toPoint()
+            view.mousePressEvent(QMouseEvent(QMouseEvent.Type.MouseButtonPress, point, view.mapToGlobal(point),
+                                             Qt.MouseButton.LeftButton, Qt.MouseButton.LeftButton,
+                                             Qt.KeyboardModifier.NoModifier))
+        settle(qapp, 0.2)
+        written = [out / "camera_view.png"]
+        view.grab().save(str(written[-1]))
+        view.clear()
         ui.window.browser.select(valve)
         teleop = ui.window.teleop
         teleop.hand.setCurrentText("left")
@@ -139,7 +130,7 @@ def main_window_and_3d_view(qapp, out: Path) -> list[Path]:
         ui.window.docks["Plan playback"].raise_()
         ui.window.playback.seek(ui.window.playback.duration() / 2)
         settle(qapp, 0.3)
-        written = [out / "main_window.png"]
+        written.append(out / "main_window.png")
         ui.window.grab().save(str(written[-1]))
         ui.scene.query("set_camera", [-0.6, 2.4, 2.1], [0.55, 0.0, 0.9])
         ui.scene.flush()

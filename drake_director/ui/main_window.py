@@ -117,8 +117,7 @@ class MainWindow(QMainWindow):
         self.tabifyDockWidget(self.docks["Teleop"], self.docks["Plan playback"])
         self.browser.setMinimumWidth(280)  # room for the property editors' values
         self.docks["Teleop"].raise_()
-        self.resizeDocks([self.docks["Scene"], self.docks["Teleop"]], [280, 400], Qt.Orientation.Horizontal)
-        self.resizeDocks([self.docks["Console"]], [160], Qt.Orientation.Vertical)
+        self.arrange_docks()
         view = self.menuBar().addMenu("&View")
         for dock in self.docks.values():
             view.addAction(dock.toggleViewAction())
@@ -149,6 +148,15 @@ class MainWindow(QMainWindow):
         self._bridge = EventBridge(lambda _plan: self.refresh_status(), self)
         self._disconnect = app.plans.connect(self._bridge.listener)
         self.refresh_status()
+
+    def arrange_docks(self) -> None:
+        """Gives the docks their shares of the window as it is now sized (the
+        scene a quarter of its width, teleop and playback a third, the
+        console a sixth of its height); the camera view takes the rest."""
+        width, height = self.width(), self.height()
+        self.resizeDocks([self.docks["Scene"], self.docks["Teleop"]], [max(280, width // 4), max(300, width // 3)],
+                         Qt.Orientation.Horizontal)
+        self.resizeDocks([self.docks["Console"]], [max(120, height // 6)], Qt.Orientation.Vertical)
 
     # -- status -----------------------------------------------------------------------------------
     def refresh_status(self) -> None:

@@ -136,6 +136,7 @@ class OperatorUi:
         main, panel = side_by_side(screen.availableGeometry(), self.window.minimumSizeHint(),
                                    self.task_panel.minimumSizeHint())
         self.window.setGeometry(main)
+        self.window.arrange_docks()
         self.task_panel.setGeometry(panel)
 
     def show(self) -> None:
