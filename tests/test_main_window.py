@@ -27,11 +27,11 @@ from drake_director.lcmtypes import planner_request_t, robot_stop_t  # noqa: E40
 from drake_director.planning.ik_messages import ik_request_from_message  # noqa: E402
 
 
-@pytest.fixture
-def rig(qtbot):
+def operated_rig(qtbot, sensors: bool):
+    """The valve scenario's rig with an OperatorUi shown over its App."""
     from drake_director.ui.operator_ui import OperatorUi
 
-    rig = CoreRig("valve")
+    rig = CoreRig("valve", sensors=sensors)
     ui = OperatorUi(rig.app)
     qtbot.addWidget(ui.window)
     ui.show()
@@ -39,6 +39,11 @@ def rig(qtbot):
     yield rig
     ui.close()
     rig.close()
+
+
+@pytest.fixture
+def rig(qtbot):
+    yield from operated_rig(qtbot, sensors=False)
 
 
 def pump(rig, until, sim_limit: float = 20.0, wall_limit: float = 120.0, what: str = "the condition") -> None:
@@ -204,16 +209,7 @@ def test_console_jobs_and_camera_hints(rig, qtbot):
 @pytest.fixture
 def seeing_rig(qtbot):
     """The demo's valve scenario with the head's camera and LIDAR on."""
-    from drake_director.ui.operator_ui import OperatorUi
-
-    rig = CoreRig("valve", sensors=True)
-    ui = OperatorUi(rig.app)
-    qtbot.addWidget(ui.window)
-    ui.show()
-    rig.ui = ui
-    yield rig
-    ui.close()
-    rig.close()
+    yield from operated_rig(qtbot, sensors=True)
 
 
 def test_a_person_brackets_the_valve_three_ways_with_seconds_and_frames_between_the_clicks(seeing_rig, qtbot):
