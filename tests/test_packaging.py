@@ -21,8 +21,10 @@ def test_every_package_is_listed_in_pyproject():
 
 def test_a_built_wheel_runs_the_sim_outside_the_checkout(tmp_path):
     # The suite runs in the LCM sandbox, offline: build with the installed setuptools.
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", str(tmp_path / "dist"),
-                    str(ROOT)], check=True, timeout=300, capture_output=True)
+    built = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w",
+                            str(tmp_path / "dist"), str(ROOT)], check=True, timeout=300, capture_output=True, text=True)
+    # Every data folder is a listed package: setuptools has nothing to warn of.
+    assert "is absent from the `packages` configuration" not in built.stdout + built.stderr
     (wheel,) = (tmp_path / "dist").glob("drake_director-*.whl")
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index", "--target", str(target),
