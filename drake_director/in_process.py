@@ -51,7 +51,7 @@ class InProcessSystem:
         if planner:
             self.planner = PlannerService(self.robot, self.lcm)
         if planner and not lockstep:
-            self._planner_thread = threading.Thread(target=self.planner._work, args=(self._stop,),
+            self._planner_thread = threading.Thread(target=self.planner.answer_requests, args=(self._stop,),
                                                     name="planner", daemon=True)
             self._planner_thread.start()
 

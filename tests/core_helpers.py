@@ -20,7 +20,7 @@ class CoreRig:
         self.app = App(self.robot, self.sim.lcm, pump=False)
         self.service = PlannerService(self.robot, self.sim.lcm)
         self._stop = threading.Event()
-        self._planner = threading.Thread(target=self.service._work, args=(self._stop,), daemon=True)
+        self._planner = threading.Thread(target=self.service.answer_requests, args=(self._stop,), daemon=True)
         self._planner.start()
         self.sim.advance(0.3)
 

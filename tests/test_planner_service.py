@@ -25,7 +25,7 @@ def in_process():
     handle = make_lcm("memq://")
     service = PlannerService(load_robot_config(ROBOT), handle)
     stop = threading.Event()
-    worker = threading.Thread(target=service._work, args=(stop,), daemon=True)
+    worker = threading.Thread(target=service.answer_requests, args=(stop,), daemon=True)
     worker.start()
     client = PlannerClient(handle, service.robot.channels)
     yield service, client, handle

@@ -45,7 +45,7 @@ class Desk:
         self.app = App(self.robot, self.handle, sequence_paths=[ROOT / "task_sequences"])
         self.service = PlannerService(self.robot, self.handle)
         self._stop = threading.Event()
-        self._worker = threading.Thread(target=self.service._work, args=(self._stop,), daemon=True)
+        self._worker = threading.Thread(target=self.service.answer_requests, args=(self._stop,), daemon=True)
         self._worker.start()
         self.state, self.X_grasp = standing_state()
         self.handle.publish(self.channels.state, self.state.encode())

@@ -69,7 +69,7 @@ def rig():
     handle = make_lcm("memq://")
     service = PlannerService(ROBOT, handle)
     stop = threading.Event()
-    worker = threading.Thread(target=service._work, args=(stop,), daemon=True)
+    worker = threading.Thread(target=service.answer_requests, args=(stop,), daemon=True)
     worker.start()
     client = PlannerClient(handle, ROBOT.channels)
     state, X = standing_state()

@@ -248,7 +248,7 @@ class PlannerService:
 
     def serve(self, stop: threading.Event) -> None:
         """Runs until stop is set: LCM on this thread, planning on a worker."""
-        worker = threading.Thread(target=self._work, args=(stop,), daemon=True)
+        worker = threading.Thread(target=self.answer_requests, args=(stop,), daemon=True)
         worker.start()
         while not stop.is_set():
             try:
@@ -257,7 +257,10 @@ class PlannerService:
                 continue
         worker.join(timeout=10)
 
-    def _work(self, stop: threading.Event) -> None:
+    def answer_requests(self, stop: threading.Event) -> None:
+        """Answers queued requests, in turn, until stop is set: serve's worker,
+        and the planner of a rig whose LCM another thread pumps (in-process
+        systems, tests)."""
         while not stop.is_set():
             self.process_one(0.1)
 
