@@ -33,7 +33,7 @@ from drake_director.control.walking import (
     plan_put_down,
     plan_walking,
 )
-from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
+from drake_director.control.whole_body_qp import TIMINGS_KEPT, BalanceReferences, WholeBodyQp
 from drake_director.joint_map import JointMap, joints_between
 from drake_director.planned_body import PlannedBody
 from drake_director.lcmtypes import footstep_plan_t, joint_trajectory_t, plan_status_t, robot_stop_t
@@ -75,8 +75,8 @@ class ControllerStatus:
     progress: float = 0.0
     reason: str = ""
     controller_ok: bool = True
-    tick_ms: list[float] = field(default_factory=list)
-    """Wall time of every QP tick (assembly and solve), for benchmarks."""
+    tick_ms: collections.deque[float] = field(default_factory=lambda: collections.deque(maxlen=TIMINGS_KEPT))
+    """Wall time of the last TIMINGS_KEPT QP ticks (assembly and solve), for benchmarks."""
 
 
 class BalanceController:
@@ -411,7 +411,7 @@ class BalanceController:
         tau[self._servo_mask] = 0.0
 
     def timings(self) -> dict:
-        """Wall times of every QP tick and solver call [ms], and how many
+        """Wall times of the last QP ticks and solver calls [ms], and how many
         solves (of every stance) the equality-constrained shortcut answered
         (for benchmarks; 0 of 0 with the shortcut off)."""
         solvers = self.qp.solvers

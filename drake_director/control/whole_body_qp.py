@@ -18,6 +18,7 @@ from the robot file, so it never reads the simulator's internals.
 
 from __future__ import annotations
 
+import collections
 import math
 
 import time
@@ -32,6 +33,11 @@ from pydrake.multibody.tree import JacobianWrtVariable, JointActuatorIndex
 from drake_director.control.qp_solvers import QpData, QpSolveError, make_qp_solver
 from drake_director.joint_map import make_joint_map
 from drake_director.robot_config import RobotConfig
+
+TIMINGS_KEPT = 100_000
+"""The last this many ticks' and solves' wall times are kept (over three
+minutes at 500 Hz): all a benchmark reads, and bounded in a sim that runs
+for days."""
 from drake_director.scenario import make_package_map
 
 _kV = JacobianWrtVariable.kV
@@ -213,7 +219,7 @@ class WholeBodyQp:
         self.period = self.settings.control_period
         self.limit_lookahead = 0.05
         self.limit_margin = 0.15
-        self.solve_ms: list[float] = []
+        self.solve_ms: collections.deque[float] = collections.deque(maxlen=TIMINGS_KEPT)
         """Wall time of each solver call (not the assembly), for benchmarks."""
         self._gravity = plant.gravity_field().gravity_vector()
         self._check_model_layout()
