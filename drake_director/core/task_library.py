@@ -64,6 +64,8 @@ class UserPrompt(Task):
     """Asks the operator; accept continues, reject fails the task (and pauses
     the queue). With a timeout the default answers for a silent operator."""
 
+    asks_operator = True
+
     message: str = "Continue?"
     timeout: float = number(0.0, minimum=0.0, unit="s", doc="0: wait for ever")
     default: str = choice("accept", ("accept", "reject"))
@@ -200,6 +202,8 @@ class PlanReach(Task):
     """Plans a reach of one hand's grasp frame to a frame of an affordance
     (via a pregrasp ``standoff`` back along the approach when > 0)."""
 
+    plans_motion = True
+
     side: str = choice("left", SIDES)
     affordance: str = ""
     frame: str = "grasp"
@@ -243,6 +247,8 @@ class PlanRetract(Task):
     """Plans the hand straight back out of a grasp: its grasp frame moved
     ``distance`` against the approach (out of the palm), orientation kept."""
 
+    plans_motion = True
+
     side: str = choice("left", SIDES)
     distance: float = number(0.12, minimum=0.0, unit="m")
     plan: str = "retract"
@@ -282,6 +288,8 @@ class PlanTurn(Task):
     """Plans the grasping hand's turn about an affordance's axis (a valve's):
     ``angle`` in degrees, positive counter-clockwise as the robot sees it
     (the right-hand rule about the axis, which points at the robot)."""
+
+    plans_motion = True
 
     side: str = choice("left", SIDES)
     affordance: str = ""
@@ -389,6 +397,8 @@ class PlanLookAt(Task):
     """Plans the neck so that the head camera looks at an affordance (its
     centre on the image's middle row, as far as the neck's range allows)."""
 
+    plans_motion = True
+
     affordance: str = ""
     camera: str = "head_camera"
     plan: str = "look"
@@ -427,6 +437,8 @@ class PlanLookAt(Task):
 class PlanPosture(Task):
     """Plans a move to a posture of the robot's posture library."""
 
+    plans_motion = True
+
     posture: str = "nominal"
     refine: bool = False
     """Smooth the plan by trajectory optimization."""
@@ -451,6 +463,8 @@ class PlanFootsteps(Task):
     with a ``pattern`` (the robot's footstep patterns: step_up, step_off...),
     the pattern's steps on support surfaces: ``affordance`` names one or more
     box or platform affordances, comma-separated, in the order walked."""
+
+    plans_motion = True
 
     affordance: str = ""
     frame: str = "stance"
@@ -512,6 +526,9 @@ class ApprovePlan(Task):
     """Shows the plan's summary and feasibility; the operator approves
     (recorded with who and when) or rejects (the task fails)."""
 
+    asks_operator = True
+    approves_plan = True
+
     plan: str = "reach"
     timeout: float = number(0.0, minimum=0.0, unit="s", doc="0: wait for ever")
 
@@ -538,9 +555,11 @@ class CommitPlan(Task):
     """Sends the approved plan to the robot. ``autonomous`` approves it
     without asking (recorded as approved by "autonomy")."""
 
+    commits_plan = True
+    commits_motion = True
+
     plan: str = "reach"
     override_infeasible: bool = False
-    commits_motion = True
 
     def default_name(self) -> str:
         return f"commit {self.plan} plan"

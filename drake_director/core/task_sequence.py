@@ -95,38 +95,35 @@ class Finding:
         return f"{self.path}: {self.problem}"
 
 
-_APPROVALS = ("ApprovePlan", "UserPrompt")
-_PLANNERS = ("PlanReach", "PlanPosture", "PlanFootsteps", "PlanTurn", "PlanLookAt", "PlanRetract")
-
-
 def check_tasks(tasks: list[tuple[str, Task]]) -> list[Finding]:
     """Every motion-committing task needs, since the previous motion, an
-    approval: for CommitPlan an ApprovePlan of the same plan made after its
-    planning task; for others any prompt. ``autonomous`` tasks are exempt."""
+    approval: for a plan's commit (``commits_plan``) an approval of the same
+    plan (``approves_plan``) made after its planning task (``plans_motion``);
+    for others any prompt (``asks_operator``). ``autonomous`` tasks are
+    exempt. The kinds are the tasks' class flags (tasks.Task)."""
     findings: list[Finding] = []
     approved_plans: set[str] = set()
     prompted = False
     for path, task in tasks:
-        kind = type(task).__name__
-        plan_key = getattr(task, "plan", None)
-        if kind in _PLANNERS:
-            approved_plans.discard(str(plan_key))
-        elif kind == "ApprovePlan":
-            approved_plans.add(str(plan_key))
+        kind = type(task)
+        plan_key = str(getattr(task, "plan", None))
+        if kind.plans_motion:
+            approved_plans.discard(plan_key)
+        if kind.approves_plan:
+            approved_plans.add(plan_key)
+        if kind.asks_operator:
             prompted = True
-        elif kind in _APPROVALS:
-            prompted = True
-        if not getattr(type(task), "commits_motion", False):
+        if not kind.commits_motion:
             continue
         if not task.autonomous:
-            if kind == "CommitPlan" and str(plan_key) not in approved_plans:
+            if kind.commits_plan and plan_key not in approved_plans:
                 findings.append(Finding(path, f"commits plan '{plan_key}' without an ApprovePlan of it since it "
                                               f"was planned (add one, or mark the step autonomous=True)"))
-            elif kind != "CommitPlan" and not prompted:
+            elif not kind.commits_plan and not prompted:
                 findings.append(Finding(path, "moves the robot without a prompt since the previous motion "
                                               "(add a UserPrompt, or mark the step autonomous=True)"))
-        if kind == "CommitPlan":  # an approval is good for one commit
-            approved_plans.discard(str(plan_key))
+        if kind.commits_plan:  # an approval is good for one commit
+            approved_plans.discard(plan_key)
         prompted = False
     return findings
 

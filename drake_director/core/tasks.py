@@ -72,13 +72,20 @@ def fill_in(text: str, values: Mapping[str, Any]) -> str:
 
 @dataclass(kw_only=True)
 class Task:
-    """Base of the task library. ``commits_motion`` marks tasks that move the
-    robot; the sequence checker wants an approval before each, unless the
-    task is flagged ``autonomous``."""
+    """Base of the task library. Class flags tell the sequence checker what a
+    kind of task does: ``commits_motion`` moves the robot (an approval must
+    come before it, unless the task is flagged ``autonomous``);
+    ``plans_motion`` makes the plan its ``plan`` field names; ``asks_operator``
+    is a prompt; ``approves_plan`` asks for the approval of its ``plan``;
+    ``commits_plan`` sends its ``plan`` to the robot."""
 
     name: str = ""
     autonomous: bool = False
     commits_motion: ClassVar[bool] = False
+    plans_motion: ClassVar[bool] = False
+    asks_operator: ClassVar[bool] = False
+    approves_plan: ClassVar[bool] = False
+    commits_plan: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         if not self.name:
