@@ -179,8 +179,9 @@ def test_long_messages_wrap_and_keep_the_prompt_buttons_on_screen(qtbot, panel):
     qtbot.waitUntil(lambda: tab.accept_button.isEnabled(), timeout=5000)
     # A prompt of up to four lines leaves Accept where it was (where the operator's pointer is).
     where = tab.accept_button.mapTo(widget, tab.accept_button.rect().topLeft())
-    tab.prompt.setText("Approve plan 12: walk to valve stance_left? 6 footsteps, feasible; left foot fixed: 0.0003 "
-                       "(tolerance 0.002), right foot fixed: 0.0003 (tolerance 0.002), CoM over the support polygon")
+    tab.prompt.setText("Click just outside the valve's rim on either side in the camera view: left and right of it, "
+                       "above and below, or at opposite corners (the dashed square is where the fit looks). Then "
+                       "press 'Clicks to tasks' and accept.")
     qtbot.wait(50)
     assert tab.accept_button.mapTo(widget, tab.accept_button.rect().topLeft()) == where
     long = "fit of valve failed: nothing in front of the wall looks like a valve; click on either side of it. " * 6

@@ -72,9 +72,9 @@ class QueueTab(QWidget):
 
         centre = QVBoxLayout()
         centre.addWidget(self.tree, 1)
-        # Room for a four-line prompt, the buttons at its top: they stay where
-        # the operator's pointer is from one prompt to the next.
-        self.prompt.setMinimumHeight(4 * self.prompt.fontMetrics().lineSpacing())
+        # Room for a prompt of four lines and its margins, the buttons at its top:
+        # they stay where the operator's pointer is from one prompt to the next.
+        self.prompt.setMinimumHeight(5 * self.prompt.fontMetrics().lineSpacing())
         self.prompt.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         prompt_row = QHBoxLayout()
         prompt_row.addWidget(self.prompt, 1)
