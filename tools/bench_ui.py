@@ -266,9 +266,10 @@ def demo_groups(supervisor, browser) -> dict[str, list]:
     ui = _process_tree(supervisor.processes["ui"])
 
     def cmdline(p) -> str:
+        import psutil
         try:
             return " ".join(p.cmdline())
-        except Exception:  # noqa: BLE001 - gone
+        except psutil.Error:  # gone
             return ""
     view = [p for p in ui[1:] if "view_process" in cmdline(p)]
     return {"sim": sim[:1], "controller": sim[1:], "planner": _process_tree(supervisor.processes["planner"]),
