@@ -17,6 +17,8 @@ import lcm
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import Context, EventStatus, LeafSystem
 
+from drake_director.comms.refusals import Refusals
+
 QUEUE_CAPACITY = 1000
 """Messages kept per subscription between two pumps."""
 
@@ -30,8 +32,14 @@ def make_lcm(url: str | None = None) -> lcm.LCM:
     return lcm.LCM(lcm_url(url))
 
 
-def subscribe(handle: lcm.LCM, channel: str, handler: Callable[[bytes], None]) -> lcm.LCMSubscription:
-    """Subscribes with a deep queue, so that no message of a burst is lost."""
+def subscribe(handle: lcm.LCM, channel: str, handler: Callable[[bytes], None],
+              refusals: Refusals | None = None) -> lcm.LCMSubscription:
+    """Subscribes with a deep queue, so that no message of a burst is lost.
+    With ``refusals``, whatever the handler raises (``Refused`` with a
+    reason, or anything the bytes break) is counted there instead of
+    leaving the pump: every handler of a process that runs on its own does so."""
+    if refusals is not None:
+        handler = refusals.guard(channel, handler)
     subscription = handle.subscribe(channel, lambda _channel, data: handler(data))
     subscription.set_queue_capacity(QUEUE_CAPACITY)
     return subscription

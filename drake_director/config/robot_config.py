@@ -92,6 +92,8 @@ class Channels:
     plan_status: str = "PLAN_STATUS"
     gripper: str = "GRIPPER_COMMAND"
     stop: str = "STOP_COMMAND"
+    controller_command: str = "CONTROLLER_COMMAND"
+    """controller_command_t: "restart" the controller after its process died or went silent."""
     footsteps: str = "COMMITTED_FOOTSTEP_PLAN"
     planner_request: str = "PLANNER_REQUEST"
     planner_response: str = "PLANNER_RESPONSE"

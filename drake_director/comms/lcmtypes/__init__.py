@@ -7,6 +7,7 @@ lcm-gen 1.5.3
 from .affordance_request_t import affordance_request_t as affordance_request_t
 from .affordance_set_t import affordance_set_t as affordance_set_t
 from .affordance_t import affordance_t as affordance_t
+from .controller_command_t import controller_command_t as controller_command_t
 from .footstep_plan_t import footstep_plan_t as footstep_plan_t
 from .gripper_command_t import gripper_command_t as gripper_command_t
 from .image_t import image_t as image_t

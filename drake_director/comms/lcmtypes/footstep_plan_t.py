@@ -21,14 +21,25 @@ class footstep_plan_t(object):
     alternating) is refused whole with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "plan_id", "num_steps", "side", "position", "yaw", "swing_height", "step_duration", "transfer_duration"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_steps", "side", "position", "yaw", "swing_height", "step_duration", "transfer_duration"]
 
-    __typenames__ = ["int64_t", "int64_t", "int32_t", "string", "double", "double", "double", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "double", "double", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, ["num_steps"], ["num_steps", 3], ["num_steps"], ["num_steps"], ["num_steps"], ["num_steps"]]
+    __dimensions__ = [None, None, None, None, None, ["num_steps"], ["num_steps", 3], ["num_steps"], ["num_steps"], ["num_steps"], ["num_steps"]]
 
     def __init__(self):
         self.utime = 0
+        """ LCM Type: int64_t """
+        self.session_id = 0
+        """
+        The robot state the plan was planned from: its session_id and utime.
+        The robot refuses a plan of another session (a replayed log), one whose
+        state is older than its max plan age or from its future, and a plan_id
+        it has received before.
+        LCM Type: int64_t
+        """
+
+        self.state_utime = 0
         """ LCM Type: int64_t """
         self.plan_id = 0
         """ LCM Type: int64_t """
@@ -54,7 +65,7 @@ class footstep_plan_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqi", self.utime, self.plan_id, self.num_steps))
+        buf.write(struct.pack(">qqqqi", self.utime, self.session_id, self.state_utime, self.plan_id, self.num_steps))
         for i0 in range(self.num_steps):
             __side_encoded = self.side[i0].encode('utf-8')
             buf.write(struct.pack('>I', len(__side_encoded)+1))
@@ -80,7 +91,7 @@ class footstep_plan_t(object):
     @staticmethod
     def _decode_one(buf):
         self = footstep_plan_t()
-        self.utime, self.plan_id, self.num_steps = struct.unpack(">qqi", buf.read(20))
+        self.utime, self.session_id, self.state_utime, self.plan_id, self.num_steps = struct.unpack(">qqqqi", buf.read(36))
         self.side = []
         for i0 in range(self.num_steps):
             __side_len = struct.unpack('>I', buf.read(4))[0]
@@ -97,7 +108,7 @@ class footstep_plan_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if footstep_plan_t in parents: return 0
-        tmphash = (0xd37e36fe23420b90) & 0xffffffffffffffff
+        tmphash = (0xd264aa20f19051f1) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

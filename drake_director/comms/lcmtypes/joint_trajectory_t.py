@@ -20,21 +20,29 @@ class joint_trajectory_t(object):
     the robot's current posture is refused with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions"]
 
-    __typenames__ = ["int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double"]
 
-    __dimensions__ = [None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"]]
+    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"]]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
-        self.plan_id = 0
+        self.session_id = 0
         """
         sender's time [us]
+        The robot state the plan was planned from: its session_id and utime.
+        The robot refuses a plan of another session (a replayed log), one whose
+        state is older than its max plan age or from its future, and a plan_id
+        it has received before.
         LCM Type: int64_t
         """
 
+        self.state_utime = 0
+        """ LCM Type: int64_t """
+        self.plan_id = 0
+        """ LCM Type: int64_t """
         self.num_joints = 0
         """
         chosen by the sender; reported back in plan_status_t
@@ -57,7 +65,7 @@ class joint_trajectory_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qqi", self.utime, self.plan_id, self.num_joints))
+        buf.write(struct.pack(">qqqqi", self.utime, self.session_id, self.state_utime, self.plan_id, self.num_joints))
         for i0 in range(self.num_joints):
             __joint_name_encoded = self.joint_name[i0].encode('utf-8')
             buf.write(struct.pack('>I', len(__joint_name_encoded)+1))
@@ -81,7 +89,7 @@ class joint_trajectory_t(object):
     @staticmethod
     def _decode_one(buf):
         self = joint_trajectory_t()
-        self.utime, self.plan_id, self.num_joints = struct.unpack(">qqi", buf.read(20))
+        self.utime, self.session_id, self.state_utime, self.plan_id, self.num_joints = struct.unpack(">qqqqi", buf.read(36))
         self.joint_name = []
         for i0 in range(self.num_joints):
             __joint_name_len = struct.unpack('>I', buf.read(4))[0]
@@ -96,7 +104,7 @@ class joint_trajectory_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if joint_trajectory_t in parents: return 0
-        tmphash = (0xc409c2c904e29789) & 0xffffffffffffffff
+        tmphash = (0x206e5ff081eb65fb) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

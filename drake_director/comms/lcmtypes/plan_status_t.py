@@ -15,11 +15,11 @@ class plan_status_t(object):
     member after it, so the generated Python documents the right one.)
     """
 
-    __slots__ = ["utime", "plan_id", "status", "progress", "plan_type", "reason", "controller_ok", "reason_code"]
+    __slots__ = ["utime", "plan_id", "status", "progress", "plan_type", "reason", "controller_ok", "reason_code", "stop_id"]
 
-    __typenames__ = ["int64_t", "int64_t", "int8_t", "double", "string", "string", "boolean", "int8_t"]
+    __typenames__ = ["int64_t", "int64_t", "int8_t", "double", "string", "string", "boolean", "int8_t", "int64_t"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None]
 
     IDLE = 0
     """ status: balancing, no plan """
@@ -46,6 +46,12 @@ class plan_status_t(object):
     """ The robot fell (the running plan failed), or a plan came while it was down. """
     REASON_QP_FAILED = 6
     """ The balance QP is failing (controller_ok is false). """
+    REASON_STALE = 7
+    """ Refused: planned in another session of the robot, from a state too old, or a plan id seen before. """
+    REASON_CONTROLLER_LOST = 8
+    """ The controller's process died or went silent: the joints are held, damped (restart the controller). """
+    REASON_OUT_OF_BOUNDS = 9
+    """ Refused: a plan past the robot's bounds (knots, steps, durations, speeds). """
 
     def __init__(self):
         self.utime = 0
@@ -92,6 +98,12 @@ class plan_status_t(object):
         LCM Type: int8_t
         """
 
+        self.stop_id = 0
+        """
+        the last stop command obeyed (its robot_stop_t.stop_id; 0: none yet)
+        LCM Type: int64_t
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -109,7 +121,7 @@ class plan_status_t(object):
         buf.write(struct.pack('>I', len(__reason_encoded)+1))
         buf.write(__reason_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">bb", self.controller_ok, self.reason_code))
+        buf.write(struct.pack(">bbq", self.controller_ok, self.reason_code, self.stop_id))
 
     @staticmethod
     def decode(data: bytes):
@@ -130,13 +142,13 @@ class plan_status_t(object):
         __reason_len = struct.unpack('>I', buf.read(4))[0]
         self.reason = buf.read(__reason_len)[:-1].decode('utf-8', 'replace')
         self.controller_ok = bool(struct.unpack('b', buf.read(1))[0])
-        self.reason_code = struct.unpack(">b", buf.read(1))[0]
+        self.reason_code, self.stop_id = struct.unpack(">bq", buf.read(9))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if plan_status_t in parents: return 0
-        tmphash = (0x761c38c78bb0f41) & 0xffffffffffffffff
+        tmphash = (0xd57539398af3bf98) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -29,17 +29,23 @@ class planner_request_t(object):
     answer's trajectory goes from the request's state to the solution.
     """
 
-    __slots__ = ["utime", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
+        self.client_id = ""
+        """ LCM Type: string """
         self.request_id = 0
-        """ LCM Type: int64_t """
+        """
+        the asking operator instance: request ids are its own
+        LCM Type: int64_t
+        """
+
         self.kind = ""
         """ LCM Type: string """
         self.side = ""
@@ -192,7 +198,12 @@ class planner_request_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.request_id))
+        buf.write(struct.pack(">q", self.utime))
+        __client_id_encoded = self.client_id.encode('utf-8')
+        buf.write(struct.pack('>I', len(__client_id_encoded)+1))
+        buf.write(__client_id_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">q", self.request_id))
         __kind_encoded = self.kind.encode('utf-8')
         buf.write(struct.pack('>I', len(__kind_encoded)+1))
         buf.write(__kind_encoded)
@@ -295,7 +306,10 @@ class planner_request_t(object):
     @staticmethod
     def _decode_one(buf):
         self = planner_request_t()
-        self.utime, self.request_id = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __client_id_len = struct.unpack('>I', buf.read(4))[0]
+        self.client_id = buf.read(__client_id_len)[:-1].decode('utf-8', 'replace')
+        self.request_id = struct.unpack(">q", buf.read(8))[0]
         __kind_len = struct.unpack('>I', buf.read(4))[0]
         self.kind = buf.read(__kind_len)[:-1].decode('utf-8', 'replace')
         __side_len = struct.unpack('>I', buf.read(4))[0]
@@ -379,7 +393,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x8afc00603fac0a93) & 0xffffffffffffffff
+        tmphash = (0x337d1920f0f88b) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

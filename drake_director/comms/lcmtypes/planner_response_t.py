@@ -19,17 +19,23 @@ class planner_response_t(object):
     its violation and tolerance (the operator reviews these before approving).
     """
 
-    __slots__ = ["utime", "request_id", "kind", "ok", "error", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "ok", "error", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps"]
 
-    __typenames__ = ["int64_t", "int64_t", "string", "boolean", "string", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "boolean", "string", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
+        self.client_id = ""
+        """ LCM Type: string """
         self.request_id = 0
-        """ LCM Type: int64_t """
+        """
+        the request's: each client takes only its own answers
+        LCM Type: int64_t
+        """
+
         self.kind = ""
         """ LCM Type: string """
         self.ok = False
@@ -70,7 +76,12 @@ class planner_response_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">qq", self.utime, self.request_id))
+        buf.write(struct.pack(">q", self.utime))
+        __client_id_encoded = self.client_id.encode('utf-8')
+        buf.write(struct.pack('>I', len(__client_id_encoded)+1))
+        buf.write(__client_id_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">q", self.request_id))
         __kind_encoded = self.kind.encode('utf-8')
         buf.write(struct.pack('>I', len(__kind_encoded)+1))
         buf.write(__kind_encoded)
@@ -111,7 +122,10 @@ class planner_response_t(object):
     @staticmethod
     def _decode_one(buf):
         self = planner_response_t()
-        self.utime, self.request_id = struct.unpack(">qq", buf.read(16))
+        self.utime = struct.unpack(">q", buf.read(8))[0]
+        __client_id_len = struct.unpack('>I', buf.read(4))[0]
+        self.client_id = buf.read(__client_id_len)[:-1].decode('utf-8', 'replace')
+        self.request_id = struct.unpack(">q", buf.read(8))[0]
         __kind_len = struct.unpack('>I', buf.read(4))[0]
         self.kind = buf.read(__kind_len)[:-1].decode('utf-8', 'replace')
         self.ok = bool(struct.unpack('b', buf.read(1))[0])
@@ -135,7 +149,7 @@ class planner_response_t(object):
     def _get_hash_recursive(parents):
         if planner_response_t in parents: return 0
         newparents = parents + [planner_response_t]
-        tmphash = (0x11223893aa35bcf8+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0x67760d696f709bf4+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -21,18 +21,25 @@ class robot_state_t(object):
     in the last step, after effort limits) in N m or N.
     """
 
-    __slots__ = ["utime", "robot_name", "floating_base", "base_position", "base_quaternion", "base_linear_velocity", "base_angular_velocity", "num_joints", "joint_name", "joint_position", "joint_velocity", "joint_effort"]
+    __slots__ = ["utime", "session_id", "robot_name", "floating_base", "base_position", "base_quaternion", "base_linear_velocity", "base_angular_velocity", "num_joints", "joint_name", "joint_position", "joint_velocity", "joint_effort"]
 
-    __typenames__ = ["int64_t", "string", "boolean", "double", "double", "double", "double", "int32_t", "string", "double", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "string", "boolean", "double", "double", "double", "double", "int32_t", "string", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, [3], [4], [3], [3], None, ["num_joints"], ["num_joints"], ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, [3], [4], [3], [3], None, ["num_joints"], ["num_joints"], ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
-        self.robot_name = ""
+        self.session_id = 0
         """
         robot (sim) time [us]
+        LCM Type: int64_t
+        """
+
+        self.robot_name = ""
+        """
+        chosen at random when the robot side starts: a plan names the
+        session of the state it was planned from (see joint_trajectory_t)
         LCM Type: string
         """
 
@@ -64,7 +71,7 @@ class robot_state_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">q", self.utime))
+        buf.write(struct.pack(">qq", self.utime, self.session_id))
         __robot_name_encoded = self.robot_name.encode('utf-8')
         buf.write(struct.pack('>I', len(__robot_name_encoded)+1))
         buf.write(__robot_name_encoded)
@@ -97,7 +104,7 @@ class robot_state_t(object):
     @staticmethod
     def _decode_one(buf):
         self = robot_state_t()
-        self.utime = struct.unpack(">q", buf.read(8))[0]
+        self.utime, self.session_id = struct.unpack(">qq", buf.read(16))
         __robot_name_len = struct.unpack('>I', buf.read(4))[0]
         self.robot_name = buf.read(__robot_name_len)[:-1].decode('utf-8', 'replace')
         self.floating_base = bool(struct.unpack('b', buf.read(1))[0])
@@ -118,7 +125,7 @@ class robot_state_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if robot_state_t in parents: return 0
-        tmphash = (0xa9a10d6874331b8c) & 0xffffffffffffffff
+        tmphash = (0x24ce84967ac93366) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

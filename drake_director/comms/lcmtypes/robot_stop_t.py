@@ -10,17 +10,24 @@ import struct
 class robot_stop_t(object):
     """ Halts the running plan smoothly; the robot holds its current posture. """
 
-    __slots__ = ["utime", "reason"]
+    __slots__ = ["utime", "stop_id", "reason"]
 
-    __typenames__ = ["int64_t", "string"]
+    __typenames__ = ["int64_t", "int64_t", "string"]
 
-    __dimensions__ = [None, None]
+    __dimensions__ = [None, None, None]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
+        self.stop_id = 0
+        """ LCM Type: int64_t """
         self.reason = ""
-        """ LCM Type: string """
+        """
+        chosen by the sender, echoed in plan_status_t.stop_id once obeyed:
+        the sender repeats the stop until it sees it
+        LCM Type: string
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -29,7 +36,7 @@ class robot_stop_t(object):
         return buf.getvalue()
 
     def _encode_one(self, buf):
-        buf.write(struct.pack(">q", self.utime))
+        buf.write(struct.pack(">qq", self.utime, self.stop_id))
         __reason_encoded = self.reason.encode('utf-8')
         buf.write(struct.pack('>I', len(__reason_encoded)+1))
         buf.write(__reason_encoded)
@@ -48,7 +55,7 @@ class robot_stop_t(object):
     @staticmethod
     def _decode_one(buf):
         self = robot_stop_t()
-        self.utime = struct.unpack(">q", buf.read(8))[0]
+        self.utime, self.stop_id = struct.unpack(">qq", buf.read(16))
         __reason_len = struct.unpack('>I', buf.read(4))[0]
         self.reason = buf.read(__reason_len)[:-1].decode('utf-8', 'replace')
         return self
@@ -56,7 +63,7 @@ class robot_stop_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if robot_stop_t in parents: return 0
-        tmphash = (0x28e3c146a9696c79) & 0xffffffffffffffff
+        tmphash = (0x3e3fa29408eeb207) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

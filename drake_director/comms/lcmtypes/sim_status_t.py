@@ -18,11 +18,11 @@ class sim_status_t(object):
     At real time, a part's ms are also its share of the sim's thread in 1/10 %.
     """
 
-    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection", "step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms", "controller_period_ms", "controller_tick_ms", "controller_cpu_wait_ms"]
+    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection", "num_refusal_channels", "refusal_channel", "refusal_count", "refusal_reason", "controller_ok", "controller_problem", "controller_restarts", "step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms", "controller_period_ms", "controller_tick_ms", "controller_cpu_wait_ms"]
 
-    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string", "double", "double", "double", "double", "double", "double", "double", "double", "double"]
+    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string", "int32_t", "string", "int64_t", "string", "boolean", "string", "int32_t", "double", "double", "double", "double", "double", "double", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, ["num_refusal_channels"], ["num_refusal_channels"], ["num_refusal_channels"], None, None, None, None, None, None, None, None, None, None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -51,12 +51,33 @@ class sim_status_t(object):
         """ LCM Type: int64_t """
         self.last_rejection = ""
         """ LCM Type: string """
-        self.step_ms = 0.0
+        self.num_refusal_channels = 0
         """
         why the last refused command was refused
-        LCM Type: double
+        Every message the robot side refused (did not decode, made no sense,
+        came too often), per channel since the start, with the last one's reason.
+        LCM Type: int32_t
         """
 
+        self.refusal_channel = []
+        """ LCM Type: string[num_refusal_channels] """
+        self.refusal_count = []
+        """ LCM Type: int64_t[num_refusal_channels] """
+        self.refusal_reason = []
+        """ LCM Type: string[num_refusal_channels] """
+        self.controller_ok = False
+        """
+        false: the controller's process died or went silent; the joints are held,
+        damped, until a controller_command_t "restart" (controller_problem says why)
+        LCM Type: boolean
+        """
+
+        self.controller_problem = ""
+        """ LCM Type: string """
+        self.controller_restarts = 0
+        """ LCM Type: int32_t """
+        self.step_ms = 0.0
+        """ LCM Type: double """
         self.controller_wait_ms = 0.0
         """
         the plant's steps and the rest of the Diagram
@@ -129,7 +150,24 @@ class sim_status_t(object):
         buf.write(struct.pack('>I', len(__last_rejection_encoded)+1))
         buf.write(__last_rejection_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">ddddddddd", self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms))
+        buf.write(struct.pack(">i", self.num_refusal_channels))
+        for i0 in range(self.num_refusal_channels):
+            __refusal_channel_encoded = self.refusal_channel[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__refusal_channel_encoded)+1))
+            buf.write(__refusal_channel_encoded)
+            buf.write(b"\0")
+        buf.write(struct.pack('>%dq' % self.num_refusal_channels, *self.refusal_count[:self.num_refusal_channels]))
+        for i0 in range(self.num_refusal_channels):
+            __refusal_reason_encoded = self.refusal_reason[i0].encode('utf-8')
+            buf.write(struct.pack('>I', len(__refusal_reason_encoded)+1))
+            buf.write(__refusal_reason_encoded)
+            buf.write(b"\0")
+        buf.write(struct.pack(">b", self.controller_ok))
+        __controller_problem_encoded = self.controller_problem.encode('utf-8')
+        buf.write(struct.pack('>I', len(__controller_problem_encoded)+1))
+        buf.write(__controller_problem_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack(">iddddddddd", self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms))
 
     @staticmethod
     def decode(data: bytes):
@@ -152,13 +190,26 @@ class sim_status_t(object):
         self.realtime_rate, self.commands_accepted, self.commands_rejected = struct.unpack(">dqq", buf.read(24))
         __last_rejection_len = struct.unpack('>I', buf.read(4))[0]
         self.last_rejection = buf.read(__last_rejection_len)[:-1].decode('utf-8', 'replace')
-        self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms = struct.unpack(">ddddddddd", buf.read(72))
+        self.num_refusal_channels = struct.unpack(">i", buf.read(4))[0]
+        self.refusal_channel = []
+        for i0 in range(self.num_refusal_channels):
+            __refusal_channel_len = struct.unpack('>I', buf.read(4))[0]
+            self.refusal_channel.append(buf.read(__refusal_channel_len)[:-1].decode('utf-8', 'replace'))
+        self.refusal_count = struct.unpack('>%dq' % self.num_refusal_channels, buf.read(self.num_refusal_channels * 8))
+        self.refusal_reason = []
+        for i0 in range(self.num_refusal_channels):
+            __refusal_reason_len = struct.unpack('>I', buf.read(4))[0]
+            self.refusal_reason.append(buf.read(__refusal_reason_len)[:-1].decode('utf-8', 'replace'))
+        self.controller_ok = bool(struct.unpack('b', buf.read(1))[0])
+        __controller_problem_len = struct.unpack('>I', buf.read(4))[0]
+        self.controller_problem = buf.read(__controller_problem_len)[:-1].decode('utf-8', 'replace')
+        self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms = struct.unpack(">iddddddddd", buf.read(76))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if sim_status_t in parents: return 0
-        tmphash = (0x6200f3bae2a92dcd) & 0xffffffffffffffff
+        tmphash = (0x742045abbad76832) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
