@@ -3,30 +3,46 @@
 The UI and tasks call it without blocking: a background thread handles the
 responses and resolves the futures; ``result(timeout)`` waits when a caller
 wants the plan now.
+
+Several clients (two operator instances, a script) share one planner and
+one response channel, so each request carries the client's id and a
+response is taken only when both its client id and its request id are
+this client's. A response that does not decode is counted, never raised
+into the LCM thread.
 """
 
 from __future__ import annotations
 
 import itertools
 import threading
+import uuid
 from concurrent.futures import Future
 
 import lcm
 from pydrake.math import RigidTransform
 
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals
 from drake_director.comms.lcmtypes import planner_request_t, planner_response_t, robot_state_t
 from drake_director.config.robot_config import Channels
 
 
 class PlannerClient:
-    def __init__(self, handle: lcm.LCM, channels: Channels, *, pump: bool = True):
+    """``client_id``: this client's name on the planner's channels (a random
+    one when not given); ``refusals``: where undecodable responses are
+    counted (its own when not given); ``pump``: handle LCM on a thread of
+    its own (False when another thread pumps the handle)."""
+
+    def __init__(self, handle: lcm.LCM, channels: Channels, *, pump: bool = True, client_id: str | None = None,
+                 refusals: Refusals | None = None):
         self._handle = handle
         self._channels = channels
+        self.client_id = client_id or uuid.uuid4().hex
+        self.refusals = refusals if refusals is not None else Refusals()
         self._pending: dict[int, Future] = {}
         self._lock = threading.Lock()
         self._ids = itertools.count(1)
-        subscribe(handle, channels.planner_response, self._on_response)
+        subscribe(handle, channels.planner_response, self._on_response, self.refusals)
         self._stop = threading.Event()
         self._thread = None
         if pump:
@@ -35,7 +51,10 @@ class PlannerClient:
 
     def _pump(self) -> None:
         while not self._stop.is_set():
-            self._handle.handle_timeout(20)
+            try:
+                self._handle.handle_timeout(20)
+            except OSError:  # a signal interrupted the wait (EINTR): wait again
+                continue
 
     def close(self) -> None:
         self._stop.set()
@@ -43,19 +62,40 @@ class PlannerClient:
             self._thread.join(timeout=5)
 
     def _on_response(self, data: bytes) -> None:
-        msg = planner_response_t.decode(data)
+        msg = planner_response_t.decode(data)  # what does not decode raises into the refusals guard
+        if msg.client_id != self.client_id:
+            return  # another client's answer
         with self._lock:
             future = self._pending.pop(msg.request_id, None)
-        if future is not None:
+        if future is not None and not future.done():
             future.set_result(msg)
 
+    @property
+    def pending(self) -> int:
+        """Requests sent and not yet answered (nor given up)."""
+        with self._lock:
+            return len(self._pending)
+
     def request(self, msg: planner_request_t) -> Future:
+        """Sends ``msg`` under this client's id and a new request id; the
+        future resolves to the planner's response (cancel it to give up)."""
         future: Future = Future()
         with self._lock:
+            msg.client_id = self.client_id
             msg.request_id = next(self._ids)
             self._pending[msg.request_id] = future
-        self._handle.publish(self._channels.planner_request, msg.encode())
+        request_id = msg.request_id
+        future.add_done_callback(lambda _: self._forget(request_id))
+        try:
+            self._handle.publish(self._channels.planner_request, msg.encode())
+        except Exception:
+            self._forget(request_id)
+            raise
         return future
+
+    def _forget(self, request_id: int) -> None:
+        with self._lock:
+            self._pending.pop(request_id, None)
 
     @staticmethod
     def request_from_state(state: robot_state_t, kind: str) -> planner_request_t:

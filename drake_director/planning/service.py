@@ -1,16 +1,18 @@
 """The planning service: answers planner_request_t messages over LCM.
 
-Requests are queued as they arrive and solved one at a time on a worker
-thread, so the LCM loop never blocks and several requests can wait; every
-decodable request gets a response, a bad one an error response, and an
-undecodable one is logged and counted. Nothing here raises out of the loop.
+Requests are decoded as they arrive and solved one at a time on a worker
+thread, so the LCM loop never blocks and several requests can wait. Every
+decodable request gets a response: a plan, or an error saying what to do
+(a bad request, a planner bug, or a full queue: "planner busy"). An
+undecodable one has no request id to answer: it is counted in
+``refusals`` and logged. Nothing a request holds ends the LCM loop or the
+worker.
 """
 
 from __future__ import annotations
 
 import logging
 import queue
-import struct
 import threading
 import time
 
@@ -21,6 +23,7 @@ from pydrake.common.eigen_geometry import Quaternion
 
 from drake_director.control.plans import PlanRefused
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals
 from drake_director.comms.lcmtypes import planner_request_t, planner_response_t
 from drake_director.planning.collision import BoxObstacle, CollisionReach
 from drake_director.planning.footstep_patterns import Surface, load_patterns, plan_pattern
@@ -32,6 +35,9 @@ from drake_director.planning.joint_plans import JointPlan, JointPlanner, Plannin
 from drake_director.config.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
+
+MAX_PENDING = 32
+"""Requests that may wait for the worker; one more is answered "planner busy" at once."""
 
 
 class _Report:
@@ -51,7 +57,14 @@ class BadRequest(ValueError):
 
 
 class PlannerService:
-    def __init__(self, robot: RobotConfig, handle: lcm.LCM):
+    """``max_pending``: how many requests may wait (a burst past it is told
+    to try again rather than left to time out); ``refusals``: where the
+    undecodable requests are counted (its own when not given)."""
+
+    def __init__(self, robot: RobotConfig, handle: lcm.LCM, *, max_pending: int = MAX_PENDING,
+                 refusals: Refusals | None = None):
+        if max_pending < 1:
+            raise ValueError(f"max_pending must be at least 1, got {max_pending}")
         self.robot = robot
         self.handle = handle
         self.ik = IkSolver(robot)
@@ -61,10 +74,37 @@ class PlannerService:
         self.postures = load_postures(path, robot.joint_names) if path is not None else {}
         patterns = robot.footstep_patterns_path()
         self.patterns = load_patterns(patterns) if patterns is not None else {}
-        self.undecodable = 0
+        self.refusals = refusals if refusals is not None else Refusals()
         self.answered = 0
-        self._queue: queue.Queue[bytes] = queue.Queue()
-        subscribe(handle, robot.channels.planner_request, self._queue.put)
+        """Responses sent (plans, errors and busy answers)."""
+        self.busy_answers = 0
+        """Requests turned away because the queue was full."""
+        self.max_pending = max_pending
+        self._queue: queue.Queue[planner_request_t] = queue.Queue(maxsize=max_pending)
+        self._count_lock = threading.Lock()
+        subscribe(handle, robot.channels.planner_request, self._on_request, self.refusals)
+
+    @property
+    def undecodable(self) -> int:
+        """Requests that did not decode (counted in ``refusals``, never answered)."""
+        return self.refusals.count(self.robot.channels.planner_request)
+
+    def _on_request(self, data: bytes) -> None:
+        """On the LCM thread: decodes (what does not decode raises into
+        the refusals guard) and queues, or answers "busy" when the queue is full."""
+        msg = planner_request_t.decode(data)
+        try:
+            self._queue.put_nowait(msg)
+        except queue.Full:
+            waiting = self._queue.qsize()
+            response = self._response_to(msg)
+            response.error = (f"planner busy: {waiting} requests waiting; try again when the planner has "
+                              "answered some")
+            with self._count_lock:
+                self.busy_answers += 1
+            self._publish(response)
+            _log.warning("planner busy: turned away request %d of client %s (%d waiting)",
+                         msg.request_id, msg.client_id or "?", waiting)
 
     # --- one request -----------------------------------------------------------
     def _q_from(self, msg: planner_request_t) -> np.ndarray:
@@ -73,11 +113,19 @@ class PlannerService:
         except ValueError as e:
             raise BadRequest(str(e)) from None
 
-    def plan(self, msg: planner_request_t) -> planner_response_t:
-        """The response to one request (never raises for a bad request)."""
+    @staticmethod
+    def _response_to(msg: planner_request_t) -> planner_response_t:
+        """An empty (not ok) response addressed to the request's sender."""
         response = planner_response_t()
+        response.client_id = msg.client_id
         response.request_id = msg.request_id
         response.kind = msg.kind
+        return response
+
+    def plan(self, msg: planner_request_t) -> planner_response_t:
+        """The response to one request: never raises, whatever the request
+        holds; what the planner could not do comes back as the error."""
+        response = self._response_to(msg)
         start = time.perf_counter()
         try:
             q = self._q_from(msg)
@@ -105,8 +153,15 @@ class PlannerService:
                                  "footsteps")
             response.ok = True
         except (BadRequest, IkRequestError, PlanRefused, PlanningFailed) as e:
-            response.ok = False
+            response = self._response_to(msg)
             response.error = str(e)
+        except Exception as e:  # noqa: BLE001 - a request the checks missed must not end the worker
+            _log.exception("the planner failed on %s request %d of client %s", msg.kind, msg.request_id,
+                           msg.client_id or "?")
+            response = self._response_to(msg)
+            response.error = (f"the planner failed on this {msg.kind or 'unnamed'} request "
+                              f"({type(e).__name__}: {e}); check the request's values (poses, "
+                              "quaternions, sizes) and send it again; the planner's log has the traceback")
         response.solve_time = time.perf_counter() - start
         return response
 
@@ -186,6 +241,9 @@ class PlannerService:
             pose, size = np.asarray(msg.box_pose[k], dtype=float), np.asarray(msg.box_size[k], dtype=float)
             if not (np.all(np.isfinite(pose)) and np.all(np.isfinite(size)) and np.all(size > 0)):
                 raise BadRequest(f"box {k} has a non-finite pose or a non-positive size")
+            if np.linalg.norm(pose[3:]) < 1e-9:
+                raise BadRequest(f"box {k}'s quaternion is zero: give its orientation as w, x, y, z "
+                                 "(1, 0, 0, 0 for none)")
             w, x, y, z = pose[3:] / np.linalg.norm(pose[3:])
             boxes.append(BoxObstacle(f"box_{k}", RigidTransform(Quaternion(w, x, y, z), pose[:3]), tuple(size)))
         if not msg.min_distance > 0.0:
@@ -239,20 +297,30 @@ class PlannerService:
     def process_one(self, timeout: float) -> bool:
         """Answers one queued request; False when none came within timeout."""
         try:
-            data = self._queue.get(timeout=timeout)
+            msg = self._queue.get(timeout=timeout)
         except queue.Empty:
             return False
-        try:
-            msg = planner_request_t.decode(data)
-        except (ValueError, struct.error) as e:
-            self.undecodable += 1
-            _log.warning("ignored an undecodable planner request (%s)", e)
-            return True
         response = self.plan(msg)
-        response.utime = int(time.time() * 1e6)
-        self.answered += 1  # counted before it can arrive, so a reader never sees fewer
-        self.handle.publish(self.robot.channels.planner_response, response.encode())
+        response.client_id, response.request_id = msg.client_id, msg.request_id  # whoever made it, it goes back
+        self._publish(response)
         return True
+
+    def _publish(self, response: planner_response_t) -> None:
+        """Sends a response; one that does not encode goes as an error instead."""
+        response.utime = int(time.time() * 1e6)
+        try:
+            data = response.encode()
+        except Exception as e:  # noqa: BLE001 - a plan the encoder refuses is the planner's bug, not the sender's
+            _log.exception("could not encode the response to request %d", response.request_id)
+            error = planner_response_t()
+            error.client_id, error.request_id, error.kind, error.utime = (
+                response.client_id, response.request_id, response.kind, response.utime)
+            error.error = (f"the planner made a response it cannot send ({type(e).__name__}: {e}); "
+                           "send the request again, and report it with the planner's log if it recurs")
+            data = error.encode()
+        with self._count_lock:
+            self.answered += 1  # counted before it can arrive, so a reader never sees fewer
+        self.handle.publish(self.robot.channels.planner_response, data)
 
     def serve(self, stop: threading.Event) -> None:
         """Runs until stop is set: LCM on this thread, planning on a worker."""
@@ -270,7 +338,10 @@ class PlannerService:
         and the planner of a rig whose LCM another thread pumps (in-process
         systems, tests)."""
         while not stop.is_set():
-            self.process_one(0.1)
+            try:
+                self.process_one(0.1)
+            except Exception:  # noqa: BLE001 - publishing failed (the LCM socket); the next request may pass
+                _log.exception("the planner could not send a response; it goes on with the next request")
 
 
 __all__ = ["BadRequest", "PlannerService"]
