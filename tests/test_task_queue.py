@@ -320,3 +320,90 @@ def test_pausing_cancels_the_prompt(loop):
     queue.pause()
     assert queue.wait(5) == "paused" and queue.prompt is None
     assert queue.records[0].prompts[0].resolved_by == "cancelled"
+
+
+# -- skips keep their record; controls from listeners --------------------------------------
+def test_skip_while_running_keeps_the_runs_record(loop):
+    async def ask_twice(ctx):
+        await ctx.prompt("Fit ok?")
+        await ctx.prompt("Walk?")
+
+    queue = TaskQueue("q", [as_task(ask_twice, "ask"), as_task(lambda: None, "next")], loop)
+    queue.start()
+    wait_until(lambda: queue.prompt is not None)
+    queue.answer("accept", by="alice", prompt_id=queue.prompt.id)
+    wait_until(lambda: queue.prompt is not None and queue.prompt.message == "Walk?")
+    queue.skip()
+    assert queue.wait(5) == "finished" and statuses(queue) == "KS"
+    skipped, after = queue.records
+    assert (skipped.path, skipped.outcome, after.outcome) == ("ask", "skipped", "succeeded")
+    assert skipped.ended >= skipped.prompts[0].resolved_at >= skipped.prompts[0].asked_at >= skipped.started
+    assert [(p.answer, p.resolved_by) for p in skipped.prompts] == [("accept", "alice"), (None, "cancelled")]
+
+
+def on_event(queue, kind, index, control):
+    """Calls ``control()`` from the listener of the first ``kind`` event at ``index``."""
+    done = []
+
+    def listener(event):
+        if event.kind == kind and event.index == index and not done:
+            done.append(event)
+            control()
+
+    queue.connect(listener)
+    return done
+
+
+def test_a_pause_from_a_task_started_listener_stops_that_task(loop):
+    script = Script()
+    queue = make(loop, script, "abc", {"b": "gated"})
+    on_event(queue, "task_started", 1, lambda: queue.pause("seen b start"))
+    queue.start()
+    # The queue reads paused only once b has stopped: b never ran, it is pending again.
+    assert queue.wait(5) == "paused" and statuses(queue) == "S.." and queue.message == "seen b start"
+    assert "b" not in script.runs and queue.records[-1].outcome == "interrupted"
+    script.gates["b"].set()
+    queue.resume()
+    assert queue.wait(5) == "finished" and script.order == ["a", "b", "c"]
+
+
+def test_a_skip_from_a_task_started_listener_skips_that_task(loop):
+    script = Script()
+    queue = make(loop, script, "abc", {"b": "gated"})
+    on_event(queue, "task_started", 1, queue.skip)
+    queue.start()
+    assert queue.wait(5) == "finished" and statuses(queue) == "SKS" and script.order == ["a", "c"]
+    assert [r.outcome for r in queue.records] == ["succeeded", "skipped", "succeeded"]
+
+
+def test_controls_from_a_task_ended_listener_act_on_the_next_task(loop):
+    script = Script()
+    queue = make(loop, script, "abcd")
+    on_event(queue, "task_ended", 0, queue.skip)
+    on_event(queue, "task_ended", 2, queue.pause)
+    queue.start()
+    assert queue.wait(5) == "paused" and statuses(queue) == "SKS." and queue.head == 3
+    queue.resume()
+    assert queue.wait(5) == "finished" and script.order == ["a", "c", "d"]
+
+
+def test_a_continue_from_a_state_listener_runs_one_runner(loop):
+    script = Script()
+    script.fail_times["b"] = 1
+    queue = make(loop, script, "abc")
+    on_event(queue, "state", 1, queue.start)  # the failure's pause: the listener continues at once
+    queue.start()
+    assert queue.wait(5) == "finished" and script.order == ["a", "b", "b", "c"]
+    assert [r.outcome for r in queue.records] == ["succeeded", "failed", "succeeded", "succeeded"]
+
+
+def test_a_listener_that_raises_does_not_stop_the_queue(loop):
+    script = Script()
+    queue = make(loop, script, "abc")
+
+    def broken(event):
+        raise RuntimeError("listener bug")
+
+    queue.connect(broken)
+    queue.start()
+    assert queue.wait(5) == "finished" and statuses(queue) == "SSS"

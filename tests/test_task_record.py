@@ -86,3 +86,52 @@ def test_the_run_log_holds_every_message_in_lcm_loggers_format(tmp_path):
     assert [c for _, c, _ in events] == ["OTHER", "STOP_COMMAND", "OTHER", "STOP_COMMAND", "OTHER"]
     assert [robot_stop_t.decode(d).reason for _, _, d in events] == [f"stop {k}" for k in range(5)]
     assert all(a <= b for (a, _, _), (b, _, _) in zip(events, events[1:])) and log.count == 5
+
+
+def test_the_record_is_rewritten_after_every_task_event(tmp_path):
+    from drake_director.core.task_record import RecordWriter, load_record
+
+    clock = Clock()
+    loop = TaskLoop()
+    path = tmp_path / "record.json"
+    try:
+        queue = TaskQueue("valve", [UserPrompt(name="approve fit", message="Fit ok?"), Delay(name="walk", seconds=0.0)],
+                          loop, clock=clock)
+        writer = RecordWriter(queue, path)
+        seen = []
+        queue.connect(lambda event: seen.append(load_record(path)))  # after the writer's: what a reader finds
+        queue.start()
+        deadline = time.monotonic() + 5
+        while queue.prompt is None:
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+        # Cut here, the file is a valid record of a run not finished: the fit is running, its prompt open.
+        partial = load_record(path)
+        assert not partial.complete and not partial.finished and partial.state == "running"
+        assert partial.running == ["approve fit"] and partial.records[0].prompts[0].answer is None
+        clock.time += 2.0
+        queue.answer("accept", by="operator", prompt_id=queue.prompt.id)
+        assert queue.wait(5) == "finished"
+        done = writer.close(note="")
+    finally:
+        loop.close()
+    assert all(isinstance(r.records, list) for r in seen) and len(seen) >= 6  # every event left a readable file
+    final = load_record(done)
+    assert final.complete and final.finished and [r.outcome for r in final.records] == ["succeeded", "succeeded"]
+    assert final.records[0].prompts[0].resolved_by == "operator" and writer.error is None
+    assert [p.name for p in tmp_path.iterdir()] == ["record.json"]  # no temporary file left behind
+
+
+def test_a_record_that_cannot_be_written_never_stops_the_queue(tmp_path):
+    from drake_director.core.task_record import RecordWriter
+
+    loop = TaskLoop()
+    try:
+        queue = TaskQueue("q", [Delay(name="walk", seconds=0.0)], loop)
+        writer = RecordWriter(queue, tmp_path / "gone" / "record.json")  # its directory does not exist
+        queue.start()
+        assert queue.wait(5) == "finished"
+        writer.close()
+    finally:
+        loop.close()
+    assert isinstance(writer.error, FileNotFoundError) and writer.writes == 0

@@ -5,7 +5,10 @@ The same scenario, sequence and operator file give the same run: the sim
 is seeded, the planner answers between sim steps, and the operator acts on
 the robot's clock after its action's stated cost (operator_script). Every
 run writes the task-event record and an LCM log (lcm-logger format, robot
-time stamps) of all traffic.
+time stamps) of all traffic. The record is rewritten after every task
+event, so a run cut short (Ctrl-C: ``stop``; or killed) keeps a valid
+record up to there; ``new_run_dir`` gives each run a directory of its own,
+so no run overwrites another.
 
 The runner knows no task. What the operator model clicks on, places by eye
 and what the run is scored by are the task's own (``RunSupport``): a
@@ -16,11 +19,13 @@ passes its own.
 from __future__ import annotations
 
 import json
+import os
 import re
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -31,7 +36,7 @@ from drake_director.core.run_log import RunLog
 from drake_director.core.scripted_operator import answer_for, match_rule
 from drake_director.core.task_queue import QueueEvent
 from drake_director.core.task_record import CHANNEL as RECORD_CHANNEL
-from drake_director.core.task_record import record_data, write_record
+from drake_director.core.task_record import RecordWriter, record_data
 from drake_director.core.task_sequence import load_sequence_module
 from drake_director.app.in_process import InProcessSystem
 from drake_director.app.operator_script import OPERATOR_COSTS, OperatorRule, OperatorScript
@@ -66,6 +71,12 @@ class RunSupport:
     placements: dict[str, Placement] = field(default_factory=dict)
     """By the name an operator rule's ``place`` gives."""
     gauges: list[Gauge] = field(default_factory=list)
+
+
+class StopFlag(Protocol):
+    """What ``HeadlessRun.run`` reads of its ``stop`` (a threading.Event is one)."""
+
+    def is_set(self) -> bool: ...
 
 
 class RunSupportError(ValueError):
@@ -117,6 +128,10 @@ class RunResult:
     events: list[QueueEvent] = field(default_factory=list, repr=False)
     trace: list[tuple[float, str, dict[str, float]]] = field(default_factory=list, repr=False)
     """(robot time, running task, each gauge's change so far) every 0.1 s."""
+    interrupted: bool = False
+    """The run was stopped (``stop``) before its end; the record says where."""
+    problems: list[str] = field(default_factory=list)
+    """What the record or the log is missing (a failed write, dropped messages)."""
 
     @property
     def action_count(self) -> int:
@@ -228,8 +243,11 @@ class HeadlessRun:
                             f"(a sequence module's make_run_support() gives them)")
 
     # --- the run ------------------------------------------------------------------
-    def run(self, sequence, *, sim_limit: float = 240.0, wall_limit: float = 1800.0) -> RunResult:
-        """``sequence``: a name in task_sequences/, or a TaskSequence."""
+    def run(self, sequence, *, sim_limit: float = 240.0, wall_limit: float = 1800.0,
+            stop: StopFlag | None = None) -> RunResult:
+        """``sequence``: a name in task_sequences/, or a TaskSequence.
+        ``stop``: set (from a signal handler, another thread) to end the run
+        where it is: the running task is interrupted and the record says so."""
         system = self.system
         app = system.app
         queue = app.load_task_sequence(sequence) if isinstance(sequence, str) else app.add_sequence(sequence)
@@ -244,12 +262,28 @@ class HeadlessRun:
             except (PropertyError, KeyError) as error:
                 raise ValueError(f"operator file: parameter '{key}': {error}") from None
         queue.connect(lambda event: self._on_event(queue, support, event))
+        writer = None
+        if self.out_dir is not None:
+            self.out_dir.mkdir(parents=True, exist_ok=True)
+            writer = RecordWriter(queue, self.out_dir / "record.json")
+        try:
+            return self._drive(queue, support, writer, sim_limit, wall_limit, stop)
+        except BaseException as error:
+            if writer is not None:
+                writer.close(note=f"the run stopped on an error: {type(error).__name__}: {error}")
+            raise
+
+    def _drive(self, queue, support: RunSupport, writer: RecordWriter | None, sim_limit: float,
+               wall_limit: float, stop: StopFlag | None) -> RunResult:
+        system = self.system
+        stopped = (lambda: False) if stop is None else stop.is_set
         system.advance(0.5, self.step)  # the first state and camera frame
         gauges = {g.name: (g, start) for g in support.gauges if (start := g.read(self)) is not None}
         t0, wall0 = system.time, time.monotonic()
-        queue.start()
+        if not stopped():
+            queue.start()
         trace, next_sample = [], t0
-        while system.time - t0 < sim_limit and time.monotonic() - wall0 < wall_limit:
+        while not stopped() and system.time - t0 < sim_limit and time.monotonic() - wall0 < wall_limit:
             if gauges and system.time >= next_sample:
                 next_sample += 0.1
                 task = queue.entries[queue.head].path if queue.head < len(queue.entries) else ""
@@ -270,21 +304,38 @@ class HeadlessRun:
                 queue.start()
                 continue
             system.advance(self.step, self.step)
+        interrupted = stopped() and queue.state != "finished"
         end = system.time
+        if interrupted:
+            task = queue.entries[queue.head].path if queue.head < len(queue.entries) else ""
+            note = f"interrupted by the operator{' during ' + task if queue.running and task else ''}"
+            if queue.running:  # the running task's record ends here, "interrupted"
+                queue.pause(note)
+                system.settle()
+        elif queue.state == "running":
+            note = f"out of time ({end - t0:.1f} s robot, {time.monotonic() - wall0:.0f} s wall)"
+        else:
+            note = queue.message if queue.state == "paused" else ""
         measured = {n: Measured(n, g.unit, g.read(self) - start) for n, (g, start) in gauges.items()}
         record = log = None
+        problems = []
+        data = record_data(queue, complete=True, note=note)
         if self.log is not None:  # the record travels in the log too, for `report LOG`
-            system.lcm.publish(RECORD_CHANNEL, json.dumps(record_data(queue)).encode())
+            system.lcm.publish(RECORD_CHANNEL, json.dumps(data).encode())
             system.settle()
-        if self.out_dir is not None:
-            self.out_dir.mkdir(parents=True, exist_ok=True)
-            record = write_record(queue, self.out_dir / "record.json")
+        if writer is not None:
+            record = writer.close(data=data)
+            if writer.error is not None:
+                problems.append(f"task record {record}: writing failed ({writer.error}); it stops at its "
+                                f"last good write")
         if self.log is not None:
             log = self.log.close()
+            if self.log.problem:
+                problems.append(self.log.problem)
             self.log = None
         modelled = sum(OPERATOR_COSTS[k] * n for k, n in self.actions.items())
         return RunResult(queue.state, queue.message, end - t0, time.monotonic() - wall0, dict(self.actions),
-                         modelled, record, log, measured, list(self.events), trace)
+                         modelled, record, log, measured, list(self.events), trace, interrupted, problems)
 
     def _answer_due(self, queue) -> None:
         now = self.system.time
@@ -301,5 +352,62 @@ class HeadlessRun:
         self.system.close()
 
 
-__all__ = ["ClickTarget", "Gauge", "HeadlessRun", "Measured", "Placement", "RunResult", "RunSupport",
-           "RunSupportError", "sequence_run_support"]
+# --- a directory per run --------------------------------------------------------------
+class RunDirError(ValueError):
+    """An output directory a run must not write into; the message says what to do."""
+
+
+def check_out_dir(path: str | Path, *, force: bool = False) -> Path:
+    """``path`` as a run's output directory: new or empty, or (``force``)
+    one whose record and log the run may replace."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise RunDirError(f"--out {path} is a file, not a directory; name a new directory")
+    held = sorted(p.name for p in path.iterdir()) if path.is_dir() else []
+    if held and not force:
+        shown = ", ".join(held[:4]) + (", ..." if len(held) > 4 else "")
+        raise RunDirError(f"--out {path} already holds a run ({shown}); "
+                          "name a new directory, drop --out for a fresh one under runs/, or add --force to "
+                          "replace its record and log")
+    return path
+
+
+_NUMBERED = re.compile(r"(\d+)-")
+
+
+def new_run_dir(root: str | Path = "runs") -> Path:
+    """A new, empty directory for one run: ``root/NNNN-YYYYmmdd-HHMMSS``
+    (NNNN one more than any run before, so two runs in one second differ),
+    with ``root/latest`` a symlink to it, replaced atomically. A
+    ``root/latest`` that is a directory (an older drake-director's) is
+    kept, renamed as a numbered run."""
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    latest = root / "latest"
+    if latest.is_dir() and not latest.is_symlink():
+        latest.rename(_claim(root, time.localtime(latest.stat().st_mtime)))  # onto the empty claimed directory
+    path = _claim(root, time.localtime())
+    link = root / f".latest.{os.getpid()}.tmp"
+    link.unlink(missing_ok=True)
+    link.symlink_to(path.name, target_is_directory=True)
+    os.replace(link, latest)
+    return path
+
+
+def _claim(root: Path, when: time.struct_time) -> Path:
+    """The next free numbered directory under ``root``, made empty (if
+    another run made it first, the number after)."""
+    numbers = [int(m.group(1)) for p in root.iterdir() if (m := _NUMBERED.match(p.name))]
+    number = max(numbers, default=0) + 1
+    stamp = time.strftime("%Y%m%d-%H%M%S", when)
+    while True:
+        path = root / f"{number:04d}-{stamp}"
+        try:
+            path.mkdir()
+            return path
+        except FileExistsError:
+            number += 1
+
+
+__all__ = ["ClickTarget", "Gauge", "HeadlessRun", "Measured", "Placement", "RunDirError", "RunResult", "RunSupport",
+           "RunSupportError", "StopFlag", "check_out_dir", "new_run_dir", "sequence_run_support"]

@@ -110,6 +110,7 @@ class TaskContext:
         if timeout is None:
             return await asyncio.shield(wrapped)
         if not await self.clock.until_done(wrapped, self.clock.now() + timeout):
+            future.cancel()  # (whoever would answer it stops waiting for the answer too)
             raise TaskFailed(f"no {what} within {timeout:g} s")
         return wrapped.result()
 

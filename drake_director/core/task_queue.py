@@ -10,13 +10,18 @@ record (start, end, outcome, the prompts it asked and who answered when):
 the raw data of task-time analytics.
 
 Control calls are thread-safe: from another thread they are handed to the
-queue's TaskLoop. Listeners run on the loop's thread.
+queue's TaskLoop. Listeners run on the loop's thread and may call controls
+too: each event goes out once the queue's state, head and records say what
+the event does (a task is under way from its task_started on, so a pause or
+skip from that listener stops that task), and a listener that raises is
+logged, never left to stop the queue's runner.
 """
 
 from __future__ import annotations
 
 import asyncio
 import itertools
+import logging
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -27,6 +32,8 @@ from drake_director.core.properties import PropertySet
 from drake_director.core.task_context import TaskContext
 from drake_director.core.task_loop import TaskLoop
 from drake_director.core.tasks import Task, TaskFailed, TaskGroup, execute
+
+_log = logging.getLogger(__name__)
 
 QueueState = Literal["idle", "running", "paused", "finished"]
 TaskStatus = Literal["pending", "running", "succeeded", "failed", "skipped"]
@@ -137,7 +144,10 @@ class TaskQueue:
         path = self.entries[index].path if 0 <= index < len(self.entries) else ""
         event = QueueEvent(kind, self.name, index, path, message, self.state, self.clock.now())
         for listener in list(self._listeners):
-            listener(event)
+            try:
+                listener(event)
+            except Exception:  # a listener's bug must not stop the runner mid-transition
+                _log.exception("queue '%s': a listener of %s events raised (the queue goes on)", self.name, kind)
 
     def statuses(self) -> list[TaskStatus]:
         return [e.status for e in self.entries]
@@ -234,10 +244,19 @@ class TaskQueue:
         if self.head >= len(self.entries):
             raise QueueError(f"queue '{self.name}' has no task left to skip")
         if self._current is not None:
+            if self._current.done():  # it ended; the runner has yet to move on: skip what is head then
+                self.loop.loop.call_soon(self._skip_soon)
+                return
             self._skip_running = True
             self._current.cancel()
             return
         self._mark_skipped(self.head)
+
+    def _skip_soon(self) -> None:
+        try:
+            self._skip()
+        except QueueError as error:
+            _log.warning("%s", error)
 
     def _mark_skipped(self, index: int) -> None:
         entry = self.entries[index]
@@ -333,40 +352,46 @@ class TaskQueue:
                 return
             outcome, message = await self._run_entry(index, entry)
             pause, self._pause_message = self._pause_message, None
-            if outcome == "succeeded":
+            if outcome in ("succeeded", "skipped"):
                 self.head = index + 1
                 self._past_breakpoint = -1
-                if self._step_only and self.state == "running":
-                    if self.head >= len(self.entries):
-                        self._set_state("finished")
-                    else:
-                        self._set_state("paused", f"stepped over {entry.path}")
-                    return
-            elif outcome == "skipped":
-                self._mark_skipped(index)
-            elif outcome == "failed":
+            # Head, status and record are final before the event: a listener's
+            # control acts on the queue as the event describes it.
+            self._emit("task_ended", index, outcome if not message else f"{outcome}: {message}")
+            if self.state != "running":  # a listener paused (or reset) the queue
+                return
+            if outcome == "failed":
                 self._set_state("paused", message)
                 return
-            else:  # interrupted by pause: the head stays and re-runs
+            if outcome == "interrupted":  # by pause: the head stays and re-runs
                 self._set_state("paused", pause or "paused by the operator")
                 return
-            if pause is not None and self.state == "running":  # it finished before it could stop
+            if pause is not None:  # it finished before it could stop
                 self._set_state("paused", pause)
+                return
+            if outcome == "succeeded" and self._step_only:
+                if self.head >= len(self.entries):
+                    self._set_state("finished")
+                else:
+                    self._set_state("paused", f"stepped over {entry.path}")
                 return
 
     async def _run_entry(self, index: int, entry: Entry) -> tuple[str, str]:
+        """Runs one task and records it; the caller emits its task_ended."""
         entry.status, entry.message = "running", ""
         record = TaskRecord(index, entry.path, self.clock.now())
         self.records.append(record)
         self._record = record
-        self._emit("task_started", index)
+        # The task exists before its task_started goes out, so a pause or a
+        # skip from that event's listener stops this task (before its first
+        # step) instead of taking the between-tasks path while it runs on.
         self._current = asyncio.current_task().get_loop().create_task(execute(entry.task, self.context))
+        self._emit("task_started", index)
         outcome, message = "succeeded", ""
         try:
             await self._current
         except asyncio.CancelledError:
             if self._skip_running:
-                self._skip_running = False
                 outcome = "skipped"
             else:
                 outcome, message = "interrupted", self._pause_message or "interrupted"
@@ -381,13 +406,12 @@ class TaskQueue:
         finally:
             self._current = None
             self._record = None
+            self._skip_running = False  # a task that swallowed the skip's cancel must not pass it on
+        # A skipped run keeps its record (start, prompts, answers): the
+        # operator's time in it is real.
         record.ended, record.outcome, record.message = self.clock.now(), outcome, message
-        if outcome == "skipped":
-            self.records.remove(record)
-            return outcome, message
-        entry.status = {"succeeded": "succeeded", "failed": "failed"}.get(outcome, "pending")
+        entry.status = {"succeeded": "succeeded", "failed": "failed", "skipped": "skipped"}.get(outcome, "pending")
         entry.message = message
-        self._emit("task_ended", index, outcome if not message else f"{outcome}: {message}")
         return outcome, message
 
 
