@@ -15,8 +15,10 @@ Prints one JSON object as its last line.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -31,6 +33,7 @@ sys.path.insert(0, str(ROOT))
 
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
+from drake_director.app.demo import orphan_guard_argv  # noqa: E402
 from drake_director.core.affordance_manager import AffordanceManager  # noqa: E402
 from drake_director.core.affordances import AFFORDANCE_TYPES  # noqa: E402
 from drake_director.comms.lcm_handle import make_lcm  # noqa: E402
@@ -46,8 +49,8 @@ PEER = ROOT / "tests" / "affordance_peer.py"
 
 def sync_latency(rate: float, seconds: float) -> list[float]:
     """Per-edit latencies [ms] of a drag at ``rate`` Hz for ``seconds``."""
-    peer = subprocess.Popen([sys.executable, str(PEER), "peer"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                            text=True)
+    peer = subprocess.Popen(orphan_guard_argv([sys.executable, str(PEER), "peer"]), stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True)
 
     def ask(command: str) -> str:
         peer.stdin.write(command + "\n")
@@ -75,8 +78,14 @@ def sync_latency(rate: float, seconds: float) -> list[float]:
             time.sleep(0.5)
             arrivals = json.loads(ask("log"))
             ask("quit")
-    finally:
-        peer.wait(timeout=20)
+    finally:  # the peer quits at the end of its input (also after a failure here)
+        with contextlib.suppress(OSError):
+            peer.stdin.close()
+        try:
+            peer.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            peer.kill()
+            peer.wait()
     latencies = []
     for t_edit, x in edits:
         seen = [t for t, value in arrivals if value >= x]
@@ -125,7 +134,9 @@ def scene_roundtrip(count: int = 200) -> float:
 def main() -> int:
     if os.environ.get("DRAKE_DIRECTOR_LCM_SANDBOX") != "1":
         sandbox = ROOT / "tools" / "lcm_sandbox.py"
-        return subprocess.call([sys.executable, str(sandbox), sys.executable, str(Path(__file__).resolve())])
+        return subprocess.call(orphan_guard_argv([sys.executable, str(sandbox), sys.executable,
+                                                  str(Path(__file__).resolve())]))
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))  # the peer's cleanup runs
     drag = sync_latency(60.0, 5.0)
     isolated = sync_latency(10.0, 5.0)
     out = {

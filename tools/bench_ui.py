@@ -36,8 +36,10 @@ wall ms per sim second by part).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -50,11 +52,31 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 
-def start_robot_side() -> list[subprocess.Popen]:
+def ended(proc: subprocess.Popen, timeout: float = 20.0) -> None:
+    """Ends a process this benchmark started: SIGTERM, then SIGKILL after ``timeout``."""
+    if proc.poll() is None:
+        proc.terminate()
+    try:
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def start_robot_side(stack: contextlib.ExitStack) -> list[subprocess.Popen]:
+    """The sim and planner processes, each ended when ``stack`` closes (also
+    when the other fails to start); they die with this process too (the
+    demo's orphan guard)."""
+    from drake_director.app.demo import orphan_guard_argv
+
     sim = [sys.executable, "-m", "drake_director", "sim", "--scenario", "valve"]
     planner = [sys.executable, "-m", "drake_director", "planner"]
-    return [subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
-            for argv in (sim, planner)]
+    processes = []
+    for argv in (sim, planner):
+        processes.append(subprocess.Popen(orphan_guard_argv(argv), stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL, cwd=ROOT))
+        stack.callback(ended, processes[-1])
+    return processes
 
 
 def stall_phase(qapp, duration: float) -> dict:
@@ -66,13 +88,16 @@ def stall_phase(qapp, duration: float) -> dict:
     from drake_director.ui.headless_browser import viewer_process
     from drake_director.ui.operator_ui import OperatorUi, fit_worker, robot_of_scenario
 
-    processes = start_robot_side()
-    compute = fit_worker()
-    app = operator_app(robot_of_scenario("valve"), make_lcm(), compute=compute)
-    ui = OperatorUi(app)
     counts = {"teleop_nudges": 0, "teleop_solves": 0, "reach_plans": 0, "footstep_plans": 0, "fits": 0,
               "plans_answered": 0}
-    try:
+    with contextlib.ExitStack() as stack:  # every process started here ends on every way out
+        start_robot_side(stack)
+        compute = fit_worker()
+        stack.callback(compute.close)
+        app = operator_app(robot_of_scenario("valve"), make_lcm(), compute=compute)
+        stack.callback(app.close)
+        ui = OperatorUi(app)
+        stack.callback(ui.close)
         ui.load_sequence("reach_and_grasp")
         ui.show()
         app.robot_link.wait_for_state(120.0)
@@ -140,17 +165,6 @@ def stall_phase(qapp, duration: float) -> dict:
         lateness.sort()
         return {"max_ui_stall_ms": round(lateness[-1], 2),
                 "ui_stall_p99_ms": round(float(np.percentile(lateness, 99)), 2), **counts}
-    finally:
-        ui.close()
-        app.close()
-        compute.close()
-        for proc in processes:
-            proc.terminate()
-        for proc in processes:
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
 
 
 def latency_phase(qapp, duration: float) -> dict:
@@ -165,9 +179,10 @@ def latency_phase(qapp, duration: float) -> dict:
     from drake_director.ui.operator_ui import robot_of_scenario
 
     robot = robot_of_scenario("valve")
-    app = App(robot, handle=make_lcm())
-    view = ViewProcess(AppScene(app))
     stop = threading.Event()
+    stack = contextlib.ExitStack()  # the view process ends on every way out
+    stack.callback(stop.set)
+    app = stack.enter_context(App(robot, handle=make_lcm()))
     samples: list[float] = []
     q0 = app.kinematics.plant.GetDefaultPositions()
 
@@ -200,7 +215,9 @@ def latency_phase(qapp, duration: float) -> dict:
                 last = utime
                 samples.append((at - utime / 1e6) * 1000.0)
             time.sleep(0.001)
-    try:
+    with stack:
+        view = ViewProcess(AppScene(app))
+        stack.callback(view.close)
         with viewer_process(view.url, niceness=10):
             publisher = threading.Thread(target=robot_loop, daemon=True)
             publisher.start()
@@ -211,9 +228,6 @@ def latency_phase(qapp, duration: float) -> dict:
             stop.set()
             publisher.join(timeout=5)
             watcher.join(timeout=5)
-    finally:
-        view.close()
-        app.close()
     return {"state_to_meshcat_ms": round(statistics.median(samples), 2),
             "state_to_meshcat_p95_ms": round(float(np.percentile(samples, 95)), 2), "states_drawn": len(samples)}
 
@@ -306,8 +320,8 @@ def demo_phase(window: float, settle: float, browser_niceness: int = 0) -> dict:
     out = _Lines()
     supervisor = Supervisor(demo_processes(scenario, base="floating", meshcat_port=port, headless=False,
                                            sequences=default_sequences(scenario)), out=out)
-    supervisor.start()
     try:
+        supervisor.start()
         deadline = time.monotonic() + 240.0
         while out.find("meshcat: ") is None or not statuses:
             if supervisor.first_exited() is not None or time.monotonic() > deadline:
@@ -355,10 +369,13 @@ def demo_sim_split(statuses) -> dict:
 
 
 def main() -> int:
+    from drake_director.app.demo import orphan_guard_argv
+
     if os.environ.get("DRAKE_DIRECTOR_LCM_SANDBOX") != "1":
-        sandbox = ROOT / "tools" / "lcm_sandbox.py"
-        return subprocess.call([sys.executable, str(sandbox), sys.executable, str(Path(__file__).resolve()),
-                                *sys.argv[1:]])
+        sandbox = ROOT / "tools" / "lcm_sandbox.py"  # (it passes SIGTERM on; the guard sends it if we die)
+        return subprocess.call(orphan_guard_argv([sys.executable, str(sandbox), sys.executable,
+                                                  str(Path(__file__).resolve()), *sys.argv[1:]]))
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))  # the phases' cleanup runs
     import argparse
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="seconds of each phase (default 20)")

@@ -161,8 +161,10 @@ def _add_run(sub) -> None:
         help="run a task sequence headless with a scripted operator (sim, planner and core in one process)",
         description="Run a task sequence on the simulated robot with no UI: a scripted operator (an operator file: "
         "prompt answers, clicks, nudges, parameters) drives the task queue, the planner answers between sim "
-        "steps, and the run repeats step for step. Writes the task-event record and an LCM log "
-        "(lcm-logger format) into --out; `drake-director report` reads either.",
+        "steps, and the run repeats step for step. Writes the task-event record (kept up to date after every task "
+        "event) and an LCM log (lcm-logger format) into a new directory per run, runs/NNNN-YYYYmmdd-HHMMSS, "
+        "with runs/latest pointing at it (or into --out); `drake-director report` reads either. Ctrl-C ends the "
+        "run where it is (exit 130) and keeps the record up to there.",
     )
     p.add_argument("sequence", help="task sequence name in task_sequences/")
     p.add_argument("--operator", required=True, metavar="FILE", help="operator file (YAML; see "
@@ -170,30 +172,53 @@ def _add_run(sub) -> None:
     p.add_argument("--scenario", help="scenario name or file (default: the sequence's name)")
     p.add_argument("--trial", type=int, metavar="SEED",
                    help="the scenario's randomized trial SEED (the factory its 'trials:' names)")
-    p.add_argument("--out", default="runs/latest", help="directory for record.json and run.lcmlog "
-                   "(default: runs/latest)")
+    p.add_argument("--out", metavar="DIR", help="directory for record.json and run.lcmlog, new or empty "
+                   "(default: a new runs/NNNN-YYYYmmdd-HHMMSS, runs/latest then points at it)")
+    p.add_argument("--force", action="store_true", help="let --out name a directory that already holds a run "
+                   "(its record and log are replaced)")
     p.add_argument("--sim-limit", type=_positive_or_zero, default=300.0,
                    help="give up after this much robot time [s] (default 300)")
     p.set_defaults(run=_run_run)
 
 
 def _run_run(args) -> int:
-    from drake_director.app.headless_run import HeadlessRun, RunSupportError
+    import signal
+    import threading
+
+    from drake_director.app.headless_run import HeadlessRun, RunDirError, RunSupportError, check_out_dir, new_run_dir
     from drake_director.app.operator_script import load_operator_script
     from drake_director.config.scenario import load_scenario
 
     script = load_operator_script(args.operator)
+    try:
+        if args.out is not None:
+            check_out_dir(args.out, force=args.force)
+    except RunDirError as e:
+        print(f"drake-director run: {e}", file=sys.stderr)
+        return 2
     scenario = load_scenario(args.scenario or args.sequence, trial=args.trial)
     if args.trial is not None:
         print(scenario.description)
-    run = HeadlessRun(scenario, script, out_dir=args.out)
+    stop = threading.Event()
+
+    def interrupt(*_) -> None:  # the first Ctrl-C ends the run cleanly, a second one at once
+        stop.set()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    on_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, interrupt) if on_main else None
     try:
-        result = run.run(args.sequence, sim_limit=args.sim_limit)
-    except RunSupportError as e:
-        print(f"drake-director run: {e}", file=sys.stderr)
-        return 2
+        run = HeadlessRun(scenario, script, out_dir=args.out if args.out is not None else new_run_dir("runs"))
+        try:
+            result = run.run(args.sequence, sim_limit=args.sim_limit, stop=stop)
+        except RunSupportError as e:
+            print(f"drake-director run: {e}", file=sys.stderr)
+            return 2
+        finally:
+            run.close()
     finally:
-        run.close()
+        if on_main:
+            signal.signal(signal.SIGINT, previous)
     print(f"{args.sequence}: {result.state}{': ' + result.message if result.message else ''}")
     print(f"robot time {result.sim_time:.1f} s (wall {result.wall_time:.1f} s); operator actions "
           f"{result.action_count} ({', '.join(f'{k} {n}' for k, n in result.actions.items() if n)}), "
@@ -201,16 +226,23 @@ def _run_run(args) -> int:
     for measured in result.measured.values():
         print(f"{measured} (read from the simulation)")
     print(f"record: {result.record}\nlog: {result.log}")
+    for problem in result.problems:
+        print(f"drake-director run: {problem}", file=sys.stderr)
+    if result.interrupted:
+        print("interrupted: the record and the log keep the run up to here")
+        return 130
     return 0 if result.state == "finished" else 1
 
 
 def _add_demo(sub) -> None:
+    from drake_director.app.demo import LIFETIME_HELP
+
     p = sub.add_parser(
         "demo",
         help="start every process of a scenario on this machine",
         description="Start the processes of drake-director for a scenario on this machine "
         "(the simulated robot, the planner and the operator UI, whose Meshcat 3D view is on "
-        "127.0.0.1) and stop them together on Ctrl-C.",
+        "127.0.0.1). " + LIFETIME_HELP,
     )
     p.add_argument("scenario", nargs="?", default=DEMO_SCENARIO, help=f"scenario name in diagrams/ (default: {DEMO_SCENARIO})")
     p.add_argument("--base", choices=["floating", "harnessed"], default="floating",
