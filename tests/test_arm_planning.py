@@ -273,8 +273,11 @@ def test_the_camera_is_the_robot_files_first_camera(state):
     handle = make_lcm("memq://")
     link = SensorLink(handle, ARM)
     assert link.camera == "wrist_camera"
-    image = image_t()
-    image.utime = 5
+    image = image_t()  # one RGB pixel, from a camera looking along its z
+    image.utime, image.width, image.height, image.format = 5, 1, 1, image_t.FORMAT_RGB8
+    image.num_bytes, image.data = 3, bytes(3)
+    image.fx = image.fy = 1.0
+    image.quaternion = [1.0, 0.0, 0.0, 0.0]
     handle.publish(ARM.channels.camera_prefix + "WRIST_CAMERA", image.encode())
     handle.handle_timeout(100)
     assert link.latest_image().utime == 5

@@ -14,8 +14,9 @@ from lcm_helpers import Collector
 JOINTS = ["back_bkz", "l_arm_shz", "l_arm_elx"]
 
 
-def state(positions=(0.0, 0.1, 0.5), base=(0.0, 0.0, 0.9)) -> robot_state_t:
+def state(positions=(0.0, 0.1, 0.5), base=(0.0, 0.0, 0.9), utime: int = 0, session: int = 0) -> robot_state_t:
     msg = robot_state_t()
+    msg.utime, msg.session_id = utime, session
     msg.base_position = list(base)
     msg.base_quaternion = [1.0, 0.0, 0.0, 0.0]
     msg.num_joints = len(JOINTS)
@@ -48,7 +49,9 @@ class Robot:
         self.handle = make_lcm("memq://")
         self.channels = Channels()
         self.now = state()
-        self.manager = PlanManager(self.handle, self.channels, lambda: self.now, clock=lambda: 100.0)
+        self.age = 0.0
+        self.manager = PlanManager(self.handle, self.channels, lambda: self.now, clock=lambda: 100.0,
+                                   state_age=lambda: self.age)
         self.sent = Collector(self.handle, self.channels.plan, joint_trajectory_t)
 
     def status(self, plan_id: int, status: int, progress: float = 0.0, reason: str = "",
@@ -94,6 +97,12 @@ def test_a_plan_goes_from_candidate_to_succeeded(robot):
     (plan_status_t.FAILED, PlanState.FAILED, "the robot fell", plan_status_t.REASON_FELL, ReasonCode.FELL),
     (plan_status_t.FAILED, PlanState.FAILED, "from a newer robot", 99, ReasonCode.OTHER),
     (plan_status_t.STOPPED, PlanState.STOPPED, "operator stop", plan_status_t.REASON_NONE, ReasonCode.NONE),
+    (plan_status_t.FAILED, PlanState.FAILED, "planned in another session", plan_status_t.REASON_STALE,
+     ReasonCode.STALE),
+    (plan_status_t.FAILED, PlanState.FAILED, "controller went silent", plan_status_t.REASON_CONTROLLER_LOST,
+     ReasonCode.CONTROLLER_LOST),
+    (plan_status_t.FAILED, PlanState.FAILED, "step too long", plan_status_t.REASON_OUT_OF_BOUNDS,
+     ReasonCode.OUT_OF_BOUNDS),
 ])
 def test_failed_and_stopped_plans_keep_the_robots_reason_and_its_code(robot, status, state, reason, code,
                                                                      reason_code):
@@ -169,3 +178,41 @@ def test_a_rejected_plan_cannot_be_committed(robot):
     assert plan.reason_code is ReasonCode.REJECTED
     with pytest.raises(PlanCommitRefused, match="was already failed"):
         robot.manager.commit(plan, "task")
+
+
+def test_commit_refuses_while_the_latest_state_is_old(robot):
+    plan = robot.manager.approve(robot.manager.add_response(response(), robot.now, "reach"), "bob")
+    robot.age = 1.25
+    with pytest.raises(PlanCommitRefused, match=r"reach\) not sent: the latest robot state is 1.2 s old: is the "
+                                                r"robot side running\? commit again when it updates"):
+        robot.manager.commit(plan, "task")
+    assert plan.state is PlanState.APPROVED and robot.sent.last is None
+    robot.age = 0.01
+    robot.manager.commit(plan, "task")
+    assert plan.state is PlanState.COMMITTED
+
+
+def test_a_committed_plan_names_the_state_it_was_planned_from(robot):
+    start = state(utime=4_000_000, session=31337)
+    plan = robot.manager.approve(robot.manager.add_response(response(), start, "reach"), "bob")
+    assert (plan.start.utime, plan.start.session_id) == (4_000_000, 31337)
+    robot.now = state(utime=4_500_000, session=31337)
+    robot.manager.commit(plan, "task")
+    handle_pending(robot.handle)
+    assert (robot.sent.last.session_id, robot.sent.last.state_utime) == (31337, 4_000_000)
+    # A plan without a start state names the state it was committed on.
+    bare = robot.manager.approve(robot.manager.add_response(response(), None, "reach"), "bob")
+    robot.manager.commit(bare, "task")
+    handle_pending(robot.handle)
+    assert (robot.sent.last.plan_id, robot.sent.last.session_id, robot.sent.last.state_utime) == \
+        (bare.plan_id, 31337, 4_500_000)
+
+
+def test_a_status_that_makes_no_sense_is_refused_and_counted(robot):
+    plan = robot.manager.approve(robot.manager.add_response(response(), robot.now), "bob")
+    robot.manager.commit(plan, "task")
+    robot.status(plan.plan_id, 42)
+    robot.handle.publish(robot.channels.plan_status, b"not a status")
+    handle_pending(robot.handle)
+    assert plan.state is PlanState.COMMITTED and robot.manager.refusals.count(robot.channels.plan_status) == 2
+    assert "undecodable" in robot.manager.refusals.snapshot()[0].last_reason

@@ -8,14 +8,17 @@ Removals are versioned states too (tombstones), so a stale update cannot
 bring a deleted affordance back. Edits are coalesced: at most one message
 per ``period`` (30 Hz), the first after a quiet spell at once. An instance
 asks its peers for everything when it starts; each answers with its whole
-collection. Messages are plain data; malformed ones are logged and skipped.
+collection. Messages are plain data; malformed ones (undecodable, or an
+affordance with a non-finite pose or unreadable properties) are logged,
+skipped and counted in ``refusals`` on their channel.
 """
 
 from __future__ import annotations
 
 import json
-import struct
 import logging
+import math
+import struct
 import threading
 import time
 import uuid
@@ -29,11 +32,14 @@ from drake_director.core.affordances import Affordance, FrameItem, apply_data, f
 from drake_director.core.object_model import Item
 from drake_director.core.properties import PropertyError
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals, Refused
 from drake_director.comms.lcmtypes import affordance_request_t, affordance_set_t, affordance_t
 
 log = logging.getLogger(__name__)
 
 Key = tuple[int, str]
+ERRORS_KEPT = 100
+"""The last refused messages' texts kept in ``AffordanceSync.errors`` (a storm must not fill memory)."""
 
 
 def encode_affordance(data: dict, key: Key, X_WB: RigidTransform | None) -> affordance_t:
@@ -61,10 +67,22 @@ def encode_affordance(data: dict, key: Key, X_WB: RigidTransform | None) -> affo
     return msg
 
 
+def _no_constant(name: str):
+    raise ValueError(f"{name} is not a number a property can hold")
+
+
 def decode_affordance(msg: affordance_t) -> dict:
     """A message back to plain data; raises PropertyError when malformed."""
+    numbers = [*msg.position, *msg.quaternion, *(v for row in msg.frame_position for v in row),
+               *(v for row in msg.frame_rpy for v in row)]
+    if not all(math.isfinite(v) for v in numbers):
+        raise PropertyError(f"affordance {msg.id}: its pose or a frame's is not finite (NaN or inf)")
+    if not (len(msg.frame_id) == len(msg.frame_name) == len(msg.frame_derived) == len(msg.frame_position)
+            == len(msg.frame_rpy) == msg.num_frames):
+        raise PropertyError(f"affordance {msg.id}: num_frames {msg.num_frames} does not match its frame arrays")
     try:
-        props = {n: json.loads(j) for n, j in zip(msg.property_name, msg.property_json, strict=True)}
+        props = {n: json.loads(j, parse_constant=_no_constant)
+                 for n, j in zip(msg.property_name, msg.property_json, strict=True)}
     except (ValueError, TypeError) as error:
         raise PropertyError(f"affordance {msg.id}: unreadable property values ({error})") from None
     frames = []
@@ -86,8 +104,9 @@ class AffordanceSync:
 
     def __init__(self, manager: AffordanceManager, handle: lcm.LCM, channel: str, request_channel: str,
                  *, origin: str | None = None, period: float = 1.0 / 30.0,
-                 clock: Callable[[], float] = time.monotonic):
+                 clock: Callable[[], float] = time.monotonic, refusals: Refusals | None = None):
         self.manager = manager
+        self.refusals = refusals if refusals is not None else Refusals()
         self.origin = origin or uuid.uuid4().hex[:8]
         self.period = period
         self.errors: list[str] = []
@@ -104,8 +123,8 @@ class AffordanceSync:
         model = manager.model
         self._disconnect = [model.connect("added", self._on_added), model.connect("removed", self._on_removed),
                             model.connect("changed", self._on_changed)]
-        subscribe(handle, channel, self._on_set)
-        subscribe(handle, request_channel, self._on_request)
+        subscribe(handle, channel, self._on_set, self.refusals)
+        subscribe(handle, request_channel, self._on_request, self.refusals)
 
     def close(self) -> None:
         for disconnect in self._disconnect:
@@ -193,8 +212,7 @@ class AffordanceSync:
         try:
             request = affordance_request_t.decode(data)
         except (ValueError, IndexError, struct.error) as error:
-            self._error(f"unreadable affordance request ({error})")
-            return
+            raise Refused(self._error(f"unreadable affordance request ({error})")) from None
         if request.origin == self.origin:
             return
         with self._lock:
@@ -208,15 +226,18 @@ class AffordanceSync:
         try:
             update = affordance_set_t.decode(data)
         except (ValueError, IndexError, struct.error) as error:
-            self._error(f"unreadable affordance message ({error})")
-            return
+            raise Refused(self._error(f"unreadable affordance message ({error})")) from None
         if update.origin == self.origin:
             return
-        for msg in update.affordances:
+        refused = []
+        for msg in update.affordances:  # the good ones apply, whatever the others hold
             try:
                 self._apply(msg)
-            except (PropertyError, KeyError, TypeError, ValueError) as error:
-                self._error(f"affordance '{msg.name or msg.id}' from {update.origin} not applied: {error}")
+            except (PropertyError, KeyError, TypeError, ValueError, AttributeError) as error:
+                refused.append(self._error(f"affordance '{msg.name or msg.id}' from {update.origin} "
+                                           f"not applied: {error}"))
+        if refused:
+            raise Refused(f"{len(refused)} of {len(update.affordances)} affordances refused; the last: {refused[-1]}")
 
     def _apply(self, msg: affordance_t) -> None:
         key = (int(msg.version), msg.origin)
@@ -248,9 +269,12 @@ class AffordanceSync:
         for callback in list(self.on_applied):
             callback(msg.id)
 
-    def _error(self, text: str) -> None:
-        log.warning(text)
+    def _error(self, text: str) -> str:
+        """Keeps ``text`` among ``errors`` (the last ERRORS_KEPT); returns it."""
+        log.debug(text)
         self.errors.append(text)
+        del self.errors[:-ERRORS_KEPT]
+        return text
 
 
 __all__ = ["AffordanceSync", "decode_affordance", "encode_affordance"]

@@ -7,12 +7,18 @@ two Apps in one process (or in two) are two Director instances.
 One thread pumps LCM for all the clients (robot link, planner client, plan
 manager, affordance sync) and flushes the sync; task queues run on the
 App's TaskLoop thread. Neither is the UI thread.
+
+Every handler of those parts counts what it refuses in the App's one
+``refusals`` (per channel, with the last reason): no message, however
+malformed, ends the LCM thread, and the status bar shows who sends them.
 """
 
 from __future__ import annotations
 
+import logging
 import select
 import threading
+import time
 import uuid
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -33,8 +39,22 @@ from drake_director.core.task_loop import TaskLoop
 from drake_director.core.task_queue import QueueSet, TaskQueue
 from drake_director.core.task_sequence import TaskSequence, load_sequence
 from drake_director.comms.lcm_handle import handle_pending
+from drake_director.comms.refusals import Refusals
 from drake_director.planning.client import PlannerClient
 from drake_director.config.robot_config import RobotConfig, load_robot_config
+
+
+_log = logging.getLogger(__name__)
+
+PUMP_CHANNEL = "(LCM pump)"
+"""Where ``refusals`` counts what went wrong in the LCM thread outside any handler."""
+
+
+def age_clock(clock: Clock | None) -> Callable[[], float]:
+    """The seconds a robot state's age is measured in: the wall's
+    (monotonic), or a stepped run's robot time (which stands still, with the
+    states, while the run pauses)."""
+    return time.monotonic if clock is None or isinstance(clock, WallClock) else clock.now
 
 
 class Busy:
@@ -76,16 +96,22 @@ class App:
         self.lcm = handle
         self.clock: Clock = clock if clock is not None else WallClock()
         """The task queues' clock: their records, waits and timeouts."""
+        self.refusals = Refusals()
+        """What every LCM handler of the App refused, per channel (the status bar shows it)."""
         self.compute = compute
         self.fitters: FitterRegistry = dict(fitters or {})
         self.model = ObjectModel()
         self.affordances = AffordanceManager(self.model)
         self.sync = AffordanceSync(self.affordances, self.lcm, robot.channels.affordances,
-                                   robot.channels.affordance_request, origin=self.instance_id, period=sync_period)
-        self.robot_link = RobotLink(self.lcm, robot)
-        self.planner = PlannerClient(self.lcm, robot.channels, pump=False)
-        self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state)
-        self.sensors = SensorLink(self.lcm, robot)
+                                   robot.channels.affordance_request, origin=self.instance_id, period=sync_period,
+                                   refusals=self.refusals)
+        self.robot_link = RobotLink(self.lcm, robot, refusals=self.refusals, clock=age_clock(clock))
+        self.planner = PlannerClient(self.lcm, robot.channels, pump=False, client_id=self.instance_id,
+                                     refusals=self.refusals)
+        self.plans = PlanManager(self.lcm, robot.channels, self.robot_link.state, state_age=self.robot_link.state_age,
+                                 refusals=self.refusals, subscribe_status=False)
+        self.robot_link.connect_status(self.plans.on_status)
+        self.sensors = SensorLink(self.lcm, robot, refusals=self.refusals)
         self.busy = Busy()
         """Counts work in flight off the task loop (fits): a stepped run holds
         the robot's time while it is not zero."""
@@ -130,10 +156,21 @@ class App:
     def _pump(self) -> None:
         fileno = self.lcm.fileno()
         while not self._stop.is_set():
-            ready, _, _ = select.select([fileno], [], [], 0.002)
-            if ready:
-                handle_pending(self.lcm)
-            self.sync.process_pending()
+            try:
+                ready, _, _ = select.select([fileno], [], [], 0.002)
+                if ready:
+                    handle_pending(self.lcm)
+                self.sync.process_pending()
+            except Exception as error:  # noqa: BLE001 - the LCM thread outlives whatever goes wrong in it
+                self.refusals.refuse(PUMP_CHANNEL, f"{type(error).__name__}: {error}")
+                if self.refusals.count(PUMP_CHANNEL) == 1:
+                    _log.exception("the LCM thread of %s met an error (it goes on)", self.instance_id)
+                self._stop.wait(0.002)
+
+    @property
+    def pumping(self) -> bool:
+        """True while the App's own LCM thread runs (False for pump=False)."""
+        return self._thread is not None and self._thread.is_alive()
 
     def process_pending(self) -> None:
         """Dispatches received messages and flushes the sync (for an App built
@@ -179,6 +216,7 @@ class App:
             self._teleop.close()
         if self._thread is not None:
             self._thread.join(timeout=5)
+        self.robot_link.close()
         self.task_loop.close()
         self.sync.close()
 

@@ -3,7 +3,10 @@ committed -> executing -> succeeded / failed / stopped.
 
 All checks before a plan reaches the robot are here, in one place: an
 infeasible plan needs an explicit override, a plan made from a state the
-robot has since left is refused (replan), and no plan is committed twice.
+robot has since left is refused (replan), so is a commit while the latest
+robot state is old (the robot side may be gone), and no plan is committed
+twice. A committed plan names the robot session and state time it was
+planned from, so the robot can refuse one from another session or an old state.
 Approvals and overrides record who and when. The robot's plan-status
 messages move committed plans on.
 """
@@ -23,9 +26,15 @@ import lcm
 import numpy as np
 
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals
 from drake_director.comms.lcmtypes import (footstep_plan_t, joint_trajectory_t, plan_status_t, planner_response_t,
                                      robot_state_t)
 from drake_director.config.robot_config import Channels
+from drake_director.core.robot_link import check_status
+
+
+MAX_STATE_AGE = 1.0
+"""Seconds past which the latest robot state is too old to commit a plan on."""
 
 
 class PlanState(enum.Enum):
@@ -57,6 +66,14 @@ class ReasonCode(enum.Enum):
     """A joint plan ended with its joints short of its last knot (e.g. held by a wheel)."""
     FELL = "fell"
     QP_FAILED = "qp failed"
+    STALE = "stale"
+    """The robot refused a plan made in another of its sessions, from a state
+    too old, or under an id it saw before: it never moved (replan from the current state)."""
+    CONTROLLER_LOST = "controller lost"
+    """The robot's controller process died or went silent; its joints are held,
+    damped (restart the controller, then replan)."""
+    OUT_OF_BOUNDS = "out of bounds"
+    """The robot refused a plan past its bounds (knots, steps, durations, speeds): it never moved."""
     OTHER = "other"
     """A code this operator side does not know (a newer robot): read the reason."""
     REJECTED = "rejected"
@@ -73,7 +90,10 @@ class ReasonCode(enum.Enum):
 _REASON_CODES = {plan_status_t.REASON_NONE: ReasonCode.NONE, plan_status_t.REASON_REFUSED: ReasonCode.REFUSED,
                  plan_status_t.REASON_BUSY: ReasonCode.BUSY, plan_status_t.REASON_UNDECODABLE: ReasonCode.UNDECODABLE,
                  plan_status_t.REASON_SHORT_OF_POSTURE: ReasonCode.SHORT_OF_POSTURE,
-                 plan_status_t.REASON_FELL: ReasonCode.FELL, plan_status_t.REASON_QP_FAILED: ReasonCode.QP_FAILED}
+                 plan_status_t.REASON_FELL: ReasonCode.FELL, plan_status_t.REASON_QP_FAILED: ReasonCode.QP_FAILED,
+                 plan_status_t.REASON_STALE: ReasonCode.STALE,
+                 plan_status_t.REASON_CONTROLLER_LOST: ReasonCode.CONTROLLER_LOST,
+                 plan_status_t.REASON_OUT_OF_BOUNDS: ReasonCode.OUT_OF_BOUNDS}
 
 
 class PlanCommitRefused(RuntimeError):
@@ -100,17 +120,21 @@ class Approval:
 
 @dataclass
 class StartState:
-    """The robot state a plan was made from."""
+    """The robot state a plan was made from (``utime`` and ``session_id``:
+    that state's, which the committed plan carries to the robot)."""
 
     base_position: np.ndarray
     base_yaw: float
     joints: dict[str, float]
+    utime: int = 0
+    session_id: int = 0
 
     @classmethod
     def of(cls, msg: robot_state_t) -> "StartState":
         w, x, y, z = msg.base_quaternion
         yaw = float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
-        return cls(np.array(msg.base_position, float), yaw, dict(zip(msg.joint_name, map(float, msg.joint_position))))
+        return cls(np.array(msg.base_position, float), yaw, dict(zip(msg.joint_name, map(float, msg.joint_position))),
+                   int(msg.utime), int(msg.session_id))
 
 
 @dataclass
@@ -160,14 +184,22 @@ class PlanManager:
     """Keeps the plans of one operator instance and sends committed ones.
 
     ``current_state`` returns the latest robot_state_t (or None before the
-    first); it is what commit compares a plan's start with.
+    first); it is what commit compares a plan's start with. ``state_age``
+    (RobotLink.state_age), when given, says how old that state is: commit
+    refuses past ``max_state_age`` s. ``subscribe_status`` False: the plan
+    statuses come through ``on_status`` instead (the App's robot link checks
+    them once and hands them on, so a bad one is counted once).
     """
 
     def __init__(self, handle: lcm.LCM, channels: Channels, current_state: Callable[[], robot_state_t | None],
                  *, joint_tolerance: float = 0.05, base_tolerance: float = 0.05, yaw_tolerance: float = 0.05,
-                 clock: Callable[[], float] = time.time):
+                 clock: Callable[[], float] = time.time, state_age: Callable[[], float] | None = None,
+                 max_state_age: float = MAX_STATE_AGE, refusals: Refusals | None = None,
+                 subscribe_status: bool = True):
         self._handle, self._channels = handle, channels
         self._current_state = current_state
+        self._state_age, self.max_state_age = state_age, max_state_age
+        self.refusals = refusals if refusals is not None else Refusals()
         self.joint_tolerance, self.base_tolerance, self.yaw_tolerance = joint_tolerance, base_tolerance, yaw_tolerance
         self._clock = clock
         # Ids unique across operator instances sharing one robot.
@@ -175,7 +207,8 @@ class PlanManager:
         self.plans: dict[int, Plan] = {}
         self._lock = threading.RLock()
         self._listeners: list[Callable[[Plan], None]] = []
-        subscribe(handle, channels.plan_status, self._on_status)
+        if subscribe_status:
+            subscribe(handle, channels.plan_status, self._on_status, self.refusals)
 
     def connect(self, listener: Callable[[Plan], None]) -> Callable[[], None]:
         self._listeners.append(listener)
@@ -248,17 +281,16 @@ class PlanManager:
                 violated = ", ".join(f"{c.name} by {c.violation:.3g}" for c in plan.violated) or plan.summary
                 raise PlanCommitRefused(f"plan {plan.plan_id} ({plan.description}) is infeasible ({violated}); "
                                         f"replan, or commit with the override")
-            self._check_start(plan)
+            state = self._check_start(plan)
             if override_infeasible and not plan.feasible:
                 plan.approvals.append(Approval(by, self._clock(), override=True))
-            if plan.kind == "footsteps":
-                msg = plan.footsteps
-                msg.plan_id, msg.utime = plan.plan_id, int(self._clock() * 1e6)
-                self._handle.publish(self._channels.footsteps, msg.encode())
-            else:
-                msg = plan.trajectory
-                msg.plan_id, msg.utime = plan.plan_id, int(self._clock() * 1e6)
-                self._handle.publish(self._channels.plan, msg.encode())
+            msg = plan.footsteps if plan.kind == "footsteps" else plan.trajectory
+            msg.plan_id, msg.utime = plan.plan_id, int(self._clock() * 1e6)
+            # The state it was planned from; without a start, the state it is committed on.
+            msg.session_id, msg.state_utime = ((plan.start.session_id, plan.start.utime) if plan.start is not None
+                                               else (int(state.session_id), int(state.utime)))
+            self._handle.publish(self._channels.footsteps if plan.kind == "footsteps" else self._channels.plan,
+                                 msg.encode())
             self._move(plan, PlanState.COMMITTED, f"committed by {by}")
         return plan
 
@@ -280,12 +312,17 @@ class PlanManager:
             self._move(plan, PlanState.FAILED, plan.reason)
         return self.commit(copy, by, override_infeasible=not copy.feasible)
 
-    def _check_start(self, plan: Plan) -> None:
+    def _check_start(self, plan: Plan) -> robot_state_t:
+        """The current state, once it is fresh and the plan starts from it."""
         state = self._current_state()
         if state is None:
             raise PlanCommitRefused("no robot state received yet: is the robot (or sim) running?")
-        now = StartState.of(state)
         where = f"plan {plan.plan_id} ({plan.description})"
+        age = self._state_age() if self._state_age is not None else 0.0
+        if age > self.max_state_age:
+            raise PlanCommitRefused(f"{where} not sent: the latest robot state is {age:.1f} s old: is the robot "
+                                    f"side running? commit again when it updates")
+        now = StartState.of(state)
         if plan.start is not None:
             moved = float(np.linalg.norm(now.base_position[:2] - plan.start.base_position[:2]))
             turned = abs((now.base_yaw - plan.start.base_yaw + np.pi) % (2 * np.pi) - np.pi)
@@ -302,13 +339,16 @@ class PlanManager:
             if worst > self.joint_tolerance:
                 raise PlanCommitRefused(f"{where} starts {worst:.3f} rad from the current {name} (tolerance "
                                         f"{self.joint_tolerance:g}); replan from the current state")
+        return state
 
     # -- the robot's reports -----------------------------------------------------------
     def _on_status(self, data: bytes) -> None:
-        try:
-            msg = plan_status_t.decode(data)
-        except (ValueError, IndexError):
-            return
+        msg = plan_status_t.decode(data)
+        check_status(msg)  # raises Refused, which the subscription counts
+        self.on_status(msg)
+
+    def on_status(self, msg: plan_status_t) -> None:
+        """Moves the plan ``msg`` is about on (a status already checked)."""
         plan = self.plans.get(msg.plan_id)
         if plan is None or plan.state.terminal or plan.state in (PlanState.CANDIDATE, PlanState.APPROVED):
             return

@@ -5,12 +5,15 @@ latest LIDAR sweep, decoded when asked for; requests for fresh data.
 The camera is the robot file's first sensor of type camera (``first_camera``:
 Atlas's head camera, the arm's wrist camera), or the one named.
 
-Messages arrive on the App's LCM thread and are only stored there; the
+Messages arrive on the App's LCM thread and are only checked and stored
+there (a frame whose sizes do not match its data, or a sweep whose point
+count does not, is refused and counted, and the last good one stays); the
 decoding happens in whoever asks (a fit, off the UI thread).
 """
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -18,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals, Refused
 from drake_director.comms.lcmtypes import image_t, point_cloud_t, sensor_request_t
 from drake_director.config.robot_config import RobotConfig
 from drake_director.comms.sensor_messages import decode_cloud, decode_image
@@ -27,6 +31,44 @@ from drake_director.comms.sensor_messages import decode_cloud, decode_image
 def first_camera(robot: RobotConfig) -> str | None:
     """The robot file's first camera sensor, or None for a robot without one."""
     return next(iter(robot.sensors_of_type("camera")), None)
+
+
+_BYTES_PER_PIXEL = {image_t.FORMAT_RGB8: 3, image_t.FORMAT_DEPTH32F: 4}
+
+
+def check_image(msg: image_t, format: int | None = None) -> None:
+    """Raises Refused unless ``msg``'s pixels and camera model are usable
+    (and, given ``format``, in that format: colour on the camera's channel,
+    depth on its _DEPTH one)."""
+    if msg.format not in _BYTES_PER_PIXEL:
+        raise Refused(f"unknown image format {msg.format}")
+    if format is not None and msg.format != format:
+        raise Refused(f"image format {msg.format} on a channel of format {format}")
+    if msg.width <= 0 or msg.height <= 0:
+        raise Refused(f"image size {msg.width} x {msg.height} is empty")
+    expected = msg.width * msg.height * _BYTES_PER_PIXEL[msg.format]
+    if msg.num_bytes != expected or len(msg.data) != expected:
+        raise Refused(f"a {msg.width} x {msg.height} image needs {expected} bytes, the message has {len(msg.data)}")
+    values = [msg.fx, msg.fy, msg.cx, msg.cy, *msg.position, *msg.quaternion]
+    if not all(math.isfinite(v) for v in values) or msg.fx <= 0.0 or msg.fy <= 0.0:
+        raise Refused("the camera model (intrinsics or pose) is not finite and positive")
+
+
+def _colour(msg: image_t) -> None:
+    check_image(msg, image_t.FORMAT_RGB8)
+
+
+def _depth(msg: image_t) -> None:
+    check_image(msg, image_t.FORMAT_DEPTH32F)
+
+
+def check_cloud(msg: point_cloud_t) -> None:
+    """Raises Refused unless ``msg``'s point count matches its data."""
+    if msg.num_points < 0 or msg.num_bytes != 12 * msg.num_points or len(msg.data) != msg.num_bytes:
+        raise Refused(f"{msg.num_points} points need {12 * max(msg.num_points, 0)} bytes, "
+                      f"the sweep has {len(msg.data)}")
+    if not all(math.isfinite(v) for v in msg.sensor_origin):
+        raise Refused("the sweep's sensor origin is not finite")
 
 
 class SensorUnavailable(RuntimeError):
@@ -44,10 +86,12 @@ class Sweep:
 
 class SensorLink:
     """``camera``: the camera sensor to show and fit from (a name under the
-    robot file's ``sensors``); None, the first (``first_camera``)."""
+    robot file's ``sensors``); None, the first (``first_camera``).
+    ``refusals``: where refused frames and sweeps are counted."""
 
-    def __init__(self, handle, robot: RobotConfig, camera: str | None = None):
+    def __init__(self, handle, robot: RobotConfig, camera: str | None = None, *, refusals: Refusals | None = None):
         self.lcm = handle
+        self.refusals = refusals if refusals is not None else Refusals()
         self.channels = robot.channels
         if camera is not None and camera not in robot.sensors_of_type("camera"):
             cameras = list(robot.sensors_of_type("camera"))
@@ -66,11 +110,15 @@ class SensorLink:
         self._decoded: Sweep | None = None
         if self.camera is not None:
             channel = robot.channels.camera_prefix + self.camera.upper()
-            subscribe(handle, channel, lambda d: self._store("_image", image_t.decode(d)))
-            subscribe(handle, channel + "_DEPTH", lambda d: self._store("_depth", image_t.decode(d)))
-        subscribe(handle, robot.channels.lidar_sweep, lambda d: self._store("_cloud", point_cloud_t.decode(d)))
+            subscribe(handle, channel, lambda d: self._store("_image", image_t.decode(d), _colour),
+                      self.refusals)
+            subscribe(handle, channel + "_DEPTH", lambda d: self._store("_depth", image_t.decode(d), _depth),
+                      self.refusals)
+        subscribe(handle, robot.channels.lidar_sweep,
+                  lambda d: self._store("_cloud", point_cloud_t.decode(d), check_cloud), self.refusals)
 
-    def _store(self, slot: str, msg) -> None:
+    def _store(self, slot: str, msg, check) -> None:
+        check(msg)
         with self._changed:
             setattr(self, slot, msg)
             self._changed.notify_all()

@@ -4,7 +4,9 @@ Centre: the Meshcat URL (with a button that opens it) above the robot's camera
 view, whose clicks become the hints of the fits. Docks: the scene browser
 and properties (left), the teleop and plan playback panels (right), the
 Python console (bottom). The status bar shows the controller, the plan
-status, LCM rates and any long job with Cancel. Alt+arrows, Alt+PgUp/PgDn
+status, how old the latest robot state is (red when the robot side may be
+gone), LCM rates, the messages refused per channel (this side's and the
+robot's) and any long job with Cancel. Alt+arrows, Alt+PgUp/PgDn
 and Alt+[ / ] nudge the selected affordance (1 cm, 2 degrees).
 """
 
@@ -28,7 +30,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_director.core.affordances import Affordance
 from drake_director.tasks import place_fit
-from drake_director.comms.lcmtypes import plan_status_t
+from drake_director.comms.lcmtypes import plan_status_t, sim_status_t
+from drake_director.comms.refusals import Refusals
 from drake_director.ui.camera_view import CameraView
 from drake_director.ui.console import Console
 from drake_director.ui.jobs import JobsWidget
@@ -44,9 +47,42 @@ NUDGE_KEYS = {"Alt+Up": ((NUDGE_M, 0, 0), 0.0), "Alt+Down": ((-NUDGE_M, 0, 0), 0
               "Alt+Left": ((0, NUDGE_M, 0), 0.0), "Alt+Right": ((0, -NUDGE_M, 0), 0.0),
               "Alt+PgUp": ((0, 0, NUDGE_M), 0.0), "Alt+PgDown": ((0, 0, -NUDGE_M), 0.0),
               "Alt+[": ((0, 0, 0), NUDGE_RAD), "Alt+]": ((0, 0, 0), -NUDGE_RAD)}
+STATE_AGE_WARNING = 0.5
+"""Seconds past which the status bar shows the latest robot state's age in red."""
+_RED = "color: #c0392b"
 _STATUS_TEXT = {plan_status_t.IDLE: "idle", plan_status_t.EXECUTING: "executing",
                 plan_status_t.SUCCEEDED: "succeeded", plan_status_t.FAILED: "failed",
                 plan_status_t.STOPPED: "stopped"}
+
+
+def state_age_text(age: float) -> tuple[str, bool]:
+    """The status bar's words for the latest state's age; True: show it red."""
+    if age == float("inf"):
+        return "state: none yet", True
+    return f"state {age:.1f} s old" if age >= 1.0 else f"state {age * 1000:.0f} ms old", age > STATE_AGE_WARNING
+
+
+def refusals_text(refusals: Refusals, robot_side: sim_status_t | None = None) -> tuple[str, str]:
+    """The status bar's words for the refused messages (the channel with the
+    most of this side's, else of the robot side's) and a tooltip listing every
+    channel's; ("", "") when nothing was refused. ``refusals``: a
+    Refusals; ``robot_side``: the latest sim_status_t (its refusal arrays)."""
+    mine = refusals.snapshot()
+    theirs = [] if robot_side is None else list(zip(robot_side.refusal_channel, robot_side.refusal_count,
+                                                    robot_side.refusal_reason))
+    lines = [f"{r.channel}: {r.count} (last: {r.last_reason})" for r in mine]
+    lines += [f"robot side, {c}: {n} (last: {why})" for c, n, why in theirs]
+    if not lines:
+        return "", ""
+    if mine:
+        top = max(mine, key=lambda r: r.count)
+        text = f"refused: {top.channel} {top.count} (last: {top.last_reason})"
+    else:
+        channel, count, reason = max(theirs, key=lambda t: t[1])
+        text = f"robot refused: {channel} {count} (last: {reason})"
+    if len(lines) > 1:
+        text += f", +{len(lines) - 1} more"
+    return (text if len(text) <= 120 else text[:117] + "..."), "messages refused, per channel:\n" + "\n".join(lines)
 
 
 class MainWindow(QMainWindow):
@@ -127,12 +163,13 @@ class MainWindow(QMainWindow):
 
         # -- status bar --------------------------------------------------------------------------
         self.controller_label, self.plan_label, self.rates_label = QLabel(""), QLabel(""), QLabel("")
-        for w in (self.controller_label, self.plan_label, self.rates_label):
+        self.age_label, self.refusals_label = QLabel(""), QLabel("")
+        for w in (self.controller_label, self.plan_label, self.age_label, self.rates_label, self.refusals_label):
             self.statusBar().addWidget(w)
         self.jobs = JobsWidget()
         self.statusBar().addPermanentWidget(self.jobs)
         self._status_timer = QTimer(self)
-        self._status_timer.setInterval(500)
+        self._status_timer.setInterval(250)
         self._status_timer.timeout.connect(self.refresh_status)
         self._status_timer.start()
         self._camera_utime = -1
@@ -175,8 +212,11 @@ class MainWindow(QMainWindow):
                     text += f": {short}"
                 if sim.commands_rejected:
                     text += f", {sim.commands_rejected} command(s) refused: {sim.last_rejection}"
+            lost = sim is not None and not sim.controller_ok and bool(sim.controller_problem)
+            if lost:
+                text += f", controller lost: {sim.controller_problem} (restart it: app.robot_link.restart_controller())"
             self.controller_label.setText(text)
-            self.controller_label.setStyleSheet("color: #c0392b" if sim is not None and sim.commands_rejected
+            self.controller_label.setStyleSheet(_RED if sim is not None and (sim.commands_rejected or lost)
                                                 else "color: #b9770e" if short is not None else "")
         if status is None:
             self.plan_label.setText("plan: no status")
@@ -188,6 +228,13 @@ class MainWindow(QMainWindow):
             self.plan_label.setText(f"{which}: {text}{detail}")
             self.plan_label.setStyleSheet("color: #c0392b" if status.status == plan_status_t.FAILED else "")
         self.rates_label.setText(f"LCM: state {link.rate('state'):.0f} Hz, status {link.rate('status'):.0f} Hz")
+        age, red = state_age_text(link.state_age())
+        self.age_label.setText(age)
+        self.age_label.setStyleSheet(_RED if red else "")
+        text, tooltip = refusals_text(self.app.refusals, link.sim_status())
+        self.refusals_label.setText(text)
+        self.refusals_label.setToolTip(tooltip)
+        self.refusals_label.setStyleSheet(_RED if text else "")
 
     def open_meshcat(self) -> None:
         QDesktopServices.openUrl(QUrl(self.scene.url))

@@ -82,6 +82,7 @@ class PlaybackPanel(QWidget):
         self._timer.timeout.connect(self._tick)
         self._played_from = (0.0, 0.0)  # (wall time, plan time) when play started
         self._bridge = EventBridge(self._on_plan, self)
+        self._stop_bridge = EventBridge(self._stop_ended, self)
         self._disconnect = app.plans.connect(self._bridge.listener)
         self.destroyed.connect(lambda *_: self._disconnect())
         for plan in app.plans.plans.values():
@@ -193,8 +194,17 @@ class PlaybackPanel(QWidget):
             self._guard(lambda: self.app.plans.commit(self.plan, self.by), f"plan {self.plan.plan_id} sent to the robot")
 
     def stop(self) -> None:
-        self.app.robot_link.stop("operator stop (playback panel)")
-        self.say("stop sent: the robot halts and holds its posture")
+        done = self.app.robot_link.stop("operator stop (playback panel)")
+        self.say("stop sent: repeating it until the robot confirms")
+        done.add_done_callback(self._stop_bridge.listener)
+
+    def _stop_ended(self, done) -> None:
+        """Says whether the robot confirmed the stop (on the UI thread)."""
+        error = done.exception()
+        if error is None:
+            self.say("stop confirmed: the robot halts and holds its posture")
+        else:
+            self.say(f"{error}; press Stop again", error=True)
 
     def say(self, text: str, error: bool = False) -> None:
         self.message.setStyleSheet("color: #c0392b" if error else "")
