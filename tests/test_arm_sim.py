@@ -218,7 +218,7 @@ def test_plans_it_cannot_run_are_refused_with_their_reason_codes(postures):
     assert_plan_status(run, 2, plan_status_t.FAILED, "move with gripper commands, not plans")
     assert run.messages.plan_status.last.reason_code == plan_status_t.REASON_REFUSED
     # No feet: a footstep plan never starts.
-    run.lcm.publish(run.robot.channels.footsteps, footstep_message(3, [("left", [0.2, 0.1, 0.0], 0.0)]).encode())
+    run.publish_plan(footstep_message(3, [("left", [0.2, 0.1, 0.0], 0.0)]))
     run.advance(0.1)
     assert_plan_status(run, 3, plan_status_t.FAILED, "no feet")
     last = run.messages.plan_status.last

@@ -1,21 +1,15 @@
 """The controller's command channels: LCM bytes become typed commands, and
-bytes that are no command become an Undecodable, never an exception."""
+bytes that are no command are refused (Refused, naming what they were meant to be)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from drake_director.comms.lcmtypes import joint_trajectory_t, robot_stop_t
-from drake_director.config.robot_config import Channels
-from drake_director.control.command_decoding import (
-    command_channels,
-    decode_footsteps,
-    decode_plan,
-    decode_stop,
-)
-from drake_director.control.commands import (FootstepCommand, JointTrajectoryCommand, LoadChange, StopCommand,
-                                             Undecodable)
+from drake_director.comms.lcmtypes import gripper_command_t, joint_trajectory_t, robot_stop_t
+from drake_director.comms.refusals import Refused
+from drake_director.control.command_decoding import decode_footsteps, decode_gripper, decode_plan, decode_stop
+from drake_director.control.commands import FootstepCommand, JointTrajectoryCommand, LoadChange, StopCommand
 from walking_helpers import footstep_message
 
 
@@ -36,18 +30,19 @@ def test_footsteps_and_stops_decode():
     assert isinstance(command, FootstepCommand) and command.sides == ("left", "right")
     assert command.positions.shape == (2, 3) and command.yaws == (0.1, 0.0)
     stop = robot_stop_t()
-    stop.reason = "operator"
-    assert decode_stop(stop.encode()) == StopCommand("operator")
+    stop.reason, stop.stop_id = "operator", 12
+    assert decode_stop(stop.encode()) == StopCommand("operator", 12)
 
 
 @pytest.mark.parametrize("data", [b"garbage", robot_stop_t().encode()[:10]], ids=["another type", "cut short"])
-def test_bytes_that_are_no_command_are_undecodable(data):
-    command = decode_stop(data)
-    assert isinstance(command, Undecodable) and command.what == "stop" and command.error
+def test_bytes_that_are_no_command_are_refused_as_undecodable(data):
+    with pytest.raises(Refused, match="undecodable stop message"):
+        decode_stop(data)
 
 
-def test_every_command_channel_has_its_decoder():
-    channels = Channels()
-    decoders = dict(command_channels(channels))
-    assert set(decoders) == {channels.plan, channels.footsteps, channels.stop, channels.gripper}
-    assert decoders[channels.gripper](b"") == LoadChange()
+def test_a_gripper_command_is_a_load_change():
+    command = gripper_command_t()
+    command.side, command.close = "left", True
+    assert decode_gripper(command.encode()) == LoadChange()
+    with pytest.raises(Refused, match="undecodable gripper message"):
+        decode_gripper(b"")

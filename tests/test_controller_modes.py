@@ -15,7 +15,7 @@ import pytest
 
 from drake_director.comms.lcmtypes import plan_status_t
 from drake_director.config.robot_config import RobotConfig, load_robot_config
-from drake_director.control.commands import JointTrajectoryCommand, LoadChange, StopCommand, Undecodable
+from drake_director.control.commands import JointTrajectoryCommand, LoadChange, StopCommand
 from drake_director.control.controller import BalanceController
 from drake_director.control.modes import Fallen, Landing, Standing, TrackingPlan, Walking
 from drake_director.robot.joint_map import JointMap
@@ -148,14 +148,6 @@ def test_a_fall_fails_the_plan_then_plans_are_refused_until_the_robot_is_back_up
     assert_report(bench, 5, plan_status_t.EXECUTING, plan_status_t.REASON_NONE)
 
 
-def test_undecodable_bytes_are_reported_with_their_code(bench):
-    bench.controller.receive(Undecodable("footsteps", "Decode error"))
-    bench.tick()
-    assert_report(bench, -1, plan_status_t.FAILED, plan_status_t.REASON_UNDECODABLE,
-                  "undecodable footsteps message (Decode error)")
-    assert isinstance(bench.mode, Standing)
-
-
 def test_anything_but_a_command_is_a_type_error_naming_the_commands(bench):
     with pytest.raises(TypeError, match=r"not a controller command: b'\\x00'; expected one of "
                                         r"JointTrajectoryCommand, FootstepCommand, StopCommand"):
@@ -168,8 +160,8 @@ def test_a_stop_in_mid_swing_lands_the_foot_and_joint_plans_wait_for_it():
     controller = run.sim.controller.core
     soles = sole_poses(run)
     x, yl = soles["left"].translation()[0], soles["left"].translation()[1]
-    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(
-        30, [("left", [x + 0.3, yl, 0.0], 0.0)], swing_height=0.1, step_duration=1.5).encode())
+    run.publish_plan(footstep_message(
+        30, [("left", [x + 0.3, yl, 0.0], 0.0)], swing_height=0.1, step_duration=1.5))
     run.advance(1.1)  # mid-swing
     assert isinstance(controller.mode, Walking) and controller.mode.refs.swing
     run.stop("operator stop")

@@ -40,7 +40,7 @@ def _session(controller_process: bool) -> tuple[list[np.ndarray], list[tuple]]:
     soles = sole_poses(run)
     x0 = soles["left"].translation()[0]
     steps = [(side, [x0 + 0.1, soles[side].translation()[1], 0.0], 0.0) for side in ("left", "right")]
-    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(2, steps).encode())
+    run.publish_plan(footstep_message(2, steps))
     advance(5.0)
     statuses = [(m.utime, m.plan_id, m.status, m.progress, m.plan_type, m.reason, m.reason_code, m.controller_ok)
                 for m in run.messages.plan_status.messages]

@@ -50,7 +50,7 @@ def test_the_robot_walks_a_planned_turn_and_arrives(robot):
     soles = sole_poses(robot)
     mid0, _ = mid_and_yaw(soles)
     steps = plan_footsteps(soles, mid0 + [0.3, 0.0], np.pi / 2, robot.sim.robot.balance.steps)
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(8, steps).encode())
+    robot.publish_plan(footstep_message(8, steps))
     for _ in range(200):
         robot.advance(0.25)
         if robot.messages.plan_status.last.plan_id == 8 and robot.messages.plan_status.last.status != plan_status_t.EXECUTING:

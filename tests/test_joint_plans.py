@@ -29,7 +29,7 @@ def planner_for(run):
 
 
 def execute(run, plan, plan_id, margin=2.0):
-    run.lcm.publish("COMMITTED_ROBOT_PLAN", plan.to_message(plan_id).encode())
+    run.publish_plan(plan.to_message(plan_id))
     return run.wait_for_plan(plan_id, plan.times[-1] + margin)
 
 

@@ -34,6 +34,7 @@ def test_plan_from_the_planner_process_runs_on_the_sim_process(lcm_sandbox):
         # The operator approves; the plan is committed under its own id.
         plan = response.trajectory
         plan.plan_id = 77
+        plan.session_id, plan.state_utime = states.last.session_id, states.last.utime  # planned from this state
         handle.publish(robot.channels.plan, plan.encode())
 
         def finished():

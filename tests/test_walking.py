@@ -16,7 +16,7 @@ from walking_helpers import footstep_message, sole_poses, turn_in_place_steps
 
 def walk(run: InProcessSystem, msg, timeout: float) -> plan_status_t:
     """Sends the plan and advances until it ends; returns the final status."""
-    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", msg.encode())
+    run.publish_plan(msg)
     run.advance(0.1)
     assert run.messages.plan_status.last.status == plan_status_t.EXECUTING, run.messages.plan_status.last.reason
     t_end = run.simulator.get_context().get_time() + timeout
@@ -94,7 +94,7 @@ def test_in_single_support_only_the_stance_foot_carries_the_robot(robot_inline):
     soles = sole_poses(robot)
     x0 = soles["left"].translation()[0]
     steps = [("left", [x0 + 0.2, soles["left"].translation()[1], 0.0], 0.0)]
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    robot.publish_plan(footstep_message(1, steps))
     robot.advance(0.05)
     controller = robot.sim.controller.core
     assert isinstance(controller.mode, Walking)
@@ -128,7 +128,7 @@ def test_the_interpolated_body_references_are_the_zmp_plan(robot_inline):
     y = {side: soles[side].translation()[1] for side in soles}
     x0 = soles["left"].translation()[0]
     steps = [(side, [x0 + 0.25 * (k + 1), y[side], 0.0], 0.0) for k, side in enumerate(["left", "right"] * 2)]
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    robot.publish_plan(footstep_message(1, steps))
     robot.advance(0.01)
     walk = robot.sim.controller.core.mode.walk
     worst = np.zeros((3, 4))
@@ -208,7 +208,7 @@ def refusal(soles, case):
 def test_impossible_footstep_plans_are_refused_and_the_robot_stays(robot, case):
     soles = sole_poses(robot)
     steps, timing, reason = refusal(soles, case)
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(9, steps, **timing).encode())
+    robot.publish_plan(footstep_message(9, steps, **timing))
     robot.advance(0.5)
     status = robot.messages.plan_status.last
     assert status.status == plan_status_t.FAILED
@@ -225,11 +225,9 @@ def test_a_plan_is_refused_while_another_runs(robot):
     soles = sole_poses(robot)
     yl = soles["left"].translation()[1]
     x = soles["left"].translation()[0]
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN",
-                      footstep_message(20, [("left", [x + 0.2, yl, 0.0], 0.0)]).encode())
+    robot.publish_plan(footstep_message(20, [("left", [x + 0.2, yl, 0.0], 0.0)]))
     robot.advance(0.2)
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN",
-                      footstep_message(21, [("left", [x + 0.1, yl, 0.0], 0.0)]).encode())
+    robot.publish_plan(footstep_message(21, [("left", [x + 0.1, yl, 0.0], 0.0)]))
     robot.advance(0.1)
     assert_plan_status(robot, 21, plan_status_t.FAILED, "executing plan 20")
     assert robot.messages.plan_status.last.reason_code == plan_status_t.REASON_BUSY
@@ -243,8 +241,8 @@ def test_stop_while_walking_puts_the_foot_down_and_balances(robot):
     soles = sole_poses(robot)
     yl = soles["left"].translation()[1]
     x = soles["left"].translation()[0]
-    robot.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(
-        30, [("left", [x + 0.3, yl, 0.0], 0.0)], swing_height=0.1, step_duration=1.5).encode())
+    robot.publish_plan(footstep_message(
+        30, [("left", [x + 0.3, yl, 0.0], 0.0)], swing_height=0.1, step_duration=1.5))
     robot.advance(0.6 + 0.5)  # mid-swing
     lifted = sole_poses(robot)["left"].translation()
     assert lifted[2] > 0.05

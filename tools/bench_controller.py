@@ -100,7 +100,7 @@ def walking() -> float:
     x0 = soles["left"].translation()[0]
     steps = [(side, [x0 + 0.25 * (k + 1), y[side], 0.0], 0.0)
              for k, side in enumerate(["left", "right"] * 3)]
-    run.lcm.publish("COMMITTED_FOOTSTEP_PLAN", footstep_message(1, steps).encode())
+    run.publish_plan(footstep_message(1, steps))
     run.advance(0.05)
     rtf = timed_advance(run.simulator, 10.0)
     run.advance(0.5)

@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from drake_director.comms.lcm_handle import Collector, handle_pending, make_lcm
-from drake_director.comms.lcmtypes import (gripper_command_t, joint_command_t, joint_trajectory_t, plan_status_t,
+from drake_director.comms.lcmtypes import (footstep_plan_t, gripper_command_t, joint_command_t, joint_trajectory_t, plan_status_t,
                                            robot_state_t, robot_stop_t, sim_status_t)
 from drake_director.config.paths import DEMO_SCENARIO
 from drake_director.config.scenario import Scenario, load_scenario
@@ -186,11 +186,20 @@ class InProcessSystem:
         msg.num_knots = len(times)
         msg.times = list(times)
         msg.positions = [list(map(float, row)) for row in positions]
-        self.lcm.publish(self.robot.channels.plan, msg.encode())
+        self.publish_plan(msg)
 
-    def stop(self, reason: str = "operator stop") -> None:
+    def publish_plan(self, msg: joint_trajectory_t | footstep_plan_t) -> None:
+        """A committed plan message, as the plan manager commits one: planned
+        in this session of the robot, from its state now."""
+        msg.session_id = self.sim.session_id
+        msg.state_utime = int(round(self.time * 1e6))
+        channels = self.robot.channels
+        self.lcm.publish(channels.plan if isinstance(msg, joint_trajectory_t) else channels.footsteps, msg.encode())
+
+    def stop(self, reason: str = "operator stop", stop_id: int = 0) -> None:
         msg = robot_stop_t()
         msg.reason = reason
+        msg.stop_id = stop_id
         self.lcm.publish(self.robot.channels.stop, msg.encode())
 
     def gripper(self, side: str, close: bool) -> None:

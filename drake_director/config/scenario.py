@@ -85,9 +85,12 @@ class LcmSettings:
     sim_status_period: float = 0.1
     command_poll_period: float = 0.005
     """How often [s of sim time] received commands and plans are taken in."""
+    max_plan_age: float = 120.0
+    """The oldest robot state [s of sim time] a plan may be planned from when it arrives (review included)."""
 
     def validate(self) -> None:
-        for name in ("robot_state_period", "viewer_period", "sim_status_period", "command_poll_period"):
+        for name in ("robot_state_period", "viewer_period", "sim_status_period", "command_poll_period",
+                     "max_plan_age"):
             if getattr(self, name) <= 0.0:
                 raise field_problem(name, "must be a positive period in seconds")
 

@@ -1,10 +1,9 @@
 """LCM bytes on the controller's command channels -> typed commands.
 
-The system layer's job (controller_system.py subscribes and decodes; the
-controller's own process gets the commands already decoded): the control
-logic takes commands.py's values. Bytes that do not decode become an
-``Undecodable`` command, which the controller reports on the plan-status
-channel, never raises.
+The system layer's job (command_screen.py screens every message on these
+channels, controller_system.py subscribes): the control logic takes
+commands.py's values. Bytes that do not decode raise ``Refused``, with
+what they were meant to be, for the screen to count and report.
 """
 
 from __future__ import annotations
@@ -14,27 +13,23 @@ from typing import Callable, TypeVar
 
 import numpy as np
 
-from drake_director.comms.lcmtypes import footstep_plan_t, joint_trajectory_t, robot_stop_t
-from drake_director.config.robot_config import Channels
-from drake_director.control.commands import (
-    Command,
-    FootstepCommand,
-    JointTrajectoryCommand,
-    LoadChange,
-    StopCommand,
-    Undecodable,
-)
+from drake_director.comms.lcmtypes import footstep_plan_t, gripper_command_t, joint_trajectory_t, robot_stop_t
+from drake_director.comms.refusals import Refused
+from drake_director.control.commands import FootstepCommand, JointTrajectoryCommand, LoadChange, StopCommand
 
-_UNDECODABLE = (ValueError, IndexError, struct.error)
-"""What lcm-gen's decoders raise on bytes of another type or cut short."""
-_C = TypeVar("_C")
+_UNDECODABLE = (ValueError, IndexError, struct.error, TypeError, OverflowError, MemoryError)
+"""What lcm-gen's decoders (and the arrays made of what they decode) raise on bytes of another type or cut short."""
+_M = TypeVar("_M")
 
 
-def _decoded(what: str, data: bytes, decode: Callable[[bytes], _C]) -> _C | Undecodable:
+def decoded(what: str, data: bytes, decode: Callable[[bytes], _M]) -> _M:
+    """``decode(data)``, or Refused naming ``what`` it was meant to be."""
     try:
         return decode(data)
+    except Refused:
+        raise
     except _UNDECODABLE as e:
-        return Undecodable(what, str(e))
+        raise Refused(f"undecodable {what} message ({type(e).__name__}: {e})") from None
 
 
 def joint_trajectory_command(msg: joint_trajectory_t) -> JointTrajectoryCommand:
@@ -46,28 +41,24 @@ def joint_trajectory_command(msg: joint_trajectory_t) -> JointTrajectoryCommand:
 def footstep_command(msg: footstep_plan_t) -> FootstepCommand:
     n = msg.num_steps
     return FootstepCommand(int(msg.plan_id), tuple(msg.side), np.asarray(msg.position, dtype=float).reshape(n, 3),
-                           tuple(msg.yaw), tuple(msg.swing_height), tuple(msg.step_duration),
-                           tuple(msg.transfer_duration))
+                           tuple(map(float, msg.yaw)), tuple(map(float, msg.swing_height)),
+                           tuple(map(float, msg.step_duration)), tuple(map(float, msg.transfer_duration)))
 
 
-def decode_plan(data: bytes) -> JointTrajectoryCommand | Undecodable:
-    return _decoded("plan", data, lambda d: joint_trajectory_command(joint_trajectory_t.decode(d)))
+def decode_plan(data: bytes) -> JointTrajectoryCommand:
+    return joint_trajectory_command(decoded("plan", data, joint_trajectory_t.decode))
 
 
-def decode_footsteps(data: bytes) -> FootstepCommand | Undecodable:
-    return _decoded("footsteps", data, lambda d: footstep_command(footstep_plan_t.decode(d)))
+def decode_footsteps(data: bytes) -> FootstepCommand:
+    return footstep_command(decoded("footsteps", data, footstep_plan_t.decode))
 
 
-def decode_stop(data: bytes) -> StopCommand | Undecodable:
-    return _decoded("stop", data, lambda d: StopCommand(robot_stop_t.decode(d).reason))
+def decode_stop(data: bytes) -> StopCommand:
+    msg = decoded("stop", data, robot_stop_t.decode)
+    return StopCommand(msg.reason, int(msg.stop_id))
 
 
 def decode_gripper(data: bytes) -> LoadChange:
-    """Any gripper command changes the load (the gripper's servo reads the command itself)."""
+    """A gripper command changes the load (the gripper's servo reads the command itself)."""
+    decoded("gripper", data, gripper_command_t.decode)
     return LoadChange()
-
-
-def command_channels(channels: Channels) -> list[tuple[str, Callable[[bytes], Command]]]:
-    """Each channel the controller takes commands on, with its decoder."""
-    return [(channels.plan, decode_plan), (channels.footsteps, decode_footsteps), (channels.stop, decode_stop),
-            (channels.gripper, decode_gripper)]

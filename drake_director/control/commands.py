@@ -1,9 +1,10 @@
-"""The commands the balance controller takes, as typed values.
+"""The commands the robot-side controllers take, as typed values.
 
-The controller never sees message bytes: the system around it
-(command_decoding.py, called by controller_system.py) decodes them into
-these, so the control logic can be driven and tested without LCM. A
-command is taken as sent; whether the robot will execute it is the
+The controllers never see message bytes: the system around them
+(command_screen.py, called by controller_system.py) decodes them into
+these and refuses what is malformed, stale or out of bounds before it
+reaches a controller, so the control logic can be driven and tested
+without LCM. Whether the robot will execute a plan is then the
 controller's to check (a refusal goes back on the plan-status channel).
 """
 
@@ -46,6 +47,8 @@ class StopCommand:
     """Halt the running plan smoothly and hold the current posture."""
 
     reason: str = ""
+    stop_id: int = 0
+    """The sender's id for this stop, echoed on the plan status once obeyed (0: none)."""
 
 
 @dataclass(frozen=True)
@@ -54,16 +57,19 @@ class LoadChange:
 
 
 @dataclass(frozen=True)
-class Undecodable:
-    """Bytes on a command channel that are no command: reported, never raised."""
+class RefusedPlan:
+    """A plan the robot's command screen refused (malformed, stale, out of
+    bounds): the controller reports it on the plan status like its own refusals."""
 
-    what: str
-    """What it was meant to be, for the report: "plan", "footsteps" or "stop"."""
-    error: str
+    plan_id: int
+    """-1: bytes that named no plan."""
+    reason: str
+    code: int
+    """A plan_status_t REASON_*."""
 
 
-Command = JointTrajectoryCommand | FootstepCommand | StopCommand | LoadChange | Undecodable
-COMMAND_TYPES = (JointTrajectoryCommand, FootstepCommand, StopCommand, LoadChange, Undecodable)
+Command = JointTrajectoryCommand | FootstepCommand | StopCommand | LoadChange | RefusedPlan
+COMMAND_TYPES = (JointTrajectoryCommand, FootstepCommand, StopCommand, LoadChange, RefusedPlan)
 
 
 def check_command(command: object) -> Command:

@@ -30,8 +30,8 @@ from drake_director.control.commands import (
     FootstepCommand,
     JointTrajectoryCommand,
     LoadChange,
+    RefusedPlan,
     StopCommand,
-    Undecodable,
     check_command,
 )
 from drake_director.control.modes import (
@@ -156,16 +156,17 @@ class BalanceController:
                 case FootstepCommand():
                     self._start(t, PlanKind.FOOTSTEPS, command.plan_id,
                                 lambda: Walking.start(model, self._mode, command, t))
+                case StopCommand() if command.stop_id and command.stop_id == self.status.stop_id:
+                    pass  # a repeat of the stop obeyed last: the status echoes its id already
                 case StopCommand():
                     plan_id = self._mode.plan_id
                     self._mode = self._mode.stop(model, t, q_joints)
+                    self.status.stop_id = command.stop_id
                     reporter.report(t, Report(plan_id, plan_status_t.STOPPED, command.reason or "stop command"))
                 case LoadChange():
                     self._mode.load_changed()
-                case Undecodable():
-                    reporter.report(t, Report(-1, plan_status_t.FAILED,
-                                              f"undecodable {command.what} message ({command.error})",
-                                              plan_status_t.REASON_UNDECODABLE))
+                case RefusedPlan():
+                    reporter.report(t, Report(command.plan_id, plan_status_t.FAILED, command.reason, command.code))
 
     def _start(self, t: float, kind: PlanKind, plan_id: int, start: Callable[[], Mode]) -> None:
         """A new plan: refused by the current mode or by its own checks, or

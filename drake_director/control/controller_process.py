@@ -54,8 +54,8 @@ ORDERED_STORES = platform.machine().lower() in ("x86_64", "amd64")
 """Whether this machine shows one process's stores to another in order."""
 # The shared block's header, then the state, then the torques (float64).
 (_REQUESTS, _REPLIES, _ASLEEP, _TIME, _COMMAND, _ITEMS_IN, _ITEMS_OUT, _OK, _SIM_ASLEEP, _TICKS, _BUSY,
- _CPU_WAIT) = range(12)
-_HEADER = 12
+ _CPU_WAIT, _MAX_TICK) = range(13)
+_HEADER = 13
 _TICK, _STATUS, _TIMINGS = 1.0, 2.0, 3.0
 _SPIN_GAP = 1.2e-3
 """The child watches for the next tick only while ticks come closer than this [s]."""
@@ -69,6 +69,26 @@ _CROWDED = 0.05
 of the time since the last read: the machine has no core to spare, and its watching would take one from the sim."""
 START_TIMEOUT = 120.0
 """How long [s] the sim waits for the controller's process to start."""
+SILENT_TICKS = 20
+"""Control periods of wall time without an answer after which a stopped (or dead) child is lost."""
+HANG_AFTER = 2.0
+"""Wall seconds without an answer after which a child is lost whatever it seems to be doing (a busy loop);
+long, since a child that runs, or waits for a core, is most likely slow (a loaded machine), not hung."""
+CLOSE_TIMEOUT = 1.0
+"""Wall seconds a closed child has to exit before it is killed."""
+
+
+class ControllerLost(RuntimeError):
+    """The controller's process died or stopped answering; the text says which, for the operator."""
+
+
+def _process_state(pid: int) -> str:
+    """The kernel's one-letter state of process ``pid`` (R, S, D, T, t, Z, X; "" if gone)."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            return f.read().rsplit(b")", 1)[1].split()[0].decode()
+    except (OSError, IndexError):
+        return ""
 
 
 def _watch(buf: np.ndarray, k: int, seen: float, spin: float) -> bool:
@@ -95,6 +115,7 @@ class ControllerProcess:
 
     def __init__(self, robot: RobotConfig, sim_joints: JointMap, publish: Publish | None, *,
                  shared_state: bool = ORDERED_STORES, **options):
+        self._silent_after = SILENT_TICKS * robot.balance.control_period
         from drake_director.comms.child_process import start_child  # a fresh interpreter: no threads inherited
         nx, nu = sim_joints.num_positions + sim_joints.num_velocities, len(sim_joints.actuated)
         size = _HEADER + nx + nu
@@ -188,8 +209,29 @@ class ControllerProcess:
         buf = self._buf
         return ControllerLoad(int(buf[_TICKS]), float(buf[_BUSY]), float(buf[_CPU_WAIT]), self.asleep)
 
+    def take_max_tick(self) -> float:
+        """The longest tick [s] the child computed since the last call (read without asking it)."""
+        longest, self._buf[_MAX_TICK] = float(self._buf[_MAX_TICK]), 0.0
+        return longest
+
     def close(self) -> None:
         self._closer()
+
+    def abandon(self) -> None:
+        """Kills the child (lost: it is not asked to finish anything) and closes."""
+        if self._proc.poll() is None:
+            self._proc.kill()
+        self._closer()
+
+    def ready(self) -> bool:
+        """Whether the child has built its controller, without waiting
+        (raises, as wait_until_started, if it could not)."""
+        if self._started:
+            return True
+        if self._proc.poll() is not None or self._conn.poll(0):
+            self.wait_until_started()
+            return True
+        return False
 
     def wait_until_started(self) -> None:
         """Returns once the child has built its controller (the first tick
@@ -221,7 +263,7 @@ class ControllerProcess:
             if buf[_ASLEEP]:
                 os.write(self._wake, b"w")
         except OSError:
-            raise RuntimeError(self._ended()) from None
+            raise ControllerLost(self._ended()) from None
 
     def _receive_replies(self) -> list:
         """Waits for the child's answer to the last request: the items it
@@ -233,36 +275,56 @@ class ControllerProcess:
             while buf[_REPLIES] != self._sent:
                 # (A wake-up lost between the child's store and ours costs one timeout.)
                 if select.select([self._replied], [], [], 1e-3)[0]:
-                    os.read(self._replied, 4096)
+                    if not os.read(self._replied, 4096):  # the child's end closed: it is gone
+                        buf[_SIM_ASLEEP] = 0.0
+                        raise ControllerLost(self._ended())
                 elif self._proc.poll() is not None:
-                    raise RuntimeError(self._ended())
+                    buf[_SIM_ASLEEP] = 0.0
+                    raise ControllerLost(self._ended())
+                else:
+                    self._check_silence(time.perf_counter() - start)
             buf[_SIM_ASLEEP] = 0.0
             self.asleep += time.perf_counter() - start
         replies = [self._recv() for _ in range(int(buf[_ITEMS_OUT]))]
         if not buf[_OK]:
-            raise RuntimeError(f"the balance controller failed in its process:\n{replies[0]}")
+            raise ControllerLost(f"the balance controller failed in its process:\n{replies[0]}")
         return replies
 
     def _recv(self):
         try:
             return self._conn.recv()
         except (EOFError, OSError):
-            raise RuntimeError(self._ended()) from None
+            raise ControllerLost(self._ended()) from None
+
+    def _check_silence(self, waited: float) -> None:
+        """Raises ControllerLost when the child has not answered for
+        SILENT_TICKS control periods and is stopped (or gone), or for
+        HANG_AFTER whatever it is doing."""
+        if waited < self._silent_after:
+            return
+        state = _process_state(self._proc.pid)
+        if state in ("T", "t", "Z", "X", "") or waited > HANG_AFTER:
+            self._buf[_SIM_ASLEEP] = 0.0
+            what = {"T": "stopped", "t": "stopped (traced)", "Z": "dead", "X": "dead", "": "gone"}.get(state, "hung")
+            raise ControllerLost(f"the balance controller's process (pid {self._proc.pid}) is {what}: no torques "
+                                 f"for {1e3 * waited:.0f} ms")
 
     def _ended(self) -> str:
         try:
-            code = self._proc.wait(timeout=5)
+            code = self._proc.wait(timeout=0.02)  # (a killed child is reaped at once: its signal says how)
         except subprocess.TimeoutExpired:
             code = None
-        return (f"the balance controller's process ended (exit code {code}); see its log above, "
-                "then build the sim again")
+        what = f"exit code {code}" if code is not None else "its connection closed"
+        if code is not None and code < 0:
+            what = f"killed by signal {-code}"
+        return f"the balance controller's process (pid {self._proc.pid}) ended ({what})"
 
 
 def _close(proc: subprocess.Popen, conn, wake: int, replied: int) -> None:
     from drake_director.comms.child_process import end_child
     os.close(wake)  # the child's pipe ends: it exits
     conn.close()
-    end_child(proc)
+    end_child(proc, timeout=CLOSE_TIMEOUT)
     os.close(replied)
 
 
@@ -305,7 +367,10 @@ def _serve(conn, robot: RobotConfig, sim_joints: JointMap, publishes: bool, opti
                     core.receive(order)
                 started = time.perf_counter()
                 torques = core.tick(float(buf[_TIME]), state)
-                buf[_BUSY] += time.perf_counter() - started
+                took = time.perf_counter() - started
+                buf[_BUSY] += took
+                if took > buf[_MAX_TICK]:
+                    buf[_MAX_TICK] = took
                 buf[_TICKS] += 1.0
                 if buf[_TICKS] % _SCHEDSTAT_TICKS == 0:
                     now, wait = time.perf_counter(), thread_schedstat()[1]

@@ -43,8 +43,8 @@ from drake_director.control.commands import (
     FootstepCommand,
     JointTrajectoryCommand,
     LoadChange,
+    RefusedPlan,
     StopCommand,
-    Undecodable,
     check_command,
 )
 from drake_director.control.joint_modes import Holding, JointReferences, TrackingJointPlan
@@ -178,16 +178,17 @@ class JointController:
                         self._mode = started
                 case FootstepCommand():
                     reporter.start(t, PlanKind.FOOTSTEPS, command.plan_id, NO_FEET, lambda: None)
+                case StopCommand() if command.stop_id and command.stop_id == self.status.stop_id:
+                    pass  # a repeat of the stop obeyed last: the status echoes its id already
                 case StopCommand():
                     plan_id = self._mode.plan_id
                     self._mode = self._mode.stop(t, q)
+                    self.status.stop_id = command.stop_id
                     reporter.report(t, Report(plan_id, plan_status_t.STOPPED, command.reason or "stop command"))
                 case LoadChange():
                     pass  # the gripper's servo takes the command; no integral action here to restart
-                case Undecodable():
-                    reporter.report(t, Report(-1, plan_status_t.FAILED,
-                                              f"undecodable {command.what} message ({command.error})",
-                                              plan_status_t.REASON_UNDECODABLE))
+                case RefusedPlan():
+                    reporter.report(t, Report(command.plan_id, plan_status_t.FAILED, command.reason, command.code))
 
     # --- the tick --------------------------------------------------------------
     def tick(self, t: float, x: np.ndarray) -> np.ndarray:

@@ -15,7 +15,9 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, EventStatus
 
+from drake_director.comms.refusals import Refusals
 from drake_director.config.robot_config import RobotConfig
+from drake_director.control.command_screen import CommandBounds
 from drake_director.control.controller_system import ControllerSystem
 from drake_director.control.joint_controller import JointController
 from drake_director.control.wall_account import WallAccount
@@ -33,8 +35,10 @@ class JointControllerSystem(ControllerSystem):
     driven joints' targets hold before the first tick."""
 
     def __init__(self, robot: RobotConfig, sim_joints: JointMap, handle: lcm.LCM | None, X_WB: RigidTransform,
-                 q_initial: np.ndarray, *, start_tolerance: float = 0.1, account: WallAccount | None = None):
-        super().__init__(robot, sim_joints, handle, account)
+                 q_initial: np.ndarray, *, start_tolerance: float = 0.1, account: WallAccount | None = None,
+                 session_id: int = 0, refusals: Refusals | None = None, bounds: CommandBounds | None = None):
+        super().__init__(robot, sim_joints, handle, account, session_id=session_id, refusals=refusals,
+                         bounds=bounds)
         publish = handle.publish if handle is not None else None
         self.core: JointController = JointController(robot, sim_joints, publish, X_WB,
                                                      start_tolerance=start_tolerance)

@@ -44,6 +44,8 @@ class ControllerStatus:
     reason_code: int = plan_status_t.REASON_NONE
     """A plan_status_t REASON_*: what ``reason`` says."""
     controller_ok: bool = True
+    stop_id: int = 0
+    """The last stop command obeyed (its sender's id; 0: none)."""
     tick_ms: collections.deque[float] = field(default_factory=lambda: collections.deque(maxlen=TIMINGS_KEPT))
     """Wall time [ms] of the last TIMINGS_KEPT control ticks (the balance
     controller's: QP assembly and solve), for benchmarks."""
@@ -114,4 +116,5 @@ class PlanReporter:
         msg.reason = st.reason
         msg.reason_code = st.reason_code
         msg.controller_ok = st.controller_ok
+        msg.stop_id = st.stop_id
         self._publish(self._channel, msg.encode())

@@ -12,6 +12,7 @@ is the robot file's ``controller``: the whole-body balance QP for
 
 from __future__ import annotations
 
+import secrets
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -32,6 +33,8 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
 
 from drake_director.comms.lcm_handle import LcmMessagePublisher, LcmPump
+from drake_director.comms.refusals import Refusals
+from drake_director.control.command_screen import CommandBounds
 from drake_director.control.controller_system import ControllerSystem, WholeBodyController
 from drake_director.control.joint_controller import gripper_joints
 from drake_director.control.joint_controller import servo_joints as joint_controller_servos
@@ -77,6 +80,15 @@ class Sim:
     """The sensor publishers by the robot file's sensor names (its cameras and lidar)."""
     account: WallAccount = field(default_factory=WallAccount)
     """Where the systems add their wall time (the sim status reports it)."""
+    refusals: Refusals = field(default_factory=Refusals)
+    """Every message the robot side refused, per channel (the sim status reports them)."""
+    session_id: int = 0
+    """This run of the robot: its states say it, and it takes plans planned from them only."""
+
+    def close(self) -> None:
+        """Ends the controller's process, if it has one."""
+        if self.controller is not None:
+            self.controller.close()
 
 
 def nominal_joint_positions(robot: RobotConfig, joints: JointMap) -> np.ndarray:
@@ -124,6 +136,7 @@ def build_sim(
     controller_process: bool = True,
     pushes: bool = False,
     sensors: bool = True,
+    bounds: CommandBounds | None = None,
 ) -> Sim:
     """Builds the sim Diagram of ``scenario``.
 
@@ -143,7 +156,8 @@ def build_sim(
     ``viewer_lcm``, when given, receives Drake's viewer messages for meldis.
     ``pushes`` adds a PushDisturbance to shove the robot with.
     ``sensors`` adds the scenario's head camera and LIDAR (they publish, so
-    only with ``lcm``).
+    only with ``lcm``). ``bounds`` are what the robot refuses of the plans it
+    is sent (command_screen.CommandBounds; the scenario's max plan age).
     """
     builder = builder or DiagramBuilder()
     config = MultibodyPlantConfig(
@@ -199,13 +213,19 @@ def build_sim(
 
     receiver = controller = None
     account = WallAccount()
+    refusals = Refusals()
+    session_id = secrets.randbits(62) + 1
+    bounds = bounds or CommandBounds(max_plan_age=scenario.lcm.max_plan_age)
+    screening = dict(session_id=session_id, refusals=refusals, bounds=bounds)
     if control == "balance":
         controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver,
                                                            equality_first=qp_equality_first,
-                                                           own_process=controller_process, account=account))
+                                                           own_process=controller_process, account=account,
+                                                           **screening))
         controller.set_name("whole_body_controller")
     elif control == "joint":
-        controller = builder.AddSystem(JointControllerSystem(robot, joints, lcm, X_WB, q_nominal, account=account))
+        controller = builder.AddSystem(JointControllerSystem(robot, joints, lcm, X_WB, q_nominal, account=account,
+                                                             **screening))
         controller.set_name("joint_controller")
     if controller is not None:
         builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
@@ -215,7 +235,7 @@ def build_sim(
         receiver = _add_lcm_interface(builder, plant, scenario, robot, instance, joints,
                                       lcm, None if joints.floating_base else X_WB, q_nominal,
                                       commanded, account, controller,
-                                      _DRIVEN_BY.get(control, _DRIVEN_BY["balance"]))
+                                      _DRIVEN_BY.get(control, _DRIVEN_BY["balance"]), refusals, session_id)
         servo_targets = receiver.GetOutputPort("desired_state")
     elif control != "limp":
         act = joints.actuated_to_joint
@@ -231,7 +251,8 @@ def build_sim(
     sensor_systems = {}
     if sensors and lcm is not None:
         from drake_director.sim.sensors import add_sensors  # open3d and the renderer: only when used
-        sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm, account)
+        sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm, account,
+                                     refusals)
     pusher = None
     if pushes:  # a Python system the plant evaluates every step: only when wanted
         pusher = builder.AddSystem(PushDisturbance())
@@ -249,7 +270,7 @@ def build_sim(
     diagram = builder.Build()
     diagram.set_name(f"drake_director_sim_{scenario.name}")
     return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal,
-               sensor_systems, account)
+               sensor_systems, account, refusals, session_id)
 
 
 def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
@@ -267,12 +288,12 @@ def _servo_joints(robot: RobotConfig, control: str) -> set[str]:
 
 def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
                        X_WB_fixed, q_nominal, commanded, account, controller,
-                       driven_by: str) -> JointCommandReceiver:
+                       driven_by: str, refusals: Refusals, session_id: int) -> JointCommandReceiver:
     """State out, joint commands (for the ``commanded`` joints) and gripper
     commands in (the receiver's ``desired_state``, for the caller to
     connect), sim status out."""
     builder.AddSystem(LcmPump(lcm, scenario.lcm.command_poll_period)).set_name("lcm_pump")
-    encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed))
+    encoder = builder.AddSystem(RobotStateEncoder(robot.name, joints, X_WB_fixed, session_id))
     encoder.set_name("robot_state_encoder")
     builder.Connect(plant.get_state_output_port(instance), encoder.GetInputPort("state"))
     builder.Connect(plant.get_net_actuation_output_port(instance), encoder.GetInputPort("actuation"))
@@ -284,14 +305,14 @@ def _add_lcm_interface(builder, plant, scenario, robot, instance, joints, lcm,
 
     receiver = builder.AddSystem(
         JointCommandReceiver(lcm, robot, joints, q_nominal, scenario.lcm.command_poll_period, commanded,
-                             driven_by)
+                             driven_by, refusals)
     )
     receiver.set_name("joint_command_receiver")
     status = builder.AddSystem(
         SimStatusPublisher(lcm, robot.channels.sim_status, scenario.name,
                            scenario.base if robot.floating_base else "fixed",
                            scenario.lcm.sim_status_period, receiver, account, controller,
-                           controller.period if controller is not None else 0.0)
+                           controller.period if controller is not None else 0.0, refusals)
     )
     status.set_name("sim_status_publisher")
     builder.Connect(receiver.GetOutputPort("counters"), status.get_input_port())

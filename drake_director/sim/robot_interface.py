@@ -24,6 +24,7 @@ from pydrake.systems.framework import Context, DiscreteValues, EventStatus, Leaf
 
 from drake_director.robot.joint_map import JointMap
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals
 from drake_director.comms.lcmtypes import gripper_command_t, joint_command_t, robot_state_t, sim_status_t
 from drake_director.config.robot_config import RobotConfig
 from drake_director.control.wall_account import ControllerLoad, WallAccount, thread_schedstat
@@ -39,8 +40,9 @@ class RobotStateEncoder(LeafSystem):
     pose is the weld's, given at construction.
     """
 
-    def __init__(self, robot_name: str, joints: JointMap, X_WB_fixed: RigidTransform | None):
+    def __init__(self, robot_name: str, joints: JointMap, X_WB_fixed: RigidTransform | None, session_id: int = 0):
         super().__init__()
+        self._session_id = session_id
         self._name = robot_name
         self._joints = joints
         self._X_WB_fixed = X_WB_fixed
@@ -59,6 +61,7 @@ class RobotStateEncoder(LeafSystem):
         q, v = x[: self._nq], x[self._nq :]
         msg = robot_state_t()
         msg.utime = int(round(context.get_time() * 1e6))
+        msg.session_id = self._session_id
         msg.robot_name = self._name
         msg.floating_base = j.floating_base
         if j.floating_base:
@@ -90,9 +93,12 @@ def decode_joint_command(data: bytes, joints: JointMap) -> tuple[list[int], np.n
     """Validates a joint_command_t; returns joint indices, positions, velocities."""
     try:
         msg = joint_command_t.decode(data)
-    except (ValueError, struct.error) as e:
+    except (ValueError, IndexError, TypeError, struct.error) as e:
         raise CommandRejected(f"undecodable joint_command_t ({e})") from e
     names = list(msg.joint_name)
+    if not len(names) == len(msg.position) == len(msg.velocity):
+        raise CommandRejected(f"{len(names)} joints with {len(msg.position)} positions and "
+                              f"{len(msg.velocity)} velocities")
     if len(set(names)) != len(names):
         raise CommandRejected("a joint is named twice")
     index = joints.index
@@ -106,7 +112,13 @@ def decode_joint_command(data: bytes, joints: JointMap) -> tuple[list[int], np.n
     if not (np.all(np.isfinite(position)) and np.all(np.isfinite(velocity))):
         bad = [n for n, p, w in zip(names, position, velocity) if not (math.isfinite(p) and math.isfinite(w))]
         raise CommandRejected(f"NaN or infinite target for {', '.join(bad)}")
-    return [index[n] for n in names], position, velocity
+    idx = [index[n] for n in names]
+    limit = joints.velocity_limit[idx]
+    too_fast = np.abs(velocity) > limit
+    if np.any(too_fast):
+        k = int(np.argmax(too_fast))
+        raise CommandRejected(f"{names[k]}'s velocity target {velocity[k]:.3g} is past its limit {limit[k]:.3g}")
+    return idx, position, velocity
 
 
 class JointCommandReceiver(LeafSystem):
@@ -133,8 +145,11 @@ class JointCommandReceiver(LeafSystem):
         poll_period: float,
         servo_joints: set[str],
         driven_by: str = "the balance controller",
+        refusals: Refusals | None = None,
     ):
         super().__init__()
+        self._refusals = refusals if refusals is not None else Refusals()
+        self._channel = {"joints": robot.channels.command, "gripper": robot.channels.gripper}
         self._joints = joints
         self._robot = robot
         self._servo = servo_joints
@@ -189,7 +204,7 @@ class JointCommandReceiver(LeafSystem):
             except CommandRejected as e:
                 x[2 * n + 1] += 1
                 self.last_rejection = str(e)
-                _log.warning("refused command: %s", e)
+                self._refusals.refuse(self._channel[kind], str(e))
                 continue
             targets = x[:n].copy()
             targets[idx] = q
@@ -203,7 +218,7 @@ def decode_gripper_command(data: bytes, robot: RobotConfig, joints: JointMap):
     """A gripper_command_t as joint targets for that hand's fingers."""
     try:
         msg = gripper_command_t.decode(data)
-    except (ValueError, struct.error) as e:
+    except (ValueError, IndexError, TypeError, struct.error) as e:
         raise CommandRejected(f"undecodable gripper_command_t ({e})") from e
     hand = robot.hands.get(msg.side)
     if hand is None:
@@ -232,8 +247,10 @@ class SimStatusPublisher(LeafSystem):
         account: WallAccount | None = None,
         controller=None,
         controller_period: float = 0.0,
+        refusals: Refusals | None = None,
     ):
         super().__init__()
+        self._refusals = refusals if refusals is not None else Refusals()
         self._handle = handle
         self._channel = channel
         self._scenario = scenario
@@ -274,6 +291,7 @@ class SimStatusPublisher(LeafSystem):
             msg.controller_period_ms = self._controller_period * 1000.0
             ticks = load.ticks - last.ticks
             msg.controller_tick_ms = (load.busy - last.busy) * 1000.0 / ticks if ticks > 0 else 0.0
+            msg.controller_tick_max_ms = self._controller.take_max_tick() * 1000.0
             msg.controller_cpu_wait_ms = (load.cpu_wait - last.cpu_wait) * per_sim_s
 
     def _publish(self, context: Context) -> EventStatus:
@@ -295,6 +313,15 @@ class SimStatusPublisher(LeafSystem):
         msg.commands_accepted = int(accepted)
         msg.commands_rejected = int(rejected)
         msg.last_rejection = self._receiver.last_rejection
+        refused = self._refusals.snapshot()
+        msg.num_refusal_channels = len(refused)
+        msg.refusal_channel = [r.channel for r in refused]
+        msg.refusal_count = [r.count for r in refused]
+        msg.refusal_reason = [r.last_reason[:500] for r in refused]
+        health = self._controller.health() if self._controller is not None else None
+        msg.controller_ok = health.ok if health is not None else True
+        msg.controller_problem = health.problem if health is not None else ""
+        msg.controller_restarts = health.restarts if health is not None else 0
         self._handle.publish(self._channel, msg.encode())
         self._account.add("publish", time.perf_counter() - started)
         return EventStatus.Succeeded()

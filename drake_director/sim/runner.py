@@ -2,7 +2,8 @@
 
 Used by ``drake-director sim``: builds the scenario's diagram, optionally
 serves Meshcat on loopback, advances the Simulator at the requested real-time
-rate and stops cleanly on SIGINT or SIGTERM.
+rate and stops cleanly on SIGINT or SIGTERM, whatever the controller's
+process does (a lost controller is held off within HANG_AFTER, then killed).
 """
 
 from __future__ import annotations
@@ -91,6 +92,7 @@ def run_sim(options: SimOptions, out=None) -> int:
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
+        sim.close()
     t = simulator.get_context().get_time()
     wall = time.monotonic() - start
     print(f"drake-director sim: stopped at t = {t:.3f} s after {wall:.1f} s wall", file=out, flush=True)

@@ -6,7 +6,9 @@ LCM like the real drivers would.
 Sensors only publish (their output is LCM, as on hardware), so they are
 publish events: the camera renders only when a frame is due or asked for,
 the LIDAR casts one line per 1/40 s of sim time and publishes each sweep as
-it completes. A sensor_request_t naming a sensor gets its latest data now.
+it completes. A sensor_request_t naming a sensor gets its latest data now,
+at most REQUEST_RATE times a second per sensor (a sweep is megabytes; a
+peer asking in a loop must not flood the link): SensorRequests screens them.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import CameraInfo, ImageDepth32F, ImageRgba8U, RgbdSensor
 
 from drake_director.comms.lcm_handle import subscribe
+from drake_director.comms.refusals import Refusals, Refused
 from drake_director.comms.lcmtypes import image_t, point_cloud_t, sensor_request_t
 from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.lidar import SpinningLidar
@@ -43,6 +46,8 @@ from drake_director.config.sensor_settings import CameraSettings, SensorSettings
 from drake_director.control.wall_account import WallAccount
 
 RENDERER = "vtk"
+REQUEST_RATE = 4.0
+"""Sensor requests served per sensor per wall second; the rest are refused (counted)."""
 CHECK_PERIOD = 0.05
 """How often [s of sim time] the camera looks for a due frame or a request."""
 
@@ -51,7 +56,7 @@ class CameraPublisher(LeafSystem):
     """Publishes the RgbdSensor's colour and depth images with the camera model
     (their rendering and publishing adds to ``account``'s sensors)."""
 
-    def __init__(self, name: str, settings: CameraSettings, lcm: LCM, channel: str, request_channel: str,
+    def __init__(self, name: str, settings: CameraSettings, lcm: LCM, channel: str,
                  account: WallAccount | None = None):
         super().__init__()
         self.name, self.settings, self.lcm, self.channel = name, settings, lcm, channel
@@ -63,15 +68,10 @@ class CameraPublisher(LeafSystem):
         self._slot = -1
         self._requested = False
         self.frames_published = 0
-        subscribe(lcm, request_channel, self._on_request)
 
     def request(self) -> None:
         """Publish a frame at the next check, whatever the rate."""
         self._requested = True
-
-    def _on_request(self, data: bytes) -> None:
-        if sensor_request_t.decode(data).sensor == self.name:
-            self.request()
 
     def publish_if_due(self, context) -> None:
         t = context.get_time()
@@ -96,7 +96,7 @@ class LidarPublisher(LeafSystem):
     (their time adds to ``account``'s sensors)."""
 
     def __init__(self, name: str, lidar: SpinningLidar, plant: MultibodyPlant, sensor_frame: str,
-                 lcm: LCM, channel: str, request_channel: str, account: WallAccount | None = None):
+                 lcm: LCM, channel: str, account: WallAccount | None = None):
         super().__init__()
         self._account = account or WallAccount()
         self.name, self.lidar, self.lcm, self.channel = name, lidar, lcm, channel
@@ -114,10 +114,10 @@ class LidarPublisher(LeafSystem):
         self._start = 0.0
         self.last_sweep: point_cloud_t | None = None
         self.sweeps_published = 0
-        subscribe(lcm, request_channel, self._on_request)
 
-    def _on_request(self, data: bytes) -> None:
-        if sensor_request_t.decode(data).sensor == self.name and self.last_sweep is not None:
+    def request(self) -> None:
+        """Publish the last sweep now (nothing before the first)."""
+        if self.last_sweep is not None:
             self.lcm.publish(self.channel, self.last_sweep.encode())
 
     def _line(self, context) -> None:
@@ -146,13 +146,39 @@ class LidarPublisher(LeafSystem):
             self.sweeps_published += 1
 
 
+class SensorRequests:
+    """The one subscriber of the sensor-request channel: each request goes
+    to the sensor it names, at most REQUEST_RATE a second per sensor;
+    requests for no sensor of this robot, or too soon, are refused (counted
+    in ``refusals``)."""
+
+    def __init__(self, lcm: LCM, channel: str, sensors: dict, refusals: Refusals, rate: float = REQUEST_RATE):
+        self._sensors = sensors
+        self._gap = 1.0 / rate
+        self._last: dict[str, float] = {}
+        subscribe(lcm, channel, self._on_request, refusals)
+
+    def _on_request(self, data: bytes) -> None:
+        name = sensor_request_t.decode(data).sensor
+        sensor = self._sensors.get(name)
+        if sensor is None:
+            raise Refused(f"no sensor '{name[:80]}'; this robot's sensors are {', '.join(self._sensors) or 'none'}")
+        now = time.monotonic()
+        if now - self._last.get(name, -np.inf) < self._gap:
+            raise Refused(f"'{name}' was asked again within {self._gap:g} s; it answers {1 / self._gap:g} a second")
+        self._last[name] = now
+        sensor.request()
+
+
 def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
                 robot: RobotConfig, instance: ModelInstanceIndex, settings: SensorSettings,
-                lcm: LCM, account: WallAccount | None = None) -> dict[str, LeafSystem]:
+                lcm: LCM, account: WallAccount | None = None,
+                refusals: Refusals | None = None) -> dict[str, LeafSystem]:
     """Adds the robot file's sensors by type, those the scenario enables:
     every ``camera`` (the scenario's camera settings; images on
     <camera_prefix><NAME>) and the ``lidar``; their wall time adds to
-    ``account``. Returns their publishers by sensor name."""
+    ``account``, and their requests' refusals to ``refusals``. Returns their
+    publishers by sensor name."""
     added: dict[str, LeafSystem] = {}
     if settings.camera.enabled:
         for name, camera in robot.sensors_of_type("camera").items():
@@ -163,10 +189,11 @@ def add_sensors(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: Sce
             world = RaycastWorld.from_scene_graph(plant, scene_graph.model_inspector(), exclude=[instance])
             publisher = builder.AddSystem(LidarPublisher(
                 name, SpinningLidar(settings.lidar, world), plant, lidar.frame, lcm,
-                robot.channels.lidar_sweep, robot.channels.sensor_request, account))
+                robot.channels.lidar_sweep, account))
             publisher.set_name(f"{name}_publisher")
             builder.Connect(plant.get_body_poses_output_port(), publisher.get_input_port(0))
             added[name] = publisher
+    SensorRequests(lcm, robot.channels.sensor_request, added, refusals if refusals is not None else Refusals())
     return added
 
 
@@ -191,7 +218,7 @@ def _add_camera(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: Sce
     sensor.set_name(f"{name}_sensor")
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
     publisher = builder.AddSystem(CameraPublisher(
-        name, s, lcm, camera_channel(robot, name), robot.channels.sensor_request, account))
+        name, s, lcm, camera_channel(robot, name), account))
     publisher.set_name(f"{name}_publisher")
     builder.Connect(sensor.color_image_output_port(), publisher.get_input_port(0))
     builder.Connect(sensor.depth_image_32F_output_port(), publisher.get_input_port(1))

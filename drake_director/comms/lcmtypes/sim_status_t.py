@@ -18,11 +18,11 @@ class sim_status_t(object):
     At real time, a part's ms are also its share of the sim's thread in 1/10 %.
     """
 
-    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection", "num_refusal_channels", "refusal_channel", "refusal_count", "refusal_reason", "controller_ok", "controller_problem", "controller_restarts", "step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms", "controller_period_ms", "controller_tick_ms", "controller_cpu_wait_ms"]
+    __slots__ = ["utime", "scenario", "base_mode", "realtime_rate", "commands_accepted", "commands_rejected", "last_rejection", "num_refusal_channels", "refusal_channel", "refusal_count", "refusal_reason", "controller_ok", "controller_problem", "controller_restarts", "step_ms", "controller_wait_ms", "sensors_ms", "publish_ms", "idle_ms", "cpu_wait_ms", "controller_period_ms", "controller_tick_ms", "controller_tick_max_ms", "controller_cpu_wait_ms"]
 
-    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string", "int32_t", "string", "int64_t", "string", "boolean", "string", "int32_t", "double", "double", "double", "double", "double", "double", "double", "double", "double"]
+    __typenames__ = ["int64_t", "string", "string", "double", "int64_t", "int64_t", "string", "int32_t", "string", "int64_t", "string", "boolean", "string", "int32_t", "double", "double", "double", "double", "double", "double", "double", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None, ["num_refusal_channels"], ["num_refusal_channels"], ["num_refusal_channels"], None, None, None, None, None, None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, ["num_refusal_channels"], ["num_refusal_channels"], ["num_refusal_channels"], None, None, None, None, None, None, None, None, None, None, None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -122,9 +122,15 @@ class sim_status_t(object):
         LCM Type: double
         """
 
-        self.controller_cpu_wait_ms = 0.0
+        self.controller_tick_max_ms = 0.0
         """
         the mean wall time of its ticks' computation [ms]
+        LCM Type: double
+        """
+
+        self.controller_cpu_wait_ms = 0.0
+        """
+        the longest of them [ms]
         LCM Type: double
         """
 
@@ -167,7 +173,7 @@ class sim_status_t(object):
         buf.write(struct.pack('>I', len(__controller_problem_encoded)+1))
         buf.write(__controller_problem_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">iddddddddd", self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms))
+        buf.write(struct.pack(">idddddddddd", self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_tick_max_ms, self.controller_cpu_wait_ms))
 
     @staticmethod
     def decode(data: bytes):
@@ -203,13 +209,13 @@ class sim_status_t(object):
         self.controller_ok = bool(struct.unpack('b', buf.read(1))[0])
         __controller_problem_len = struct.unpack('>I', buf.read(4))[0]
         self.controller_problem = buf.read(__controller_problem_len)[:-1].decode('utf-8', 'replace')
-        self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_cpu_wait_ms = struct.unpack(">iddddddddd", buf.read(76))
+        self.controller_restarts, self.step_ms, self.controller_wait_ms, self.sensors_ms, self.publish_ms, self.idle_ms, self.cpu_wait_ms, self.controller_period_ms, self.controller_tick_ms, self.controller_tick_max_ms, self.controller_cpu_wait_ms = struct.unpack(">idddddddddd", buf.read(84))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if sim_status_t in parents: return 0
-        tmphash = (0x742045abbad76832) & 0xffffffffffffffff
+        tmphash = (0x5a124ce625e287fe) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
