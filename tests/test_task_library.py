@@ -23,7 +23,7 @@ from drake_director.tasks import (ApprovePlan, CommitPlan, Delay, FitAffordance,
                                               WaitForExecution)
 from drake_director.core.task_queue import TaskQueue
 from drake_director.core.tasks import Param
-from drake_director.comms.lcm_handle import make_lcm
+from drake_director.comms.lcm_handle import make_lcm, subscribe
 from drake_director.comms.lcmtypes import (footstep_plan_t, gripper_command_t, joint_trajectory_t, plan_status_t,
                                      robot_stop_t)
 from drake_director.planning.service import PlannerService
@@ -34,7 +34,8 @@ from lcm_helpers import Collector
 
 
 class Desk:
-    """An App, the planner service and a robot that only reports its state."""
+    """An App, the planner service and a robot that only reports its state
+    and confirms stops."""
 
     def __init__(self):
         self.handle = make_lcm("memq://")
@@ -49,8 +50,21 @@ class Desk:
         self._worker = threading.Thread(target=self.service.answer_requests, args=(self._stop,), daemon=True)
         self._worker.start()
         self.state, self.X_grasp = standing_state()
-        self.handle.publish(self.channels.state, self.state.encode())
+        self._reporter = threading.Thread(target=self._report_state, daemon=True)  # as a robot does, at 20 Hz
+        self._reporter.start()
         self.app.robot_link.wait_for_state(5)
+        subscribe(self.handle, self.channels.stop, self._confirm_stop)
+
+    def _report_state(self) -> None:
+        while True:
+            self.handle.publish(self.channels.state, self.state.encode())
+            if self._stop.wait(0.05):
+                return
+
+    def _confirm_stop(self, data: bytes) -> None:
+        msg = plan_status_t()
+        msg.status, msg.stop_id = plan_status_t.STOPPED, robot_stop_t.decode(data).stop_id
+        self.handle.publish(self.channels.plan_status, msg.encode())
 
     def queue(self, tasks, params=None) -> TaskQueue:
         return TaskQueue("test", tasks, self.app.task_loop, app=self.app, params=params)
@@ -63,6 +77,7 @@ class Desk:
     def close(self) -> None:
         self._stop.set()
         self._worker.join(timeout=10)
+        self._reporter.join(timeout=10)
         self.app.close()
 
 

@@ -46,10 +46,14 @@ def subscribe(handle: lcm.LCM, channel: str, handler: Callable[[bytes], None],
 
 
 class Collector:
-    """Keeps every message of one channel, decoded (on an lcm.LCM or a DrakeLcm)."""
+    """Keeps every message of one channel, decoded (on an lcm.LCM or a
+    DrakeLcm); bytes that do not decode are counted in ``refusals`` (a storm
+    on the channel is no error of the listener's)."""
 
     def __init__(self, handle, channel: str, lcm_type):
         self.messages: list = []
+        self.refusals = Refusals()
+        self._channel = channel
         self._type = lcm_type
         if isinstance(handle, lcm.LCM):
             subscribe(handle, channel, self._on)
@@ -57,7 +61,10 @@ class Collector:
             handle.Subscribe(channel, self._on)
 
     def _on(self, data: bytes) -> None:
-        self.messages.append(self._type.decode(data))
+        try:
+            self.messages.append(self._type.decode(data))
+        except Exception as e:  # noqa: BLE001 - whatever the decoder raises on bytes of another kind
+            self.refusals.refuse(self._channel, f"undecodable ({type(e).__name__}: {e})")
 
     @property
     def last(self):

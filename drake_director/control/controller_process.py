@@ -69,8 +69,10 @@ _CROWDED = 0.05
 of the time since the last read: the machine has no core to spare, and its watching would take one from the sim."""
 START_TIMEOUT = 120.0
 """How long [s] the sim waits for the controller's process to start."""
-SILENT_TICKS = 20
-"""Control periods of wall time without an answer after which a stopped (or dead) child is lost."""
+SILENT_TICKS = 10
+"""Control periods of wall time without an answer after which a stopped (or dead) child is lost: with the
+sim's tick and the report, within 20 ticks of its last answer. (Only a child the kernel says is stopped or
+gone: one that runs, or waits for a core, is slow, not lost, until HANG_AFTER.)"""
 HANG_AFTER = 2.0
 """Wall seconds without an answer after which a child is lost whatever it seems to be doing (a busy loop);
 long, since a child that runs, or waits for a core, is most likely slow (a loaded machine), not hung."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from drake_director.core.robot_link import StopUnconfirmed
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import Task, TaskFailed, choice, number
 from drake_director.tasks.common import SIDES
@@ -29,7 +30,9 @@ class Gripper(Task):
 
 @dataclass(kw_only=True)
 class StopRobot(Task):
-    """Halts the running plan; the robot holds its posture and balances."""
+    """Halts the running plan; the robot holds its posture and balances.
+    Done once the robot's plan status confirms the stop (the stop repeats
+    until then); fails, saying so, if it never does."""
 
     reason: str = "operator stop"
 
@@ -37,7 +40,12 @@ class StopRobot(Task):
         return "stop the robot"
 
     async def run(self, ctx: TaskContext) -> None:
-        ctx.app.robot_link.stop(self.value(ctx, "reason"))
+        link = ctx.app.robot_link
+        confirmed = link.stop(self.value(ctx, "reason"))
+        try:
+            await ctx.result(confirmed, link.stop_timeout + 1.0, what="confirmation of the stop")
+        except StopUnconfirmed as e:
+            raise TaskFailed(str(e)) from None
 
 
 __all__ = ["Gripper", "StopRobot"]
