@@ -236,6 +236,12 @@ def test_plans_it_cannot_run_are_refused_with_their_reason_codes(postures):
     assert_plan_status(run, 6, plan_status_t.FAILED, "executing plan 5")
     assert run.messages.plan_status.last.reason_code == plan_status_t.REASON_BUSY
     assert run.wait_for_plan(5, 3.0).status == plan_status_t.SUCCEEDED
+    # The joint controller screens plans as the balance controller does: a replayed one is refused.
+    commit(run, 5, names, postures.grasp, 2.0)
+    run.advance(0.2)
+    assert_plan_status(run, 5, plan_status_t.FAILED, "received before")
+    assert run.messages.plan_status.last.reason_code == plan_status_t.REASON_STALE
+    assert run.messages.sim_status.last.refusal_channel == [run.robot.channels.plan]
 
 
 def test_a_stop_mid_plan_halts_the_arm_where_it_is(postures):

@@ -63,12 +63,15 @@ def assert_all_end(processes: list[psutil.Process], timeout: float) -> None:
 
 
 def strays() -> list[list[str]]:
-    """drake-director processes left in this sandbox (its network namespace is this test's alone)."""
+    """drake-director processes left in this sandbox that no live process of
+    the test's owns: what a killed demo orphaned (the suite's own helpers,
+    children of the test's process, are not the demo's)."""
     here = os.stat("/proc/self/ns/net").st_ino
     found = []
     for p in psutil.process_iter():
         try:
-            if os.stat(f"/proc/{p.pid}/ns/net").st_ino == here and "drake_director" in " ".join(p.cmdline()):
+            if (os.stat(f"/proc/{p.pid}/ns/net").st_ino == here and "drake_director" in " ".join(p.cmdline())
+                    and os.getpid() not in (a.pid for a in p.parents())):
                 found.append(p.cmdline()[:6])
         except (OSError, psutil.Error):
             pass

@@ -97,7 +97,11 @@ class RobotSide:
         return code
 
     def output(self) -> str:
-        return self.proc.stdout.read() if self.proc.poll() is not None else "(still running)"
+        """What the sim printed (it is ended first, if it runs)."""
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait(timeout=30)
+        return self.proc.stdout.read()
 
     def close(self) -> None:
         if self.proc.poll() is None:
@@ -157,7 +161,8 @@ def test_a_controller_lost_mid_walk_is_a_damped_hold_and_the_sim_stays_up(robot_
     restart.command = "restart"
     robot_side.lcm.publish("CONTROLLER_COMMAND", restart.encode())
     assert robot_side.wait(lambda: robot_side.status.last.controller_restarts == 1
-                           and robot_side.status.last.controller_ok, 120)
+                           and robot_side.status.last.controller_ok, 120), \
+        (robot_side.status.last.controller_restarts, robot_side.status.last.controller_problem, robot_side.output())
     assert controller_child(robot_side.proc.pid) != child
     assert robot_side.terminate(within=5.0) == 0
 
@@ -168,6 +173,16 @@ def _zombie(pid: int) -> bool:
             return f.read().rsplit(")", 1)[1].split()[0] == "Z"
     except OSError:
         return True
+
+
+def test_a_robot_standing_still_when_its_controller_dies_stays_up_in_the_hold(robot_side):
+    os.kill(controller_child(robot_side.proc.pid), signal.SIGKILL)
+    assert robot_side.wait(lambda: not robot_side.status.last.controller_ok, 10)
+    t = robot_side.state.utime
+    assert robot_side.wait(lambda: robot_side.state.utime > t + 3_000_000, 60)
+    held = [s for s in robot_side.states.messages if s.utime > t]
+    assert min(s.base_position[2] for s in held) > STANDING
+    assert max(abs(v) for v in held[-1].joint_velocity) < 0.1  # still, not shaking
 
 
 def test_sigterm_ends_the_sim_within_5_s_while_its_controller_is_stopped(robot_side):

@@ -146,4 +146,5 @@ def test_a_disk_that_does_not_keep_up_drops_and_counts_instead_of_blocking(tmp_p
     os.close(reader)
     events = read_log(copy)
     assert len(events) == log.count == sent - log.dropped and log.error is None
-    assert [c for _, c, _ in events] == [f"BIG{k}" for k in range(len(events))]
+    kept = [int(c.removeprefix("BIG")) for _, c, _ in events]  # those that found room, in the order sent
+    assert kept == sorted(set(kept)) and kept[:5] == [0, 1, 2, 3, 4]

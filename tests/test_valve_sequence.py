@@ -39,7 +39,7 @@ def _paused_messages(result) -> list[str]:
     return [e.message for e in result.events if e.kind == "state" and e.state == "paused"]
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_left_hand_from_clicks_with_a_rejected_fit_nudged_then_accepted(tmp_path):
     script = OperatorScript(
         name="test operator", params={"hand": "left", "turn_angle": 90.0, "auto_fit": False},
@@ -63,7 +63,7 @@ def test_left_hand_from_clicks_with_a_rejected_fit_nudged_then_accepted(tmp_path
     assert (tmp_path / "timing.png").stat().st_size > 1000
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_right_hand_automatic_fit_recovers_from_a_planner_failure(tmp_path):
     def fail_first_reach(run):
         planner, plan = run.system.planner, run.system.planner.plan

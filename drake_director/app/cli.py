@@ -95,8 +95,8 @@ def _run_planner(args) -> int:
     print(f"drake-director planner: {robot.name}; requests on {robot.channels.planner_request}, "
           f"responses on {robot.channels.planner_response}", flush=True)
     service.serve(stop)
-    print(f"drake-director planner: stopped after {service.answered} responses "
-          f"({service.undecodable} undecodable requests ignored)", flush=True)
+    print(f"drake-director planner: stopped after {service.answered} responses ({service.busy_answers} of them "
+          f"'busy'; {service.undecodable} undecodable requests ignored)", flush=True)
     return 0
 
 

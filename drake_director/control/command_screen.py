@@ -106,36 +106,37 @@ class CommandScreen:
     # --- plans -------------------------------------------------------------------
     def _plan(self, data: bytes):
         msg = decoded("plan", data, joint_trajectory_t.decode)
-        b = self.bounds
-        self._fresh(msg)
-        if not 0 < msg.num_knots <= b.max_knots:
-            raise _PlanRefused(msg.plan_id, f"{msg.num_knots} knots; a plan has 1 to {b.max_knots}")
-        command = _typed("plan", msg, joint_trajectory_command)
-        if command.times[-1] > b.max_plan_duration:
-            raise _PlanRefused(msg.plan_id, f"lasts {command.times[-1]:.1f} s; the robot takes plans of up to "
-                               f"{b.max_plan_duration:g} s")
-        self._remember(msg.plan_id)
-        return command
+        return self._bounded(msg, "plan", msg.num_knots, self.bounds.max_knots, "knots", joint_trajectory_command,
+                             lambda command: float(command.times[-1]))
 
     def _footsteps(self, data: bytes):
         msg = decoded("footsteps", data, footstep_plan_t.decode)
-        b = self.bounds
+        return self._bounded(msg, "walk", msg.num_steps, self.bounds.max_steps, "steps", footstep_command,
+                             self._walk_duration)
+
+    def _bounded(self, msg, what: str, count: int, most: int, items: str, convert, duration):
+        """The typed command of a fresh plan of 1 to ``most`` ``items``, no
+        longer than the bounds' plan duration; ``duration(command)`` says
+        how long it lasts (and may refuse it)."""
         self._fresh(msg)
-        if not 0 < msg.num_steps <= b.max_steps:
-            raise _PlanRefused(msg.plan_id, f"{msg.num_steps} steps; a walk has 1 to {b.max_steps}")
-        command = _typed("footsteps", msg, footstep_command)
+        if not 0 < count <= most:
+            raise _PlanRefused(msg.plan_id, f"{count} {items}; a {what} has 1 to {most}")
+        command = _typed(what, msg, convert)
+        lasts, longest = duration(command), self.bounds.max_plan_duration
+        if lasts > longest:
+            raise _PlanRefused(msg.plan_id, f"lasts {lasts:.1f} s; the robot takes a {what} of up to {longest:g} s")
+        self._remember(msg.plan_id)
+        return command
+
+    def _walk_duration(self, command) -> float:
+        b = self.bounds
         for name, durations, high in (("step", command.step_durations, b.max_step_duration),
                                       ("transfer", command.transfer_durations, b.max_transfer_duration)):
             bad = [k for k, d in enumerate(durations) if d > high]
             if bad:
-                raise _PlanRefused(msg.plan_id, f"step {bad[0]}: {name} duration {durations[bad[0]]:g} s is "
+                raise _PlanRefused(command.plan_id, f"step {bad[0]}: {name} duration {durations[bad[0]]:g} s is "
                                    f"above {high:g} s")
-        total = sum(command.step_durations) + sum(command.transfer_durations)
-        if total > b.max_plan_duration:
-            raise _PlanRefused(msg.plan_id, f"lasts {total:.1f} s; the robot takes walks of up to "
-                               f"{b.max_plan_duration:g} s")
-        self._remember(msg.plan_id)
-        return command
+        return sum(command.step_durations) + sum(command.transfer_durations)
 
     def _fresh(self, msg) -> None:
         """Refuses a plan of another session, from a state too old or from

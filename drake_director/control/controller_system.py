@@ -199,7 +199,8 @@ class WholeBodyController(ControllerSystem):
     controller computes meanwhile, while the plant takes its next step.
 
     A child that dies, or is stopped or hangs (controller_process.py's
-    SILENT_TICKS and HANG_AFTER), is lost: the joints get a DampedHold, the
+    SILENT_TICKS and HANG_AFTER), is lost: the joints get a DampedHold
+    (``hold``: the joints' inertias and the plant's step, its gains' bounds), the
     running plan fails with REASON_CONTROLLER_LOST, the plan status (every
     STATUS_PERIOD) and ``health()`` say so, plans are refused, stops are
     confirmed, and ``restart()`` (or "restart" on the controller-command
@@ -219,6 +220,7 @@ class WholeBodyController(ControllerSystem):
         session_id: int = 0,
         refusals: Refusals | None = None,
         bounds: CommandBounds | None = None,
+        hold: tuple[np.ndarray, float] | None = None,
     ):
         super().__init__(robot, sim_joints, handle, account, session_id=session_id, refusals=refusals,
                          bounds=bounds)
@@ -234,7 +236,8 @@ class WholeBodyController(ControllerSystem):
             self._runner = self.core = BalanceController(robot, sim_joints, self._publish, **self._options)
         self._last_status: bytes | None = None
         """The last plan status the controller published (what a lost controller was doing)."""
-        self._hold = DampedHold(sim_joints, gripper_joints(robot))
+        inertia, time_step = hold if hold is not None else (np.full(len(sim_joints.actuated), 0.01), 1e-3)
+        self._hold = DampedHold(sim_joints, gripper_joints(robot), inertia, time_step)
         self._lost: str | None = None
         self._lost_load = ControllerLoad()
         self._fallback = PlanReporter(robot.channels.plan_status, handle.publish if handle is not None else None)

@@ -221,6 +221,8 @@ def build_sim(
         controller = builder.AddSystem(WholeBodyController(robot, joints, lcm, solver=qp_solver,
                                                            equality_first=qp_equality_first,
                                                            own_process=controller_process, account=account,
+                                                           hold=_hold_inertia(plant, instance, joints,
+                                                                              scenario.plant.time_step),
                                                            **screening))
         controller.set_name("whole_body_controller")
     elif control == "joint":
@@ -271,6 +273,17 @@ def build_sim(
     diagram.set_name(f"drake_director_sim_{scenario.name}")
     return Sim(diagram, plant, robot, instance, joints, receiver, controller, pusher, X_WB, q_nominal,
                sensor_systems, account, refusals, session_id)
+
+
+def _hold_inertia(plant: MultibodyPlant, instance: ModelInstanceIndex, joints: JointMap,
+                  time_step: float) -> tuple[np.ndarray, float]:
+    """Each actuated joint's inertia with every other joint free, 1 / (M^-1)_ii
+    in the default posture (what a joint's own torque moves), and the plant's
+    step: what bounds the gains of the damped hold (safe_hold.py)."""
+    context = plant.CreateDefaultContext()
+    M_inverse = np.linalg.inv(plant.CalcMassMatrix(context))
+    starts = [plant.GetJointByName(name, instance).velocity_start() for name in joints.actuated]
+    return np.array([1.0 / M_inverse[i, i] for i in starts]), time_step
 
 
 def _servo_joints(robot: RobotConfig, control: str) -> set[str]:

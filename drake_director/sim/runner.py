@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pydrake.geometry import Meshcat, MeshcatParams
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from drake_director.comms.lcm_handle import lcm_url, make_lcm
 from drake_director.config.scenario import BaseMode, load_scenario
@@ -78,6 +79,10 @@ def run_sim(options: SimOptions, out=None) -> int:
         print(f"meshcat: {meshcat.web_url()}", file=out, flush=True)
     flag = _StopFlag()
     previous = {s: signal.signal(s, flag) for s in (signal.SIGINT, signal.SIGTERM)}
+    # A chunk of sim time can take long in wall time (a fallen robot's many contacts): the monitor
+    # ends it at the step after a signal.
+    simulator.set_monitor(lambda context: EventStatus.ReachedTermination(sim.diagram, "stopped by a signal")
+                          if flag.stop else EventStatus.DidNothing())
     try:
         chunk = 0.05
         start = time.monotonic()
