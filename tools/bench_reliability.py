@@ -179,7 +179,6 @@ def failover_phase(side, trials: int) -> dict:
 
 
 def replay_phase(side) -> dict:
-    from drake_director.comms.lcm_handle import make_lcm
     from drake_director.comms.lcmtypes import plan_status_t
     from drake_director.core.run_log import RunLog
     from test_run_log_replay import logplayer
