@@ -232,11 +232,13 @@ class InProcessSystem:
 
     # -- lifetime ----------------------------------------------------------------------------------
     def close(self) -> None:
+        """Ends the planner's thread, the App and the controller's process (if it has one)."""
         self._stop.set()
         if self._planner_thread is not None:
             self._planner_thread.join(timeout=10)
         if self.app is not None:
             self.app.close()
+        self.sim.close()
 
     def __enter__(self) -> "InProcessSystem":
         return self
