@@ -141,7 +141,7 @@ def test_the_planner_process_answers_a_second_request_while_one_is_in_flight(lcm
     finally:
         proc.terminate()
         out = proc.communicate(timeout=30)[0]
-    assert "2 responses (1 undecodable requests ignored)" in out
+    assert "2 responses (0 of them 'busy'; 1 undecodable requests ignored)" in out
 
 
 def _hand_at_end(service, state, response, side="left"):
