@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -31,8 +32,9 @@ class RobotSide:
     """``drake-director sim`` of Atlas standing in the empty world, and what it publishes."""
 
     def __init__(self):
+        self._log = tempfile.TemporaryFile(mode="w+")  # (a pipe nobody reads would fill, and block the sim)
         self.proc = subprocess.Popen([sys.executable, "-m", "drake_director", "sim", "--scenario", "empty"],
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                                     stdout=self._log, stderr=subprocess.STDOUT, text=True)
         self.lcm = make_lcm()
         self.states = Collector(self.lcm, "EST_ROBOT_STATE", robot_state_t)
         self.status = Collector(self.lcm, "SIM_STATUS", sim_status_t)
@@ -101,12 +103,14 @@ class RobotSide:
         if self.proc.poll() is None:
             self.proc.terminate()
             self.proc.wait(timeout=30)
-        return self.proc.stdout.read()
+        self._log.seek(0)
+        return self._log.read()
 
     def close(self) -> None:
         if self.proc.poll() is None:
             self.proc.kill()
             self.proc.wait()
+        self._log.close()
 
 
 @pytest.fixture

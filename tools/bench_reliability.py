@@ -153,6 +153,7 @@ def failover_phase(side, trials: int) -> dict:
     for name, how in (("controller_failover_ms", signal.SIGKILL), ("controller_silent_failover_ms", signal.SIGSTOP)):
         times = []
         for _ in range(trials):
+            side.wait(lambda: False, 0.5)  # (what came meanwhile is not this trial's)
             child = controller_child(side.proc.pid)
             seen = len(side.plans.messages)
             killed = time.monotonic()
@@ -161,7 +162,7 @@ def failover_phase(side, trials: int) -> dict:
 
             def lost():
                 for s in side.plans.messages[seen:]:
-                    if s.reason_code == plan_status_t.REASON_CONTROLLER_LOST:
+                    if s.reason_code == plan_status_t.REASON_CONTROLLER_LOST and f"pid {child})" in s.reason:
                         arrived.append(time.monotonic())
                         return True
                 return False
@@ -208,7 +209,6 @@ def main() -> int:
         sandbox = ROOT / "tools" / "lcm_sandbox.py"
         return subprocess.call([sys.executable, str(sandbox), sys.executable, str(Path(__file__).resolve()),
                                 *sys.argv[1:]])
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))  # the ExitStack's cleanup runs
     import argparse
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=1000, help="malformed messages per channel (default 1000)")
@@ -221,6 +221,12 @@ def main() -> int:
     robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
     out: dict = {}
     with ExitStack() as stack:
+        def end(*_) -> None:
+            """SIGTERM: the processes end here and now (an exception raised from a signal handler can land
+            inside an LCM callback, whose C caller would exit the process without any cleanup)."""
+            stack.close()
+            os._exit(128 + signal.SIGTERM)
+        signal.signal(signal.SIGTERM, end)
         planner = _start(stack, "planner", "--scenario", "empty")
         side = RobotSide()
         stack.callback(side.close)
