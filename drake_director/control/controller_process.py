@@ -76,6 +76,8 @@ gone: one that runs, or waits for a core, is slow, not lost, until HANG_AFTER.)"
 HANG_AFTER = 2.0
 """Wall seconds without an answer after which a child is lost whatever it seems to be doing (a busy loop);
 long, since a child that runs, or waits for a core, is most likely slow (a loaded machine), not hung."""
+FIRST_TICK_TIMEOUT = 30.0
+"""Wall seconds a new child's first tick may take before it is lost as hung (its first solve warms up)."""
 CLOSE_TIMEOUT = 1.0
 """Wall seconds a closed child has to exit before it is killed."""
 
@@ -118,6 +120,8 @@ class ControllerProcess:
     def __init__(self, robot: RobotConfig, sim_joints: JointMap, publish: Publish | None, *,
                  shared_state: bool = ORDERED_STORES, **options):
         self._silent_after = SILENT_TICKS * robot.balance.control_period
+        self._answered = 0
+        """Replies received: the first may take long (see FIRST_TICK_TIMEOUT)."""
         from drake_director.comms.child_process import start_child  # a fresh interpreter: no threads inherited
         nx, nu = sim_joints.num_positions + sim_joints.num_velocities, len(sim_joints.actuated)
         size = _HEADER + nx + nu
@@ -287,6 +291,7 @@ class ControllerProcess:
                     self._check_silence(time.perf_counter() - start)
             buf[_SIM_ASLEEP] = 0.0
             self.asleep += time.perf_counter() - start
+        self._answered += 1
         replies = [self._recv() for _ in range(int(buf[_ITEMS_OUT]))]
         if not buf[_OK]:
             raise ControllerLost(f"the balance controller failed in its process:\n{replies[0]}")
@@ -305,7 +310,7 @@ class ControllerProcess:
         if waited < self._silent_after:
             return
         state = _process_state(self._proc.pid)
-        if state in ("T", "t", "Z", "X", "") or waited > HANG_AFTER:
+        if state in ("T", "t", "Z", "X", "") or waited > (HANG_AFTER if self._answered else FIRST_TICK_TIMEOUT):
             self._buf[_SIM_ASLEEP] = 0.0
             what = {"T": "stopped", "t": "stopped (traced)", "Z": "dead", "X": "dead", "": "gone"}.get(state, "hung")
             raise ControllerLost(f"the balance controller's process (pid {self._proc.pid}) is {what}: no torques "
