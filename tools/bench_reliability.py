@@ -154,7 +154,12 @@ def failover_phase(side, trials: int) -> dict:
         times = []
         for _ in range(trials):
             side.wait(lambda: False, 0.5)  # (what came meanwhile is not this trial's)
-            child = controller_child(side.proc.pid)
+            try:
+                child = controller_child(side.proc.pid)
+            except LookupError:
+                print(f"no controller to fail over: {side.status.last.controller_problem}\n{side.output()[-4000:]}",
+                      file=sys.stderr)
+                raise
             seen = len(side.plans.messages)
             killed = time.monotonic()
             os.kill(child, how)
@@ -170,13 +175,23 @@ def failover_phase(side, trials: int) -> dict:
                 times.append(float("inf"))
                 break
             times.append(1e3 * (arrived[0] - killed))
-            restarts = side.status.last.controller_restarts
-            side.lcm.publish("CONTROLLER_COMMAND", restart.encode())
-            side.wait(lambda: side.status.last.controller_restarts > restarts and side.status.last.controller_ok, 120)
-            time.sleep(2.0)  # the new controller stands the robot up again
+            result["restarts_needed"] = result.get("restarts_needed", 0) + _restart(side, restart)
         result[name] = round(statistics.median(times), 1)
         result[name.replace("_ms", "_all_ms")] = [round(t, 1) for t in times]
     return result
+
+
+def _restart(side, restart, attempts: int = 3) -> int:
+    """Restarts the controller until it runs 2 s (a restarted controller on a fallen robot can be lost again);
+    returns the restarts it took."""
+    for attempt in range(1, attempts + 1):
+        restarts = side.status.last.controller_restarts
+        side.lcm.publish("CONTROLLER_COMMAND", restart.encode())
+        side.wait(lambda: side.status.last.controller_restarts > restarts and side.status.last.controller_ok, 120)
+        side.wait(lambda: False, 2.0)  # the new controller stands the robot up again
+        if side.status.last.controller_ok:
+            return attempt
+    raise RuntimeError(f"the controller did not come back: {side.status.last.controller_problem}")
 
 
 def replay_phase(side) -> dict:
