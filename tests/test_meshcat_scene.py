@@ -110,6 +110,7 @@ def test_a_plan_plays_on_a_ghost_and_footsteps_and_clouds_are_drawn(meshcat):
     steps = footstep_plan_t()
     steps.num_steps = 2
     steps.side, steps.position, steps.yaw = ["left", "right"], [[0.3, 0.1, 0.0], [0.6, -0.1, 0.0]], [0.0, 0.5]
+    steps.normal = [[0.0, 0.0, 1.0]] * 2
     draw_footsteps(meshcat, steps, "/test_steps")
     assert meshcat.HasPath("/test_steps/1") and not meshcat.HasPath("/test_steps/2")
     placed = sent_transform(meshcat, "/test_steps/1")

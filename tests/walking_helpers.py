@@ -8,13 +8,15 @@ from drake_director.comms.lcmtypes import footstep_plan_t
 
 
 def footstep_message(plan_id: int, steps, swing_height=0.08, step_duration=0.8, transfer=0.6):
-    """steps: (side, [x, y, z], yaw) in the order taken."""
+    """steps: (side, [x, y, z], yaw) or (side, [x, y, z], yaw, normal) in the
+    order taken (no normal: level ground)."""
     msg = footstep_plan_t()
     msg.plan_id = plan_id
     msg.num_steps = len(steps)
-    msg.side = [s for s, _, _ in steps]
-    msg.position = [list(map(float, p)) for _, p, _ in steps]
-    msg.yaw = [float(y) for _, _, y in steps]
+    msg.side = [s[0] for s in steps]
+    msg.position = [list(map(float, s[1])) for s in steps]
+    msg.yaw = [float(s[2]) for s in steps]
+    msg.normal = [list(map(float, s[3])) if len(s) > 3 else [0.0, 0.0, 1.0] for s in steps]
     n = len(steps)
     msg.swing_height = list(np.broadcast_to(swing_height, n).astype(float))
     msg.step_duration = list(np.broadcast_to(step_duration, n).astype(float))

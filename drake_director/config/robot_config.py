@@ -173,6 +173,10 @@ class BalanceSettings:
     """Double support after the last footstep before the plan succeeds."""
     zmp_height: float | None = None
     """CoM height for the ZMP planner; None uses the height at the start."""
+    landing_tolerance: float = 0.04
+    """How far [m] a foot may land from its planned foothold before the plan
+    stops (the paper's clipped foot: an edge caught, a block not where it was
+    fitted); twice its value in rad, how far the sole may tilt from the plan's."""
     steps: StepLimits = field(default_factory=StepLimits)
 
     def validate(self) -> None:

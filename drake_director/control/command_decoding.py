@@ -41,7 +41,8 @@ def joint_trajectory_command(msg: joint_trajectory_t) -> JointTrajectoryCommand:
 def footstep_command(msg: footstep_plan_t) -> FootstepCommand:
     n = msg.num_steps
     return FootstepCommand(int(msg.plan_id), tuple(msg.side), np.asarray(msg.position, dtype=float).reshape(n, 3),
-                           tuple(map(float, msg.yaw)), tuple(map(float, msg.swing_height)),
+                           tuple(map(float, msg.yaw)), np.asarray(msg.normal, dtype=float).reshape(n, 3),
+                           tuple(map(float, msg.swing_height)),
                            tuple(map(float, msg.step_duration)), tuple(map(float, msg.transfer_duration)))
 
 

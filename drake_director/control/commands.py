@@ -37,6 +37,8 @@ class FootstepCommand:
     positions: np.ndarray
     """steps x 3: where each step's sole frame lands (world, m)."""
     yaws: tuple[float, ...]
+    normals: np.ndarray
+    """steps x 3: the unit normal of the surface each sole lands on (world)."""
     swing_heights: tuple[float, ...]
     step_durations: tuple[float, ...]
     transfer_durations: tuple[float, ...]

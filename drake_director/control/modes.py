@@ -406,6 +406,8 @@ class Walking(Mode):
     start_time: float
     phase: Phase | None = None
     """The phase the references were last set up for."""
+    landed: int | None = None
+    """The step whose foot came down last and is not yet checked."""
 
     @classmethod
     def start(cls, model: ControlModel, previous: Mode, command: FootstepCommand, t: float) -> Walking:
@@ -433,6 +435,16 @@ class Walking(Mode):
     def track(self, model: ControlModel, t: float, q_joints: np.ndarray) -> Transition | None:
         walk, refs = self.walk, self.refs
         phase = walk.phase_at(t)
+        if phase is not self.phase and self.phase is not None and self.phase.step is not None:
+            self.landed = self.phase.step
+        if self.landed is not None and ((phase is not self.phase and phase.swing is not None)
+                                        or t >= walk.duration):
+            # Before the next foot lifts (or the plan ends), the last one
+            # down must be where it was planned.
+            off = self._landed_off(model, self.landed, t, q_joints)
+            self.landed = None
+            if off is not None:
+                return off
         if phase is not self.phase:  # support and weights change only between phases
             self.phase = phase
             refs.stance = {side: side != phase.swing for side in model.qp.sides}
@@ -453,6 +465,26 @@ class Walking(Mode):
 
     def _ended(self) -> Report | None:
         return Report(self.plan_id, plan_status_t.SUCCEEDED)
+
+    def _landed_off(self, model: ControlModel, index: int, t: float, q_joints: np.ndarray) -> Transition | None:
+        """After a touchdown and its weight transfer: a foot off its planned
+        foothold (caught on an edge, or on a surface not where it was fitted)
+        stops the plan; the robot balances on its feet where they are."""
+        step = self.walk.steps[index]
+        X = model.soles()[step.side]
+        miss = float(np.linalg.norm(X.translation() - step.X_WS.translation()))
+        tilt = float(np.arccos(np.clip(X.rotation().col(2) @ step.X_WS.rotation().col(2), -1.0, 1.0)))
+        tolerance = model.settings.landing_tolerance
+        if miss <= tolerance and tilt <= 2.0 * tolerance:
+            return None
+        what = (f"{miss:.3f} m from its planned foothold" if miss > tolerance
+                else f"tilted {np.degrees(tilt):.0f} deg from its planned foothold")
+        reason = (f"step {index} ({step.side} foot) landed {what} (tolerance {tolerance:g} m, "
+                  f"{np.degrees(2.0 * tolerance):.1f} deg): the surface is not where it was fitted or the foot "
+                  "caught an edge; refit the surfaces and plan a recovery step")
+        standing = self.stop(model, t, q_joints)
+        return Transition(standing, Report(self.plan_id, plan_status_t.FAILED, reason,
+                                           plan_status_t.REASON_FOOT_OFF_SURFACE))
 
     def stop(self, model: ControlModel, t: float, q_joints: np.ndarray) -> Mode:
         """A swinging foot goes straight down (Landing); with both feet down

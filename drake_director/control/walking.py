@@ -14,7 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
@@ -22,6 +23,7 @@ from drake_director.control.commands import FootstepCommand
 from drake_director.control.plans import PlanRefused
 from drake_director.control.whole_body_qp import FootTarget
 from drake_director.config.robot_config import StepLimits
+from drake_director.robot.sole_frames import MAX_NORMAL_TILT, sole_rotation, yaw_and_normal
 
 
 REFERENCE_SAMPLE = 0.01
@@ -31,11 +33,21 @@ so that a control tick evaluates one polynomial, not ZmpPlanner's
 exponentials and four separate trajectories."""
 
 
+SWING_LIFT = 0.15
+"""The share of a step's length a swinging foot travels while it rises to
+its clearance height (and, mirrored, while it comes down to its hover)."""
+TOUCHDOWN_HOVER = 0.03
+"""How far [m] above its foothold (along the surface's normal) a swinging
+foot arrives before it comes straight down: it lands where planned, not
+dragged in late behind its trajectory, and misses the edge it stepped over."""
+
+
 @dataclass
 class Footstep:
     side: str
     X_WS: RigidTransform
-    """Where the foot's sole frame lands (level, with the step's yaw)."""
+    """Where the foot's sole frame lands: its heading, tilted to the
+    surface's normal (sole_rotation)."""
     swing_height: float
     step_duration: float
     transfer_duration: float
@@ -48,8 +60,11 @@ class Phase:
     swing: str | None
     """The foot in the air, or None in double support."""
     swing_position: PiecewisePolynomial | None = None
-    yaw_start: float = 0.0
-    yaw_end: float = 0.0
+    R_start: np.ndarray = field(default_factory=lambda: np.eye(3))
+    """The swinging sole's orientation at lift-off and at touchdown (world)."""
+    R_end: np.ndarray = field(default_factory=lambda: np.eye(3))
+    step: int | None = None
+    """The index of the footstep this swing takes (None: a put-down after a stop)."""
 
 
 @dataclass
@@ -108,15 +123,23 @@ class WalkingPlan:
         blend = u * u * (3 - 2 * u)
         blend_d = 6 * u * (1 - u) / T
         blend_dd = (6 - 12 * u) / (T * T)
-        dyaw = _wrap(phase.yaw_end - phase.yaw_start)
-        yaw = phase.yaw_start + blend * dyaw
-        R_WS = RotationMatrix.MakeZRotation(yaw).matrix()
+        # The sole turns from its lift-off to its touchdown orientation about
+        # one world axis (a slerp), eased in and out.
+        axis, angle = phase_turn(phase)
+        R_WS = (RotationMatrix(AngleAxis(blend * angle, axis)).matrix() @ phase.R_start) if angle > 0 else (
+            phase.R_start)
         R_SF, p_SF = self._X_SF[phase.swing]
         # The foot origin is offset from the sole frame; its velocity follows
-        # from the yaw rate (small) and is neglected, the position gain fixes it.
-        V = np.concatenate([[0.0, 0.0, blend_d * dyaw], pd])
-        A = np.concatenate([[0.0, 0.0, blend_dd * dyaw], pdd])
+        # from the turn rate (small) and is neglected, the position gain fixes it.
+        V = np.concatenate([blend_d * angle * axis, pd])
+        A = np.concatenate([blend_dd * angle * axis, pdd])
         return FootTarget(R_WS @ R_SF, p + R_WS @ p_SF, V, A)
+
+
+def phase_turn(phase: Phase) -> tuple[np.ndarray, float]:
+    """The world axis and angle that take a swing's lift-off orientation to its touchdown one."""
+    aa = RotationMatrix(phase.R_end @ phase.R_start.T).ToAngleAxis()
+    return np.asarray(aa.axis()), float(aa.angle())
 
 
 def _wrap(angle: float) -> float:
@@ -124,7 +147,8 @@ def _wrap(angle: float) -> float:
 
 
 def _yaw(R: RotationMatrix) -> float:
-    return RollPitchYaw(R).yaw_angle()
+    """The heading of a (possibly tilted) sole frame."""
+    return yaw_and_normal(R)[0]
 
 
 def footsteps_from(command: FootstepCommand, sides: list[str]) -> list[Footstep]:
@@ -135,12 +159,24 @@ def footsteps_from(command: FootstepCommand, sides: list[str]) -> list[Footstep]
                              command.step_durations, command.transfer_durations])
     if not np.all(np.isfinite(values)):
         raise PlanRefused(f"footstep plan {command.plan_id}: contains NaN or infinite values")
+    normals = np.asarray(command.normals, dtype=float).reshape(-1, 3)
+    if not np.all(np.isfinite(normals)):
+        raise PlanRefused(f"footstep plan {command.plan_id}: contains NaN or infinite values")
     steps = []
     for k, side in enumerate(command.sides):
         if side not in sides:
             raise PlanRefused(f"footstep plan {command.plan_id}: step {k} names foot '{side}'; "
                               f"feet are {', '.join(sides)}")
-        X = RigidTransform(RotationMatrix.MakeZRotation(command.yaws[k]), command.positions[k])
+        n = normals[k]
+        if abs(np.linalg.norm(n) - 1.0) > 1e-3:
+            raise PlanRefused(f"footstep plan {command.plan_id}: step {k}'s surface normal {np.round(n, 3).tolist()} "
+                              "is not a unit vector (level ground is [0, 0, 1])")
+        tilt = float(np.arccos(np.clip(n[2] / np.linalg.norm(n), -1.0, 1.0)))
+        if tilt > MAX_NORMAL_TILT:
+            raise PlanRefused(f"footstep plan {command.plan_id}: step {k} lands on a surface tilted "
+                              f"{np.degrees(tilt):.0f} deg, more than the {np.degrees(MAX_NORMAL_TILT):.0f} deg "
+                              "a foot can stand on; find another foothold")
+        X = RigidTransform(sole_rotation(command.yaws[k], n), command.positions[k])
         steps.append(Footstep(side, X, command.swing_heights[k], command.step_durations[k],
                               command.transfer_durations[k]))
     return steps
@@ -170,8 +206,11 @@ def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTrans
             raise PlanRefused(f"{name}: swing height {step.swing_height:g} m is outside "
                               f"[{limits.min_swing_height:g}, {limits.max_swing_height:g}]")
         stance = right if step.side == left else left
+        # Measured in the stance foot's level heading frame (a tilted sole's
+        # own x and z would mix length and height on a tilted block).
         X_stance = where[stance]
-        p = X_stance.inverse() @ step.X_WS.translation()
+        X_level = RigidTransform(RotationMatrix.MakeZRotation(_yaw(X_stance.rotation())), X_stance.translation())
+        p = X_level.inverse() @ step.X_WS.translation()
         lateral = p[1] if step.side == left else -p[1]
         if not -limits.max_backward <= p[0] <= limits.max_forward:
             raise PlanRefused(f"{name}: {p[0]:+.2f} m forward of the stance foot is outside "
@@ -222,7 +261,7 @@ def plan_walking(
     yaw_t = [t]
     yaw_v = [np.mean([_yaw(X.rotation()) for X in where.values()])]
     phases = []
-    for step in steps:
+    for index, step in enumerate(steps):
         stance = next(s for s in sides if s != step.side)
         stance_xy = where[stance].translation()[:2]
         # Weight transfer onto the stance foot.
@@ -236,18 +275,20 @@ def plan_walking(
         p0 = where[step.side].translation()
         p1 = step.X_WS.translation()
         top = max(p0[2], p1[2]) + step.swing_height
+        normal = step.X_WS.rotation().col(2)
         T = step.step_duration
         knots = np.column_stack([
             p0,
-            [*(p0[:2] + 0.15 * (p1[:2] - p0[:2])), top],
-            [*(p0[:2] + 0.85 * (p1[:2] - p0[:2])), top],
-            [*p1[:2], p1[2] - 0.003],  # press lightly onto the ground at touchdown
+            [*(p0[:2] + SWING_LIFT * (p1[:2] - p0[:2])), top],
+            [*(p0[:2] + (1.0 - SWING_LIFT) * (p1[:2] - p0[:2])), top],
+            p1 + TOUCHDOWN_HOVER * normal,  # over the foothold, then straight down onto it
+            p1 - 0.003 * normal,  # press lightly onto the surface at touchdown
         ])
-        times = [t, t + 0.3 * T, t + 0.7 * T, t + T]
+        times = [t, t + 0.3 * T, t + 0.65 * T, t + 0.87 * T, t + T]
         swing = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
             times, knots, np.zeros(3), np.zeros(3))
-        phases.append(Phase(t, t + T, step.side, swing, _yaw(where[step.side].rotation()),
-                            _yaw(step.X_WS.rotation())))
+        phases.append(Phase(t, t + T, step.side, swing, where[step.side].rotation().matrix(),
+                            step.X_WS.rotation().matrix(), index))
         t += T
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
@@ -298,7 +339,6 @@ def plan_put_down(
     target = np.array([p_now[0], p_now[1], ground - 0.003])
     down = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
         [t, t + duration], np.column_stack([p_now, target]), np.zeros(3), np.zeros(3))
-    yaw_now = _yaw(soles[side].rotation())
     t1 = t + duration
     stance_xy = soles[stance].translation()[:2]
     middle = (stance_xy + target[:2]) / 2
@@ -310,6 +350,7 @@ def plan_put_down(
     end = t1 + 0.4 + settle
     com_z = PiecewisePolynomial.ZeroOrderHold([t, end], np.array([[com[2], com[2]]]))
     yaw = PiecewisePolynomial.ZeroOrderHold([t, end], np.array([[walk.yaw.value(t)[0, 0]] * 2]))
-    phases = [Phase(t, t1, side, down, yaw_now, yaw_now), Phase(t1, end, None)]
+    R_now = soles[side].rotation().matrix()
+    phases = [Phase(t, t1, side, down, R_now, R_now), Phase(t1, end, None)]
     return WalkingPlan(walk.plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
                        planner.get_nominal_comdd(), com_z, yaw, walk.X_FS, [])

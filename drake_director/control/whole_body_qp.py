@@ -109,7 +109,7 @@ class QpResult:
         forces, offset, beta = {}, 0, self.beta
         for side in self.qp.sides:
             k = self.qp.sole_points[side].shape[1]
-            forces[side] = self.qp.pyramid @ beta[offset:offset + 4 * k].reshape(k, 4).T
+            forces[side] = self.qp.foot_pyramids[side] @ beta[offset:offset + 4 * k].reshape(k, 4).T
             offset += 4 * k
         return forces
 
@@ -207,7 +207,9 @@ class WholeBodyQp:
         self.joint_rows = self.joints.v_index
         mu = self.settings.mu
         edges = np.array([[mu, 0, 1], [-mu, 0, 1], [0, mu, 1], [0, -mu, 1]], dtype=float).T
-        self.pyramid = edges / np.linalg.norm(edges, axis=0)  # 3 x 4, world frame, ground normal +z
+        self.pyramid = edges / np.linalg.norm(edges, axis=0)  # 3 x 4, in a sole's frame, its normal +z
+        self.foot_pyramids = {side: self.pyramid.copy() for side in self.sides}
+        """Each foot's pyramid in world, turned with the sole at its last stance tick."""
         self.n_in = len(actuators)
         self._zero3 = np.zeros(3)
         self._solver_name = solver
@@ -353,12 +355,18 @@ class WholeBodyQp:
             J[6 * k:6 * k + 6] = plant.CalcJacobianSpatialVelocity(ctx, _kV, self.feet[side], self._zero3,
                                                                    self.world, self.world)
         p0 = 0
+        blocks = L.pyramid_blocks
         for k in L.stance:
             side = self.sides[k]
             pts = self.sole_points[side]
             p1 = p0 + 3 * pts.shape[1]
             Jp[p0:p1] = plant.CalcJacobianTranslationalVelocity(ctx, _kV, self.feet[side], pts,
                                                                 self.world, self.world)
+            # The friction pyramid about the sole's normal: a foot on a tilted
+            # block pushes along that block's normal, not the world's z.
+            pyramid = self.foot_pyramids[side] = self.frame_pose(self.feet[side]).rotation().matrix() @ self.pyramid
+            for i in range(p0 // 3, p1 // 3):
+                blocks[3 * i:3 * i + 3, 4 * i:4 * i + 4] = pyramid
             p0 = p1
         # For a floating base the base-translation rows of M v are the total
         # linear momentum, so J_com = M[3:6] / m.

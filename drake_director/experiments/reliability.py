@@ -53,6 +53,7 @@ def robot_storms(robot: RobotConfig, count: int, seed: int = 0) -> list[Storm]:
     steps = footstep_plan_t()
     steps.session_id, steps.state_utime, steps.plan_id, steps.num_steps = -7, 1_000_000, 2, 2
     steps.side, steps.position, steps.yaw = ["left", "right"], [[0.2, 0.1, 0.0], [0.4, -0.1, 0.0]], [0.0, 0.0]
+    steps.normal = [[0.0, 0.0, 1.0]] * 2
     steps.swing_height, steps.step_duration, steps.transfer_duration = [0.05] * 2, [0.8] * 2, [0.6] * 2
     request = sensor_request_t()
     request.sensor = "no_such_sensor"

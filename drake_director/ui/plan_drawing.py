@@ -6,10 +6,11 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.geometry import Box, Meshcat, Rgba
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.trajectories import PiecewisePolynomial
 
+from drake_director.robot.sole_frames import sole_rotation
 from drake_director.ui.robot_drawing import RobotDrawing
 
 FOOT_SIZE = (0.26, 0.13, 0.01)
@@ -50,11 +51,11 @@ class PlanPlayback:
 
 
 def draw_footsteps(meshcat: Meshcat, msg, path: str = "/drake_director/footsteps") -> None:
-    """A footstep_plan_t as one foot outline per step, coloured by side."""
+    """A footstep_plan_t as one foot outline per step, coloured by side, tilted as its surface."""
     meshcat.Delete(path)
     for k in range(msg.num_steps):
         side = msg.side[k]
-        X = RigidTransform(RotationMatrix.MakeZRotation(msg.yaw[k]), list(msg.position[k]))
+        X = RigidTransform(sole_rotation(msg.yaw[k], msg.normal[k]), list(msg.position[k]))
         meshcat.SetObject(f"{path}/{k}", Box(*FOOT_SIZE), SIDE_COLORS.get(side, Rgba(0.5, 0.5, 0.5, 0.8)))
         meshcat.SetTransform(f"{path}/{k}", X @ RigidTransform([0.04, 0.0, FOOT_SIZE[2] / 2]))
 

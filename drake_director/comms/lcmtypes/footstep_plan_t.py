@@ -13,7 +13,9 @@ class footstep_plan_t(object):
     
     Step k moves the foot of side[k] (a foot of the robot file) so that its
     sole frame lands at position[k] (world, m) with heading yaw[k] (rad about
-    world z; the sole stays level). Before lifting the foot the robot shifts
+    world z), its sole on a surface whose unit normal is normal[k] (world;
+    [0 0 1] for level ground; a tilted block's top tilts the sole with the
+    least rotation that takes z to it). Before lifting the foot the robot shifts
     its weight for transfer_duration[k] s; the swing takes step_duration[k] s
     and clears the higher of start and goal by swing_height[k] m. After the
     last step the robot settles in double support and balances. A plan with
@@ -21,11 +23,11 @@ class footstep_plan_t(object):
     alternating) is refused whole with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_steps", "side", "position", "yaw", "swing_height", "step_duration", "transfer_duration"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_steps", "side", "position", "yaw", "normal", "swing_height", "step_duration", "transfer_duration"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "double", "double", "double", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "double", "double", "double", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, ["num_steps"], ["num_steps", 3], ["num_steps"], ["num_steps"], ["num_steps"], ["num_steps"]]
+    __dimensions__ = [None, None, None, None, None, ["num_steps"], ["num_steps", 3], ["num_steps"], ["num_steps", 3], ["num_steps"], ["num_steps"], ["num_steps"]]
 
     def __init__(self):
         self.utime = 0
@@ -51,6 +53,8 @@ class footstep_plan_t(object):
         """ LCM Type: double[num_steps][3] """
         self.yaw = []
         """ LCM Type: double[num_steps] """
+        self.normal = []
+        """ LCM Type: double[num_steps][3] """
         self.swing_height = []
         """ LCM Type: double[num_steps] """
         self.step_duration = []
@@ -74,6 +78,8 @@ class footstep_plan_t(object):
         for i0 in range(self.num_steps):
             buf.write(struct.pack('>3d', *self.position[i0][:3]))
         buf.write(struct.pack('>%dd' % self.num_steps, *self.yaw[:self.num_steps]))
+        for i0 in range(self.num_steps):
+            buf.write(struct.pack('>3d', *self.normal[i0][:3]))
         buf.write(struct.pack('>%dd' % self.num_steps, *self.swing_height[:self.num_steps]))
         buf.write(struct.pack('>%dd' % self.num_steps, *self.step_duration[:self.num_steps]))
         buf.write(struct.pack('>%dd' % self.num_steps, *self.transfer_duration[:self.num_steps]))
@@ -100,6 +106,9 @@ class footstep_plan_t(object):
         for i0 in range(self.num_steps):
             self.position.append(struct.unpack('>3d', buf.read(24)))
         self.yaw = struct.unpack('>%dd' % self.num_steps, buf.read(self.num_steps * 8))
+        self.normal = []
+        for i0 in range(self.num_steps):
+            self.normal.append(struct.unpack('>3d', buf.read(24)))
         self.swing_height = struct.unpack('>%dd' % self.num_steps, buf.read(self.num_steps * 8))
         self.step_duration = struct.unpack('>%dd' % self.num_steps, buf.read(self.num_steps * 8))
         self.transfer_duration = struct.unpack('>%dd' % self.num_steps, buf.read(self.num_steps * 8))
@@ -108,7 +117,7 @@ class footstep_plan_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if footstep_plan_t in parents: return 0
-        tmphash = (0xd264aa20f19051f1) & 0xffffffffffffffff
+        tmphash = (0xd650fdf50017c7ad) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

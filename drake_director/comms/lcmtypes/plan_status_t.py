@@ -52,6 +52,11 @@ class plan_status_t(object):
     """ The controller's process died or went silent: the joints are held, damped (restart the controller). """
     REASON_OUT_OF_BOUNDS = 9
     """ Refused: a plan past the robot's bounds (knots, steps, durations, speeds). """
+    REASON_FOOT_OFF_SURFACE = 10
+    """
+    A foot landed off its planned foothold by more than the controller's tolerance (a clipped
+    edge, a surface not where it was fitted): the plan stopped there (refit, plan a recovery step).
+    """
 
     def __init__(self):
         self.utime = 0

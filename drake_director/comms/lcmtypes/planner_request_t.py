@@ -29,11 +29,11 @@ class planner_request_t(object):
     answer's trajectory goes from the request's state to the solution.
     """
 
-    __slots__ = ["utime", "client_id", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "num_surfaces", "surface_pose", "surface_size", "ground_allowed", "ground_z", "max_steps", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "string", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "int32_t", "double", "double", "boolean", "double", "int32_t", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, ["num_surfaces", 7], ["num_surfaces", 2], None, None, None, None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -109,6 +109,27 @@ class planner_request_t(object):
         """ LCM Type: int32_t """
         self.frame_pose = []
         """ LCM Type: double[num_frames][8] """
+        self.num_surfaces = 0
+        """
+        Footsteps on support surfaces (kind "footsteps", no pattern): every foot
+        lands fully on one of these tops, from the stance to the goal. A top is a
+        rectangle: its centre frame (x y z qw qx qy qz; z its upward normal, x
+        and y along its sides) and its side lengths along x and y (m). The
+        ground beyond them counts as a surface when ground_allowed is true (at
+        height ground_z). At most max_steps steps are returned (0: all the way).
+        LCM Type: int32_t
+        """
+
+        self.surface_pose = []
+        """ LCM Type: double[num_surfaces][7] """
+        self.surface_size = []
+        """ LCM Type: double[num_surfaces][2] """
+        self.ground_allowed = False
+        """ LCM Type: boolean """
+        self.ground_z = 0.0
+        """ LCM Type: double """
+        self.max_steps = 0
+        """ LCM Type: int32_t """
         self.back_mode = ""
         """
         Whole-body IK for kind "ik" (see drake_director/planning/ik_messages.py).
@@ -238,6 +259,12 @@ class planner_request_t(object):
         buf.write(struct.pack(">i", self.num_frames))
         for i0 in range(self.num_frames):
             buf.write(struct.pack('>8d', *self.frame_pose[i0][:8]))
+        buf.write(struct.pack(">i", self.num_surfaces))
+        for i0 in range(self.num_surfaces):
+            buf.write(struct.pack('>7d', *self.surface_pose[i0][:7]))
+        for i0 in range(self.num_surfaces):
+            buf.write(struct.pack('>2d', *self.surface_size[i0][:2]))
+        buf.write(struct.pack(">bdi", self.ground_allowed, self.ground_z, self.max_steps))
         __back_mode_encoded = self.back_mode.encode('utf-8')
         buf.write(struct.pack('>I', len(__back_mode_encoded)+1))
         buf.write(__back_mode_encoded)
@@ -340,6 +367,15 @@ class planner_request_t(object):
         self.frame_pose = []
         for i0 in range(self.num_frames):
             self.frame_pose.append(struct.unpack('>8d', buf.read(64)))
+        self.num_surfaces = struct.unpack(">i", buf.read(4))[0]
+        self.surface_pose = []
+        for i0 in range(self.num_surfaces):
+            self.surface_pose.append(struct.unpack('>7d', buf.read(56)))
+        self.surface_size = []
+        for i0 in range(self.num_surfaces):
+            self.surface_size.append(struct.unpack('>2d', buf.read(16)))
+        self.ground_allowed = bool(struct.unpack('b', buf.read(1))[0])
+        self.ground_z, self.max_steps = struct.unpack(">di", buf.read(12))
         __back_mode_len = struct.unpack('>I', buf.read(4))[0]
         self.back_mode = buf.read(__back_mode_len)[:-1].decode('utf-8', 'replace')
         self.num_feet = struct.unpack(">i", buf.read(4))[0]
@@ -393,7 +429,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x337d1920f0f88b) & 0xffffffffffffffff
+        tmphash = (0x1c9caf3ad061b4db) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -19,11 +19,11 @@ class planner_response_t(object):
     its violation and tolerance (the operator reviews these before approving).
     """
 
-    __slots__ = ["utime", "client_id", "request_id", "kind", "ok", "error", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "ok", "error", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps", "steps_remaining"]
 
-    __typenames__ = ["int64_t", "string", "int64_t", "string", "boolean", "string", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "boolean", "string", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t", "int32_t"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -68,6 +68,12 @@ class planner_response_t(object):
         LCM Type: drake_director.comms.lcmtypes.footstep_plan_t
         """
 
+        self.steps_remaining = 0
+        """
+        for "footsteps"
+        LCM Type: int32_t
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -108,6 +114,7 @@ class planner_response_t(object):
         self.trajectory._encode_one(buf)
         assert self.footsteps._get_packed_fingerprint() == drake_director.comms.lcmtypes.footstep_plan_t._get_packed_fingerprint()
         self.footsteps._encode_one(buf)
+        buf.write(struct.pack(">i", self.steps_remaining))
 
     @staticmethod
     def decode(data: bytes):
@@ -143,13 +150,14 @@ class planner_response_t(object):
         self.check_tolerance = struct.unpack('>%dd' % self.num_checks, buf.read(self.num_checks * 8))
         self.trajectory = drake_director.comms.lcmtypes.joint_trajectory_t._decode_one(buf)
         self.footsteps = drake_director.comms.lcmtypes.footstep_plan_t._decode_one(buf)
+        self.steps_remaining = struct.unpack(">i", buf.read(4))[0]
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_response_t in parents: return 0
         newparents = parents + [planner_response_t]
-        tmphash = (0x67760d696f709bf4+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0xc56c80e7a91de06c+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
