@@ -7,7 +7,10 @@
 - reach trajectory: 10 reach plans (5 knots of IK each);
 - a 10-step footstep plan (2.6 m forward);
 - interactive drag: 200 ghost updates while a hand goal moves 30 cm;
-- a collision-aware reach around a box that blocks the straight path.
+- a collision-aware reach around a box that blocks the straight path;
+- footsteps on support surfaces: across a DRC terrain field (4 x 3 cells,
+  tilts up to 15 degrees, ground to ground) and up a 4-rise stair flight,
+  10 random courses each (tests/surface_courses.py).
 Prints one JSON object as its last line.
 """
 
@@ -30,12 +33,14 @@ from drake_director.planning.constraints import HandGoal, IkRequest  # noqa: E40
 from drake_director.planning.collision import BoxObstacle, CollisionReach  # noqa: E402
 from drake_director.planning.drag import ArmDrag  # noqa: E402
 from drake_director.planning.footsteps import plan_footsteps  # noqa: E402
+from drake_director.planning.surface_footsteps import plan_on_surfaces, sole_points_in_sole_frames  # noqa: E402
 from drake_director.planning.ik import IkSolver  # noqa: E402
 from drake_director.planning.joint_plans import JointPlanner  # noqa: E402
 from drake_director.config.robot_config import load_robot_config  # noqa: E402
 from drake_director.config.scenario import load_scenario  # noqa: E402
 from drake_director.sim.builder import build_sim  # noqa: E402
 from ik_helpers import random_reachable_pose  # noqa: E402
+from surface_courses import placed_at, stair_flight, terrain_field  # noqa: E402
 
 
 def main() -> int:
@@ -92,6 +97,18 @@ def main() -> int:
         plan, _ = collision.reach(q0, "left", goal)
         collision_s.append(time.perf_counter() - start)
         assert plan.collision_free
+    # Footsteps on support surfaces: 10 terrain fields and 10 stair flights, from the standing stance.
+    sole = sole_points_in_sole_frames(plant, ctx, robot.feet)
+    surface_s = {}
+    for name, make in (("terrain", terrain_field), ("stairs", stair_flight)):
+        surface_s[name] = []
+        for seed in range(10):
+            course = placed_at(make(np.random.default_rng(seed)), soles)
+            start = time.perf_counter()
+            steps, _ = plan_on_surfaces(soles, course.tops, course.goal_xy, course.goal_yaw, robot.balance.steps,
+                                        sole, ground_z=course.ground_z)
+            surface_s[name].append(time.perf_counter() - start)
+            assert len(steps) >= 8, (name, seed, len(steps))
     out = {
         "ik_median_ms": round(float(np.median(ik_ms)), 2),
         "ik_p95_ms": round(float(np.percentile(ik_ms, 95)), 2),
@@ -101,6 +118,8 @@ def main() -> int:
         "drag_update_median_ms": round(float(np.median(drag_ms)), 3),
         "collision_reach_median_s": round(float(np.median(collision_s)), 3),
         "footstep_plan_median_ms": round(float(np.median(foot_ms)), 3),
+        "terrain_footsteps_median_s": round(float(np.median(surface_s["terrain"])), 3),
+        "stairs_footsteps_median_s": round(float(np.median(surface_s["stairs"])), 3),
     }
     print(f"IK median {out['ik_median_ms']} ms (p95 {out['ik_p95_ms']}), success {out['ik_success_rate']:.0%}; "
           f"reach plan median {out['reach_plan_median_s']} s")

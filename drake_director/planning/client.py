@@ -167,6 +167,24 @@ class PlannerClient:
         msg.goal_yaw = float(goal_yaw)
         return self.request(msg)
 
+    def surface_footsteps(self, state: robot_state_t, tops, goal_xy, goal_yaw: float, *,
+                          ground_z: float | None = None, max_steps: int = 0) -> Future:
+        """Steps onto support surfaces (surface_footsteps.SupportTop) to both feet
+        at goal_xy facing goal_yaw; the ground counts at ground_z when given; at
+        most max_steps of them (0: all; the response's steps_remaining says how
+        many more reach the goal)."""
+        msg = self.request_from_state(state, "footsteps")
+        msg.goal_position = [float(goal_xy[0]), float(goal_xy[1]), 0.0]
+        msg.goal_yaw = float(goal_yaw)
+        rows = [top.to_rows() for top in tops]
+        msg.num_surfaces = len(rows)
+        msg.surface_pose = [pose for pose, _ in rows]
+        msg.surface_size = [size for _, size in rows]
+        msg.ground_allowed = ground_z is not None
+        msg.ground_z = float(ground_z) if ground_z is not None else 0.0
+        msg.max_steps = int(max_steps)
+        return self.request(msg)
+
     def pattern_footsteps(self, state: robot_state_t, pattern: str, surfaces) -> Future:
         """Steps of a stored pattern on support surfaces (footstep_patterns.Surface, in order)."""
         msg = self.request_from_state(state, "footsteps")

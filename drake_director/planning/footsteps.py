@@ -15,6 +15,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from drake_director.control.plans import PlanRefused
 from drake_director.control.walking import Footstep, check_steps
+from drake_director.robot.sole_frames import yaw_and_normal
 from drake_director.comms.lcmtypes import footstep_plan_t
 from drake_director.config.robot_config import StepLimits
 
@@ -91,12 +92,16 @@ def _plan(soles, goal_xy, goal_yaw, limits, step_length, step_yaw, swing_height,
 
 
 def footstep_message(plan_id: int, steps: list[Footstep]) -> footstep_plan_t:
+    """The plan as sent: each step's heading and surface normal from its sole
+    frame (walking.yaw_and_normal; [0, 0, 1] on level ground)."""
+    headings = [yaw_and_normal(s.X_WS.rotation()) for s in steps]
     msg = footstep_plan_t()
     msg.plan_id = plan_id
     msg.num_steps = len(steps)
     msg.side = [s.side for s in steps]
     msg.position = [[float(x) for x in s.X_WS.translation()] for s in steps]
-    msg.yaw = [float(_yaw(s.X_WS)) for s in steps]
+    msg.yaw = [float(yaw) for yaw, _ in headings]
+    msg.normal = [[float(x) for x in normal] for _, normal in headings]
     msg.swing_height = [float(s.swing_height) for s in steps]
     msg.step_duration = [float(s.step_duration) for s in steps]
     msg.transfer_duration = [float(s.transfer_duration) for s in steps]

@@ -22,12 +22,14 @@ from pydrake.math import RigidTransform
 from pydrake.common.eigen_geometry import Quaternion
 
 from drake_director.control.plans import PlanRefused
+from drake_director.control.walking import Footstep
 from drake_director.comms.lcm_handle import subscribe
 from drake_director.comms.refusals import Refusals
 from drake_director.comms.lcmtypes import planner_request_t, planner_response_t
 from drake_director.planning.collision import BoxObstacle, CollisionReach
 from drake_director.planning.footstep_patterns import Surface, load_patterns, plan_pattern
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
+from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfaces, sole_points_in_sole_frames
 from drake_director.planning.constraints import IkRequestError, base_modes
 from drake_director.planning.ik import ConstraintCheck, IkSolver
 from drake_director.planning.ik_messages import ik_request_from_message
@@ -82,6 +84,7 @@ class PlannerService:
         self.max_pending = max_pending
         self._queue: queue.Queue[planner_request_t] = queue.Queue(maxsize=max_pending)
         self._count_lock = threading.Lock()
+        self._sole_points: np.ndarray | None = None
         subscribe(handle, robot.channels.planner_request, self._on_request, self.refusals)
 
     @property
@@ -144,10 +147,11 @@ class PlannerService:
                 response.summary = plan.summary()
                 self._fill_checks(response, plan)
             elif msg.kind == "footsteps":
-                steps = self._footsteps(msg, q)
+                steps, remaining = self._footsteps(msg, q)
                 response.footsteps = footstep_message(msg.request_id, steps)
+                response.steps_remaining = remaining
                 response.feasible = True
-                response.summary = f"{len(steps)} footsteps"
+                response.summary = f"{len(steps)} footsteps" + (f", {remaining} more to the goal" if remaining else "")
             else:
                 raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, ik, "
                                  "footsteps")
@@ -264,7 +268,8 @@ class PlannerService:
                                      ConstraintCheck(f"{msg.side} hand position", miss, 0.005, "m")])]
         return arm_plan
 
-    def _footsteps(self, msg: planner_request_t, q: np.ndarray):
+    def _footsteps(self, msg: planner_request_t, q: np.ndarray) -> tuple[list[Footstep], int]:
+        """The steps, and how many more reach the goal past them (surface plans with max_steps)."""
         if not self.robot.stands_on_feet:
             why = [*(["has no feet"] if not self.robot.feet else []),
                    *(["its base is fixed to the world"] if not self.robot.floating_base else [])]
@@ -283,10 +288,37 @@ class PlannerService:
                 surfaces = [Surface.from_row(row) for row in msg.frame_pose]
             except ValueError as e:
                 raise BadRequest(str(e)) from None
-            return plan_pattern(soles, surfaces, pattern, self.robot.balance.steps)
+            return plan_pattern(soles, surfaces, pattern, self.robot.balance.steps), 0
         if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
             raise BadRequest("the walking goal is not finite")
-        return plan_footsteps(soles, np.asarray(msg.goal_position[:2]), msg.goal_yaw, self.robot.balance.steps)
+        goal = np.asarray(msg.goal_position[:2], dtype=float)
+        if msg.num_surfaces > 0:
+            tops = self._support_tops(msg)
+            return plan_on_surfaces(soles, tops, goal, msg.goal_yaw, self.robot.balance.steps, self._sole_outline(),
+                                    ground_z=msg.ground_z if msg.ground_allowed else None, max_steps=msg.max_steps)
+        return plan_footsteps(soles, goal, msg.goal_yaw, self.robot.balance.steps), 0
+
+    @staticmethod
+    def _support_tops(msg: planner_request_t) -> list[SupportTop]:
+        """The request's support surfaces, refusing malformed rows by number."""
+        tops = []
+        for k in range(msg.num_surfaces):
+            try:
+                tops.append(SupportTop.from_rows(msg.surface_pose[k], msg.surface_size[k]))
+            except ValueError as e:
+                raise BadRequest(f"support surface {k}: {e}") from None
+        if msg.ground_allowed and not np.isfinite(msg.ground_z):
+            raise BadRequest(f"ground_z {msg.ground_z} is not finite: give the ground's height, or do not allow "
+                             "the ground")
+        if msg.max_steps < 0:
+            raise BadRequest(f"max_steps must be >= 0 (0: all the way to the goal), got {msg.max_steps}")
+        return tops
+
+    def _sole_outline(self) -> np.ndarray:
+        """Both feet's sole corners in their sole frames (computed once)."""
+        if self._sole_points is None:
+            self._sole_points = sole_points_in_sole_frames(self.ik.plant, self.ik.context, self.robot.feet)
+        return self._sole_points
 
     @property
     def pending(self) -> int:
