@@ -17,9 +17,6 @@ from drake_director.config.scenario import Scenario, available_bases, available_
 from drake_director.config.typed_yaml import ConfigError, dump_yaml, load_yaml_file
 from drake_director.sim.builder import build_sim
 
-BEFORE = load_yaml_file(ROOT / "tests" / "data" / "scenarios_before_composition.yaml")
-"""Each scenario as its flat file loaded (only what differs from the defaults)."""
-
 
 def plain(scenario: Scenario) -> dict:
     """A scenario's fields as YAML data; ``trials`` and ``source`` are not the world."""
@@ -38,8 +35,15 @@ def on_defaults(defaults: dict, changed: dict) -> dict:
 DEFAULTS = plain(Scenario(name="", robot="", directives=[]))
 
 
-BASE_OF = {"panda_table": "panda_on_table"}
-"""Scenarios made after the composition (no snapshot from before it) and their world base."""
+BASE_OF = {"panda_table": "panda_on_table", "terrain": "atlas_on_ground", "stairs": "atlas_on_ground",
+           "egress": "atlas_on_ground"}
+"""Scenarios made (or, the DRC courses, remade) after the composition, so with no snapshot from before it,
+and their world base."""
+
+BEFORE = {name: scenario
+          for name, scenario in load_yaml_file(ROOT / "tests" / "data" / "scenarios_before_composition.yaml").items()
+          if name not in BASE_OF}
+"""Each scenario as its flat file loaded (only what differs from the defaults)."""
 
 
 def test_every_scenario_includes_a_world_base_and_repeats_none_of_it():
@@ -71,7 +75,7 @@ def bodies_and_poses(scenario: Scenario) -> dict[str, np.ndarray]:
             for b in bodies}
 
 
-@pytest.mark.parametrize("name", ["valve", "terrain", "egress", "valve trial 3"])
+@pytest.mark.parametrize("name", ["valve", "block", "door", "valve trial 3"])
 def test_a_composed_scenario_builds_the_same_bodies_at_the_same_poses(tmp_path, name):
     flat = tmp_path / "flat.scenario.yaml"  # the scenario as it was: one file, no include
     flat.write_text(dump_yaml(BEFORE[name]))
@@ -161,4 +165,5 @@ def test_a_trial_of_a_scenario_without_trials_is_one_clear_line(capsys):
 
     assert main(["sim", "--scenario", "empty", "--trial", "1", "--duration", "0.01", "--lcm-url", "memq://"]) == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
-    assert "empty.scenario.yaml: field 'trials'" in line and "scenarios with trials: valve" in line
+    assert "empty.scenario.yaml: field 'trials'" in line
+    assert "scenarios with trials: egress, stairs, terrain, valve" in line

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from pydrake.math import RigidTransform
 
 from drake_director.core.affordances import make_affordance
 from drake_director.comms.lcmtypes import image_t, point_cloud_t
@@ -15,7 +16,8 @@ from drake_director.perception.fit_platform import fit_platform
 from drake_director.perception.fit_surfaces import fit_support_surfaces
 from drake_director.planning.ik import IkSolver
 from drake_director.comms.sensor_messages import decode_cloud
-from drake_director.app.world_models import DOOR, STAIRS
+from drake_director.app.world_models import DOOR
+from drake_director.experiments.course_truth import course_truth
 from lcm_helpers import Collector
 from drake_director.app.in_process import InProcessSystem
 
@@ -62,23 +64,41 @@ def test_the_drill_on_the_table():
     assert fit.X_WD.rotation().col(0) @ truth.pose().rotation().col(0) > np.cos(np.radians(5))
 
 
-def test_the_terrain_blocks_and_the_stairs_become_support_surfaces():
+def covering(surface, p_W: np.ndarray) -> np.ndarray:
+    """A point in a fitted surface's top frame (its top's centre, z its normal)."""
+    X_WT = surface.X_WB @ RigidTransform([0.0, 0.0, surface.size[2] / 2])
+    return X_WT.inverse() @ p_W
+
+
+def assert_each_top_is_found(truth, found, tilt_deg: float):
+    """Each true top lies on one fitted surface (coplanar neighbours may share
+    one: nothing tells them apart but a 5 mm gap): its centre inside that
+    surface's outline, on its plane within 1 cm, the normals within
+    ``tilt_deg``; and every fitted surface is some top's."""
+    used = set()
+    for top in truth:
+        p = top.X_WT.translation()
+        on = [k for k, s in enumerate(found)
+              if np.all(np.abs(covering(s, p)[:2]) <= np.array(s.size[:2]) / 2) and abs(covering(s, p)[2]) < 0.01]
+        assert len(on) == 1, f"{top.name} at {np.round(p, 3)} lies on {len(on)} of the {len(found)} surfaces fitted"
+        surface = found[on[0]]
+        assert surface.X_WB.rotation().col(2) @ top.X_WT.rotation().col(2) > np.cos(np.radians(tilt_deg)), top.name
+        used.add(on[0])
+    assert used == set(range(len(found))), f"{len(found) - len(used)} fitted surfaces are no course top"
+
+
+def test_the_terrain_cells_and_the_stairs_become_support_surfaces():
     seen = Seen("terrain")
-    tops = [seen.pose("terrain_block", f"terrain_block_{k}") @ np.array([0.0, 0.0, 0.15]) for k in range(1, 6)]
-    found = fit_support_surfaces(seen.points)
-    assert len(found) == len(tops)
-    for top in tops:
-        best = min(found, key=lambda s: np.linalg.norm(s.X_WB.translation()[:2] - top[:2]))
-        assert np.linalg.norm(best.X_WB.translation()[:2] - top[:2]) < 0.03
-        assert abs(best.X_WB.translation()[2] + best.size[2] / 2 - top[2]) < 0.01
+    truth = course_truth(seen.plant, seen.context, "terrain")
+    assert_each_top_is_found(truth, fit_support_surfaces(seen.points), tilt_deg=3.0)
 
     seen = Seen("stairs")
+    truth = course_truth(seen.plant, seen.context, "stairs")
     found = fit_support_surfaces(seen.points)
-    assert len(found) == STAIRS["steps"]
-    for k, surface in enumerate(sorted(found, key=lambda s: s.top_height), start=1):
-        assert surface.top_height == pytest.approx(k * STAIRS["rise"], abs=0.01)
-        step = seen.pose(f"step_{k}", "stairs")
-        assert np.linalg.norm(surface.X_WB.translation()[:2] - step.translation()[:2]) < 0.03
+    assert_each_top_is_found(truth, found, tilt_deg=2.0)
+    assert len(found) == len(truth)
+    for surface, top in zip(sorted(found, key=lambda s: s.top_height), truth, strict=True):
+        assert surface.top_height == pytest.approx(top.X_WT.translation()[2], abs=0.01)
 
 
 def test_the_running_board_edge_from_where_the_robot_stands():

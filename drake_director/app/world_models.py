@@ -117,49 +117,139 @@ def table() -> WorldModel:
                                       "its footprint on the floor, z up.", body))
 
 
+BOARD = dict(depth=0.6, width=1.2, thickness=0.3)
+"""The running board: thick enough to reach the ground from 0.24 m (its base is sunk in the ground)."""
+
+
 def platform() -> WorldModel:
-    a = make_affordance("platform", "platform", size=(0.6, 1.2, 0.2))
-    return WorldModel("platform", _model("platform", "A vehicle's running board, 0.6 x 1.2 m, 0.2 m high (the "
-                                         "platform affordance): frame \"platform\" at the middle of its top "
-                                         "front edge, x into the platform, z up.", _link("platform", a, 50.0)))
+    b = BOARD
+    a = make_affordance("platform", "platform", size=(b["depth"], b["width"], b["thickness"]))
+    return WorldModel("platform", _model("platform", f"A vehicle's running board, {b['depth']} x {b['width']} m, "
+                                         f"{b['thickness']} m thick (the platform affordance): frame \"platform\" "
+                                         "at the middle of its top front edge, x into the platform, z up. Welded "
+                                         "with its top at the board's height, its base sunk in the ground.",
+                                         _link("platform", a, 50.0)))
 
 
-STAIRS = dict(steps=4, rise=0.15, run=0.3, width=1.2)
+VEHICLE = dict(body=((0.8, 2.1), (-1.6, 2.3), (0.4, 0.95)), wheel_radius=0.32, wheel_width=0.25,
+               wheels_y=(-1.05, 1.55), cage_x=(0.88, 2.0), cage_y=(-0.75, 0.75), cage_top=1.95, tube=0.03)
+"""The vehicle beside the running board, in its frame (x into the vehicle from the board's edge, y along
+it, z up from the ground): the body's x, y, z spans, the wheels, the roll cage's posts and their top."""
 
 
-def stairs() -> WorldModel:
-    s = STAIRS
-    body = []
-    for k in range(s["steps"]):
-        height = s["rise"] * (k + 1)
-        a = make_affordance("box", f"step {k + 1}", RigidTransform([(k + 0.5) * s["run"], 0.0, height / 2]),
-                            size=(s["run"], s["width"], height))
-        body.append(f"""    <link name="step_{k + 1}">
-      <pose>{_pose(a.pose())}</pose>
-{_inertial(20.0, np.array(a.dim("size")))}
-{_shapes("tread", [(RigidTransform(), Box(*a.dim("size")))], (0.6, 0.6, 0.6))}
+def vehicle() -> WorldModel:
+    """The body, wheels and roll cage around the running board (a Polaris-like utility vehicle)."""
+    v = VEHICLE
+    (x0, x1), (y0, y1), (z0, z1) = v["body"]
+    body = make_affordance("box", "body", RigidTransform([(x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2]),
+                           size=(x1 - x0, y1 - y0, z1 - z0))
+    r, w = v["wheel_radius"], v["wheel_width"]
+    across = RollPitchYaw(0.0, np.pi / 2, 0.0).ToRotationMatrix()  # the axle along x
+    wheels = [(RigidTransform(across, [x0 + w / 2, y, r]), Cylinder(r, w)) for y in v["wheels_y"]]
+    t, top = v["tube"], v["cage_top"]
+    posts = [(RigidTransform([x, y, (z1 + top) / 2]), Cylinder(t, top - z1)) for x in v["cage_x"] for y in v["cage_y"]]
+    span_y, span_x = v["cage_y"][1] - v["cage_y"][0], v["cage_x"][1] - v["cage_x"][0]
+    along_y = RollPitchYaw(np.pi / 2, 0.0, 0.0).ToRotationMatrix()
+    bars = ([(RigidTransform(along_y, [x, sum(v["cage_y"]) / 2, top]), Cylinder(t, span_y)) for x in v["cage_x"]]
+            + [(RigidTransform(across, [sum(v["cage_x"]) / 2, y, top]), Cylinder(t, span_x)) for y in v["cage_y"]])
+    corners = [(0.0, y0), (x1, y0), (x1, y1), (0.0, y1)]
+    frames = "\n".join(f'    <frame name="footprint_{k}" attached_to="vehicle"><pose>{x:.6g} {y:.6g} 0 0 0 0</pose>'
+                        f'</frame>' for k, (x, y) in enumerate(corners))
+    link = f"""    <link name="vehicle">
+{_inertial(600.0, np.array(body.dim("size")), body.pose())}
+{_shapes("body", [(body.pose(), body.shape())], (0.25, 0.35, 0.25))}
+{_shapes("wheel", wheels, (0.1, 0.1, 0.1))}
+{_shapes("cage", posts + bars, (0.2, 0.2, 0.22))}
     </link>
-    <joint name="step_{k + 1}_weld" type="fixed"><parent>step_1</parent><child>step_{k + 1}</child></joint>"""
-                    if k else f"""    <link name="step_1">
-      <pose>{_pose(a.pose())}</pose>
-{_inertial(20.0, np.array(a.dim("size")))}
-{_shapes("tread", [(RigidTransform(), Box(*a.dim("size")))], (0.6, 0.6, 0.6))}
-    </link>""")
-    body.append('    <frame name="stairs" attached_to="step_1"><pose relative_to="__model__">0 0 0 0 0 0</pose></frame>')
-    comment = (f"{s['steps']} steps of {s['rise']} m rise and {s['run']} m run, {s['width']} m wide: frame "
-               "\"stairs\" at the middle of the first step's front edge on the floor, x up the flight, z up. "
-               "Step k is a box from the floor to k x rise.")
-    return WorldModel("stairs", _model("stairs", comment, "\n".join(body)))
+{frames}"""
+    comment = ("The vehicle beside its running board (body, wheels, roll cage): frame \"vehicle\" on the ground "
+               "below the middle of the board's front edge, x into the vehicle, z up; frames \"footprint_k\" the "
+               "corners of its footprint on the ground, the board's included. The board (platform.sdf) is welded "
+               "to it at its height.")
+    return WorldModel("vehicle", _model("vehicle", comment, link))
 
 
-def terrain_block() -> WorldModel:
-    a = make_affordance("box", "block", RigidTransform([0.0, 0.0, 0.075]), size=(0.4, 0.4, 0.15))
-    body = f"""    <link name="terrain_block">
-{_inertial(15.0, np.array(a.dim("size")), a.pose())}
-{_shapes("block", [(a.pose(), Box(*a.dim("size")))], (0.6, 0.58, 0.55))}
+def _top_slab(name: str, size: tuple[float, float, float], color: tuple[float, float, float], mass: float,
+              comment: str) -> WorldModel:
+    """A box whose link frame is the centre of its top face (z its normal):
+    welded at a top's pose, it is that top, however tilted or sunk."""
+    a = make_affordance("box", name, RigidTransform([0.0, 0.0, -size[2] / 2]), size=size)
+    body = f"""    <link name="{name}">
+{_inertial(mass, np.array(size), a.pose())}
+{_shapes(name, [(a.pose(), a.shape())], color)}
     </link>"""
-    return WorldModel("terrain_block", _model("terrain_block", "A 0.4 x 0.4 x 0.15 m block of the terrain course: "
-                                              "frame \"terrain_block\" at the centre of its bottom face, z up.", body))
+    return WorldModel(name, _model(name, comment, body))
+
+
+TERRAIN_CELL = dict(top=(0.4, 0.4), depth=0.35)
+"""A terrain cell: its top (x, y) and how far the block reaches below it
+(to the ground from a 0.16 m top tilted by 15 degrees, the rest sunk)."""
+
+
+def terrain_cell() -> WorldModel:
+    sx, sy = TERRAIN_CELL["top"]
+    return _top_slab("terrain_cell", (sx, sy, TERRAIN_CELL["depth"]), (0.6, 0.58, 0.55), 15.0,
+                     f"A cinder-block cell of the terrain field, {sx} x {sy} m on top: frame \"terrain_cell\" at "
+                     "the centre of its top face, z its normal. Welded at that top's pose (flat or tilted), the "
+                     "block reaches below the ground.")
+
+
+STAIRS = dict(steps=4, run=0.28, width=1.1, landing_depth=1.2, step_depth=0.8, landing_height=1.2,
+              rail_height=0.9, rail_length=1.0, post_length=2.0, tube=0.025)
+"""The flight: ``steps`` risers (the last onto the landing), each tread
+``run`` deep and ``width`` wide; the boxes reach ``step_depth`` and
+``landing_height`` below their tops (into the ground). The handrail's rail
+is ``rail_height`` above the nosings; its parts are ``rail_length`` and
+``post_length`` long. Each tread's rise is the scenario's (a trial's)."""
+
+
+def stair_step() -> WorldModel:
+    s = STAIRS
+    return _top_slab("stair_step", (s["run"], s["width"], s["step_depth"]), (0.6, 0.6, 0.6), 60.0,
+                     f"A tread of the stairs, {s['run']} m deep and {s['width']} m wide: frame \"stair_step\" at the "
+                     "centre of its top, z up, x up the flight. Welded at its rise, its box reaches below the ground.")
+
+
+def stair_landing() -> WorldModel:
+    s = STAIRS
+    return _top_slab("stair_landing", (s["landing_depth"], s["width"], s["landing_height"]), (0.6, 0.6, 0.6),
+                     300.0, f"The landing at the top of the stairs, {s['landing_depth']} m deep and {s['width']} m "
+                     "wide: frame \"stair_landing\" at the centre of its top, z up, x away from the flight.")
+
+
+def handrail_post() -> WorldModel:
+    s = STAIRS
+    length, radius = s["post_length"], s["tube"]
+    a = make_affordance("cylinder", "post", RigidTransform([0.0, 0.0, -length / 2]), radius=radius, length=length)
+    body = f"""    <link name="handrail_post">
+{_inertial(5.0, np.array([2 * radius, 2 * radius, length]), a.pose())}
+{_shapes("post", [(a.pose(), a.shape())], (0.7, 0.65, 0.2))}
+    </link>"""
+    return WorldModel("handrail_post", _model("handrail_post", f"A handrail post, a {length} m tube: frame "
+                                              "\"handrail_post\" at the centre of its top, z up. Welded at the "
+                                              "rail's height, it reaches below the ground.", body))
+
+
+def handrail_rail() -> WorldModel:
+    s = STAIRS
+    length, radius = s["rail_length"], s["tube"]
+    along = RigidTransform(RollPitchYaw(0.0, np.pi / 2, 0.0), [length / 2, 0.0, 0.0])
+    a = make_affordance("cylinder", "rail", along, radius=radius, length=length)
+    body = f"""    <link name="handrail_rail">
+{_inertial(3.0, np.array([length, 2 * radius, 2 * radius]), RigidTransform([length / 2, 0.0, 0.0]))}
+{_shapes("rail", [(a.pose(), a.shape())], (0.7, 0.65, 0.2))}
+    </link>"""
+    return WorldModel("handrail_rail", _model("handrail_rail", f"A handrail's rail, a {length} m tube: frame "
+                                              "\"handrail_rail\" at the centre of one end, x along the rail.", body))
+
+
+def course_origin() -> WorldModel:
+    body = f"""    <link name="origin">
+{_inertial(1.0, np.array([0.1, 0.1, 0.1]))}
+    </link>"""
+    return WorldModel("course_origin", _model("course_origin", "A course's frame, nothing to see or touch: frame "
+                                              "\"origin\" on the ground at the middle of the course's near edge, "
+                                              "x along the course, z up. Its parts are welded to it.", body))
 
 
 DOOR = dict(width=0.9, height=2.0, wall_width=3.0, wall_height=2.5, wall_depth=0.15, recess=0.06)
@@ -204,11 +294,12 @@ def door() -> WorldModel:
     return WorldModel("door", _model("door", comment, body))
 
 
-MODELS = [drill, table, platform, stairs, terrain_block, door]
+MODELS = [drill, table, platform, vehicle, terrain_cell, stair_step, stair_landing, handrail_post,
+          handrail_rail, course_origin, door]
 
 
 def generate() -> list[WorldModel]:
     return [make() for make in MODELS]
 
 
-__all__ = ["generate", "MODELS", "STAIRS", "DOOR"]
+__all__ = ["BOARD", "DOOR", "MODELS", "STAIRS", "TERRAIN_CELL", "VEHICLE", "generate"]
