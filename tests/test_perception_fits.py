@@ -17,7 +17,11 @@ from drake_director.perception.fit_objects import fit_object_hulls
 from drake_director.perception.fit_platform import fit_platform
 from drake_director.perception.fit_surfaces import fit_support_surfaces
 from drake_director.perception.scene_kit import (
+    CELL,
+    CELL_HEIGHT,
     SensedScene,
+    drc_stairs_course,
+    drc_terrain_course,
     random_door_scene,
     random_drill_scene,
     random_platform_scene,
@@ -114,3 +118,82 @@ def test_surfaces_and_hulls_refuse_bare_ground_and_an_empty_region():
         fit_support_surfaces(points, region=nowhere)
     with pytest.raises(FitError, match="search region"):
         fit_object_hulls(points, region=nowhere)
+
+
+TERRAIN_SEEDS = (0, 1, 2, 10)  # 10: two flat cells in one plane, a tilted one between
+
+
+def _fitted_course(course, along: float, stand: float, seed: int, noise: float = 0.005):
+    scene = course.scene(along, stand)
+    found = fit_support_surfaces(scene.sweep(LidarSettings(seed=seed, range_noise=noise)))
+    visible = [course.visible_fraction(scene, k) for k in range(len(course.tops))]
+    return found, course.match(found), visible
+
+
+@pytest.mark.parametrize("seed", TERRAIN_SEEDS)
+def test_each_cell_of_the_terrain_field_is_its_own_surface_from_the_start(seed):
+    course = drc_terrain_course(np.random.default_rng(seed))
+    found, matches, visible = _fitted_course(course, -0.7, 0.0, seed, noise=0.01 if seed == 2 else 0.005)
+    assert len(found) == len(course.tops), [m.size for m in matches]
+    assert len({m.surface for m in matches}) == len(course.tops), "two cells came out as one surface"
+    # From 0.7 m before the field the near row is in full view; a cell
+    # further on can lie partly in the shadow of a raised edge before it (up
+    # to a tenth of it in the second row, 15 % in the last), and what is
+    # fitted is what is seen.
+    assert min(visible[:3]) >= 0.95 and min(visible[3:6]) >= 0.9
+    for m, seen in zip(matches, visible):
+        assert m.tilt_deg <= 2.0, m
+        assert max(m.size) <= CELL + 0.04, m  # not bigger than the top but for blurred or bled sides
+        assert m.position_m <= (0.02 if seen >= 0.95 else 0.04), (m, seen)
+
+
+@pytest.mark.parametrize("seed", TERRAIN_SEEDS)
+def test_every_cell_of_the_terrain_field_is_fitted_from_the_middle_of_it(seed):
+    course = drc_terrain_course(np.random.default_rng(seed))
+    found, matches, _ = _fitted_course(course, 0.6, CELL_HEIGHT, seed)  # feet on the second row
+    assert len(found) == len(course.tops)
+    assert len({m.surface for m in matches}) == len(course.tops)
+    for m in matches:
+        assert m.position_m <= 0.02 and m.tilt_deg <= 2.0, m
+
+
+@pytest.mark.parametrize("seed", (0, 1))
+def test_the_stairs_treads_and_landing_are_fitted_and_the_handrail_is_not(seed):
+    course = drc_stairs_course(np.random.default_rng(seed))
+    found, matches, _ = _fitted_course(course, -0.7, 0.0, seed)
+    assert len(found) == len(course.tops), [round(s.top_height, 2) for s in found]  # no rail, no post
+    for k, m in enumerate(matches):
+        assert m.position_m <= 0.02 and m.tilt_deg <= 2.0, m
+        assert found[m.surface].top_height == pytest.approx(course.top_frame(k).translation()[2], abs=0.01)
+    landing = found[matches[-1].surface]
+    assert max(landing.size[:2]) >= course.tops[-1].dim("size")[1] - 0.03  # the whole width
+    assert min(landing.size[:2]) >= 0.9  # and nearly all its depth, seen from the foot of the stairs
+
+
+def test_tops_tilted_up_to_20_degrees_are_support_and_steeper_ones_are_not():
+    from pydrake.math import RollPitchYaw
+
+    tilted = [make_affordance("box", f"block {deg}", RigidTransform(RollPitchYaw(0.0, np.radians(deg), 0.0),
+                                                                     [1.4, y, 0.1]), size=(0.4, 0.4, 0.2))
+              for deg, y in ((15.0, -0.6), (19.0, 0.0), (30.0, 0.6))]
+    base = random_terrain_scene(np.random.default_rng(0))
+    scene = SensedScene(tilted, base.X_WS, base.camera)
+    found = fit_support_surfaces(sweep(scene))
+    assert sorted(round(s.tilt_deg) for s in found) == [15, 19]
+
+
+def test_the_running_board_beside_the_vehicle():
+    scene, X_WF = random_platform_scene(np.random.default_rng(4), vehicle=True)
+    points = sweep(scene)
+    board = scene.objects[0]
+    fit = fit_platform(points, X_WF)  # Algorithm 1 is not put off by the body and the cage
+    e = fit.X_WP.translation() - board.pose().translation()
+    assert abs(e @ board.pose().rotation().col(0)) <= 0.01
+    found = fit_support_surfaces(points)
+    height = board.dim("size")[2]
+    on_board = [s for s in found if abs(s.top_height - height) < 0.01]
+    assert len(on_board) == 1
+    # The cage's posts and bars are too narrow to stand on; the body's top
+    # is reported, at a height no step reaches.
+    assert all(min(s.size[:2]) >= 0.1 for s in found)
+    assert all(abs(s.top_height - height) < 0.01 or s.top_height > height + 0.5 for s in found)

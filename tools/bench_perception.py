@@ -11,6 +11,11 @@ JSON object as the last line:
   <fit>_median_ms, <fit>_p95_ms, <fit>_success_rate, <fit>_error_mm for
   platform, door, drill, surfaces, objects (error: the fit's main figure,
   median of the successful trials; success: within tolerance)
+  terrain_field_fit_median_ms, terrain_field_fit_max_ms, terrain_field_cells_ok
+  the support-surface fit of a DRC terrain field (12 cells) swept from 0.7 m
+  before it; ok: the fraction of cells in full view fitted within 2 cm and
+  2 degrees, each its own surface
+  stairs_fit_median_ms, stairs_levels_ok   the same for the DRC stairs
 Only in-process LCM (memq://) is used: nothing leaves the machine.
 """
 
@@ -51,6 +56,34 @@ def bench_camera(frames: int = 20) -> float:
     return 1e3 * statistics.median(times[2:])
 
 
+def bench_courses(trials: int = 5) -> dict[str, float]:
+    from drake_director.config.sensor_settings import LidarSettings
+    from drake_director.perception.fit_surfaces import fit_support_surfaces
+    from drake_director.perception.scene_kit import drc_stairs_course, drc_terrain_course
+
+    out: dict[str, float] = {}
+    for name, make in (("terrain_field", drc_terrain_course), ("stairs", drc_stairs_course)):
+        times, ok, total = [], 0, 0
+        for seed in range(trials):
+            course = make(np.random.default_rng(seed))
+            scene = course.scene(-0.7)
+            points = scene.sweep(LidarSettings(seed=seed))
+            t = time.perf_counter()
+            found = fit_support_surfaces(points)
+            times.append(1e3 * (time.perf_counter() - t))
+            matches = course.match(found)
+            distinct = len({m.surface for m in matches}) == len(matches)
+            for k, m in enumerate(matches):
+                if course.visible_fraction(scene, k) >= 0.95:
+                    total += 1
+                    ok += distinct and m.position_m <= 0.02 and m.tilt_deg <= 2.0
+        key = "terrain_field_cells_ok" if name == "terrain_field" else "stairs_levels_ok"
+        out[f"{name}_fit_median_ms"] = round(statistics.median(times), 1)
+        out[f"{name}_fit_max_ms"] = round(max(times), 1)
+        out[key] = round(ok / max(total, 1), 3)
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=40)
@@ -76,6 +109,7 @@ def main() -> None:
     result["valve_fit_error_mm"] = result.pop("valve_error_mm", None)
     result["sweep_s"] = round(1e-3 * statistics.median(sweeps), 4)
     result["camera_frame_ms"] = round(bench_camera(), 2)
+    result.update(bench_courses())
     first = ["sweep_s", "camera_frame_ms", "valve_fit_median_ms", "valve_fit_error_mm", "valve_success_rate"]
     print(json.dumps({**{k: result[k] for k in first}, **{k: v for k, v in result.items() if k not in first}}))
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import open3d as o3d
@@ -81,9 +82,11 @@ class SensedScene:
         return (float(np.clip(u, 0, self.camera.width - 1)), float(np.clip(v, 0, self.camera.height - 1)))
 
 
-def random_platform_scene(rng: np.random.Generator) -> tuple[SensedScene, RigidTransform]:
+def random_platform_scene(rng: np.random.Generator, vehicle: bool = False
+                          ) -> tuple[SensedScene, RigidTransform]:
     """A robot on a vehicle's running board facing its edge: the scene and
-    the stance frame (between the feet, on the platform)."""
+    the stance frame (between the feet, on the platform). ``vehicle`` adds
+    the body and roll cage behind the board (the same draws either way)."""
     from drake_director.core.affordances import make_affordance
 
     height = rng.uniform(0.15, 0.25)
@@ -99,7 +102,25 @@ def random_platform_scene(rng: np.random.Generator) -> tuple[SensedScene, RigidT
     head = X_WF.translation() + [0.0, 0.0, HEAD_HEIGHT]
     target = X_WF @ np.array([0.8, 0.0, -height])
     X_WS, camera = head_looking_at(head, target)
-    return SensedScene([platform], X_WS, camera), X_WF
+    objects = [platform, *(_vehicle(X_WP, size) if vehicle else [])]
+    return SensedScene(objects, X_WS, camera), X_WF
+
+
+def _vehicle(X_WP: RigidTransform, board: tuple[float, float, float]) -> list[Affordance]:
+    """A vehicle's body behind the running board (platform +x) and its roll
+    cage: posts at the board's ends, bars across the top."""
+    from drake_director.core.affordances import make_affordance
+
+    depth, width, height = board
+    post, cage = 0.05, 1.9
+    parts = [make_affordance("box", "vehicle body", X_WP @ RigidTransform([depth + 0.75, 0.0, 0.45 - height]),
+                             size=(1.5, width + 0.2, 0.9))]
+    for side in (-1, 1):
+        parts.append(make_affordance("box", f"cage post {side:+d}", X_WP @ RigidTransform(
+            [depth - post / 2, side * (width / 2 - post / 2), cage / 2 - height]), size=(post, post, cage)))
+    parts.append(make_affordance("box", "cage bar", X_WP @ RigidTransform([depth - post / 2, 0.0, cage - height]),
+                                 size=(post, width, post)))
+    return parts
 
 
 def random_terrain_scene(rng: np.random.Generator, stairs: bool = False) -> SensedScene:
@@ -200,3 +221,145 @@ def random_door_scene(rng: np.random.Generator) -> SensedScene:
                                       size=(depth, width, 0.5)))
     X_WS, camera = head_looking_at(np.array([0.0, 0.0, HEAD_HEIGHT]), door.frame_pose("handle").translation())
     return SensedScene([door, *wall_parts], X_WS, camera)
+
+
+CELL = 0.4
+"""Side [m] of a terrain cell's top (two cinder blocks side by side)."""
+CELL_HEIGHT = 0.15
+"""Height [m] of a cell top's centre above the ground (a block on its side)."""
+
+
+@dataclass
+class TopMatch:
+    """A course's top against the fitted surface nearest it."""
+
+    name: str
+    surface: int | None
+    """Index of that surface in the fit's list (None: nothing was fitted)."""
+    position_m: float
+    """Distance between the top centres."""
+    tilt_deg: float
+    """Angle between the normals."""
+    size: tuple[float, float]
+    """The fitted rectangle."""
+
+
+@dataclass
+class Course:
+    """A DRC locomotion course as affordances: the boxes whose +z face is a
+    support top (the truth the surface fit is scored against) and what else
+    stands there (handrail, vehicle)."""
+
+    tops: list[Affordance]
+    """In walking order (terrain: row by row from the near edge)."""
+    others: list[Affordance]
+    X_WC: RigidTransform
+    """Middle of the course's near edge on the ground; x along the walk, z up."""
+
+    def top_frame(self, k: int) -> RigidTransform:
+        """The centre of top ``k``, z its normal, x and y along its sides."""
+        return self.tops[k].pose() @ RigidTransform([0.0, 0.0, self.tops[k].dim("size")[2] / 2])
+
+    def visible_fraction(self, scene: SensedScene, k: int, grid: int = 7, inset: float = 0.02) -> float:
+        """How much of top ``k`` the scene's LIDAR has a clear line of sight
+        to: the fraction of a grid of points on it (``inset`` m in from its
+        sides) that the first surface along the ray from the sensor is."""
+        X_WT, size = self.top_frame(k), self.tops[k].dim("size")
+        a, b = (np.linspace(-(s / 2 - inset), s / 2 - inset, grid) for s in size[:2])
+        on = np.array([X_WT @ np.array([x, y, 0.0]) for x in a for y in b])
+        origin = scene.X_WS.translation()
+        ray = on - origin
+        distance = np.linalg.norm(ray, axis=1)
+        hit = scene.world.cast(np.broadcast_to(origin, on.shape), ray / distance[:, None], {})
+        return float(np.mean(hit > distance - 0.005))
+
+    def match(self, surfaces: list[Any]) -> list[TopMatch]:
+        """Each top against the fitted surface whose top centre is nearest
+        (``surfaces``: SupportSurface)."""
+        matches = []
+        for k, box in enumerate(self.tops):
+            X_WT = self.top_frame(k)
+            centres = [s.X_WT.translation() for s in surfaces]
+            j = int(np.argmin([np.linalg.norm(c - X_WT.translation()) for c in centres])) if centres else None
+            if j is None:
+                matches.append(TopMatch(box.name, None, math.inf, math.inf, (0.0, 0.0)))
+                continue
+            s = surfaces[j]
+            tilt = math.degrees(math.acos(min(1.0, abs(s.X_WT.rotation().col(2) @ X_WT.rotation().col(2)))))
+            matches.append(TopMatch(box.name, j, float(np.linalg.norm(centres[j] - X_WT.translation())), tilt,
+                                    (s.size[0], s.size[1])))
+        return matches
+
+    def scene(self, along: float, stand: float = 0.0, look: float = 1.2) -> SensedScene:
+        """Seen by the head of a robot standing ``along`` m past the near edge
+        (negative: before it) on the course's centre line, its feet ``stand`` m
+        above the ground, facing along x and looking ``look`` m ahead at the ground."""
+        head = self.X_WC @ np.array([along, 0.0, stand + HEAD_HEIGHT])
+        X_WS, camera = head_looking_at(head, self.X_WC @ np.array([along + look, 0.0, 0.0]))
+        return SensedScene([*self.tops, *self.others], X_WS, camera)
+
+
+def drc_terrain_course(rng: np.random.Generator, rows: int = 4, columns: int = 3) -> Course:
+    """The DRC's field of cinder-block cells, its near edge 0.65-0.75 m ahead
+    of the robot (at the origin, facing +x), turned up to 10 degrees.
+
+    Ridges and valleys: cells with (row + column) even are pitched, the sign
+    alternating by row; the others rolled, the sign alternating by column, or
+    flat. No two abutting cells share a plane (coplanar abutting tops would
+    be one surface to any sensor). Tilts 8-15 degrees (15 in half the cells
+    that tilt), top heights 0.15 +- 0.01 m, gaps 0-2 cm between cells."""
+    from drake_director.core.affordances import make_affordance
+
+    gap = rng.uniform(0.0, 0.02)
+    X_WC = RigidTransform(RollPitchYaw(0.0, 0.0, math.radians(rng.uniform(-10, 10))),
+                          [rng.uniform(0.65, 0.75), rng.uniform(-0.1, 0.1), 0.0])
+    pitch = CELL + gap
+    tops = []
+    for r in range(rows):
+        for c in range(columns):
+            tilt = math.radians(15.0 if rng.random() < 0.5 else rng.uniform(8.0, 15.0))
+            if (r + c) % 2 == 0:
+                rpy = RollPitchYaw(0.0, (-1) ** r * tilt, 0.0)
+            else:
+                rpy = RollPitchYaw((-1) ** c * tilt if rng.random() < 0.7 else 0.0, 0.0, 0.0)
+            centre = [gap / 2 + (r + 0.5) * pitch, (c - (columns - 1) / 2) * pitch,
+                      CELL_HEIGHT + rng.uniform(-0.01, 0.01)]
+            depth = 2 * CELL_HEIGHT  # the body reaches below the ground whatever the tilt
+            X_WB = X_WC @ RigidTransform(centre) @ RigidTransform(rpy, [0.0, 0.0, 0.0]) \
+                @ RigidTransform([0.0, 0.0, -depth / 2])
+            tops.append(make_affordance("box", f"cell {r + 1}.{c + 1}", X_WB, size=(CELL, CELL, depth)))
+    return Course(tops, [], X_WC)
+
+
+def drc_stairs_course(rng: np.random.Generator, steps: int = 4) -> Course:
+    """A flight of ``steps`` rises of 0.20-0.23 m (``steps`` - 1 treads of
+    0.28 m, then the landing, 1.0-1.3 m deep), 1.0-1.2 m wide, a handrail on
+    one side; its first riser 0.6-0.8 m ahead of the robot, turned up to 10
+    degrees. Each level is a box from the ground to its top."""
+    from drake_director.core.affordances import make_affordance
+
+    rise, run, width = rng.uniform(0.20, 0.23), 0.28, rng.uniform(1.0, 1.2)
+    landing = rng.uniform(1.0, 1.3)
+    X_WC = RigidTransform(RollPitchYaw(0.0, 0.0, math.radians(rng.uniform(-10, 10))),
+                          [rng.uniform(0.6, 0.8), rng.uniform(-0.1, 0.1), 0.0])
+    tops = []
+    for k in range(steps):
+        depth = run if k < steps - 1 else landing
+        height = rise * (k + 1)
+        name = f"step {k + 1}" if k < steps - 1 else "landing"
+        tops.append(make_affordance("box", name, X_WC @ RigidTransform([k * run + depth / 2, 0.0, height / 2]),
+                                    size=(depth, width, height)))
+    side = 1 if rng.random() < 0.5 else -1
+    y, post, rail_height = side * (width / 2 + 0.05), 0.05, 0.9
+    slope = math.atan2(rise, run)
+    length = math.hypot((steps - 1) * run, (steps - 1) * rise)
+    rail_start = np.array([0.0, y, rise + rail_height])
+    others = [make_affordance("box", "rail post low", X_WC @ RigidTransform([0.0, y, (rise + rail_height) / 2]),
+                              size=(post, post, rise + rail_height)),
+              make_affordance("box", "rail post high", X_WC @ RigidTransform(
+                  [(steps - 1) * run, y, (steps * rise + rail_height) / 2]), size=(post, post, steps * rise + rail_height)),
+              make_affordance("box", "rail", X_WC @ RigidTransform(RollPitchYaw(0.0, -slope, 0.0), rail_start + [
+                  (steps - 1) * run / 2, 0.0, (steps - 1) * rise / 2]), size=(length, post, post)),
+              make_affordance("box", "landing rail", X_WC @ RigidTransform(
+                  [(steps - 1) * run + landing / 2, y, steps * rise + rail_height]), size=(landing, post, post))]
+    return Course(tops, others, X_WC)
