@@ -125,6 +125,12 @@ class StepLimits:
     max_width: float = 0.45
     max_yaw: float = 0.8
     max_height_change: float = 0.25
+    max_swing_travel: float = 0.75
+    """How far [m, horizontal] a foot may swing from where it lifted off."""
+    max_climb_travel: float = 0.45
+    """How far it may swing when it also rises or drops more than
+    CLIMB_HEIGHT (measured: a 0.79 m swing up a 0.23 m stair toppled the
+    robot; 0.41 m onto a 0.2 m block and 0.28 m stair to stair hold)."""
     min_swing_height: float = 0.02
     max_swing_height: float = 0.35
     min_step_duration: float = 0.4

@@ -453,7 +453,8 @@ class Walking(Mode):
         refs.swing = {} if phase.swing is None else {phase.swing: walk.swing_target(phase, t)}
         x, xd, xdd = walk.body_references(t)
         refs.com, refs.com_velocity, refs.com_acceleration = x[:3], xd[:3], xdd[:3]
-        refs.R_pelvis = refs.R_torso = RotationMatrix.MakeZRotation(x[3])
+        refs.R_pelvis = refs.R_torso = RotationMatrix.MakeZRotation(x[3]) @ RotationMatrix.MakeYRotation(
+            walk.lean_at(t))
         if t < walk.duration:
             return None
         refs.swing = {}

@@ -33,6 +33,17 @@ so that a control tick evaluates one polynomial, not ZmpPlanner's
 exponentials and four separate trajectories."""
 
 
+CLIMB_HEIGHT = 0.05
+"""A swing that rises or drops more than this [m] climbs (StepLimits.max_climb_travel)."""
+CLIMB_SHARE = 0.2
+"""With the feet at two heights the CoM rides this share of the way from the
+lower one toward the higher above its usual height (measured: at the lower
+foot's height a 0.23 m stair folded the climbing leg until its shin struck
+the next nosing)."""
+CLIMB_LEAN = 0.25
+"""Forward pitch [rad] of the pelvis and torso on a plan that steps up: the
+CoM goes over the higher foot with the hips kept back, so the climbing
+leg's knee (and shin) stays behind the next stair's nosing."""
 SWING_LIFT = 0.15
 """The share of a step's length a swinging foot travels while it rises to
 its clearance height (and, mirrored, while it comes down to its hover)."""
@@ -80,6 +91,9 @@ class WalkingPlan:
     X_FS: dict[str, RigidTransform]
     """Sole frame in the foot link frame, per side."""
     steps: list[Footstep]
+    lean: float = 0.0
+    """Forward pitch [rad] of the pelvis and torso while the plan climbs
+    (CLIMB_LEAN), eased in over its first transfer and out over its settle."""
     body: PiecewisePolynomial = field(init=False, repr=False)
     """CoM x, y, z and heading, interpolated (see REFERENCE_SAMPLE)."""
     _X_SF: dict = field(init=False, repr=False)
@@ -105,6 +119,16 @@ class WalkingPlan:
     @property
     def duration(self) -> float:
         return self.phases[-1].end
+
+    def lean_at(self, t: float) -> float:
+        """The forward lean at t."""
+        if self.lean == 0.0:
+            return 0.0
+        first, last = self.phases[0], self.phases[-1]
+        u = min(max((t - first.start) / (first.end - first.start), 0.0), 1.0)
+        w = min(max((last.end - t) / (last.end - last.start), 0.0), 1.0)
+        u, w = u * u * (3 - 2 * u), w * w * (3 - 2 * w)
+        return self.lean * min(u, w)
 
     def phase_at(self, t: float) -> Phase:
         for phase in self.phases:
@@ -219,6 +243,12 @@ def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTrans
             raise PlanRefused(f"{name}: {lateral:.2f} m beside the stance foot is outside "
                               f"[{limits.min_width:g}, {limits.max_width:g}] (feet would cross or "
                               "split)")
+        travel = float(np.linalg.norm(step.X_WS.translation()[:2] - where[step.side].translation()[:2]))
+        climb = abs(step.X_WS.translation()[2] - where[step.side].translation()[2]) > CLIMB_HEIGHT
+        longest = limits.max_climb_travel if climb else limits.max_swing_travel
+        if travel > longest:
+            raise PlanRefused(f"{name}: the foot swings {travel:.2f} m, more than {longest:g} m"
+                              f"{' while it climbs or drops' if climb else ''}; take shorter steps")
         if abs(p[2]) > limits.max_height_change:
             raise PlanRefused(f"{name}: a {p[2]:+.2f} m height change exceeds "
                               f"{limits.max_height_change:g} m")
@@ -248,8 +278,11 @@ def plan_walking(
     # The CoM rides at `height` above the lower foot: stepping up it rises
     # while the lower foot swings up, stepping down it lowers while the
     # swinging foot reaches down, so neither leg has to over-extend.
-    def floor() -> float:
-        return min(X.translation()[2] for X in where.values())
+    def floor(after: Footstep | None = None) -> float:
+        z = [X.translation()[2] for side, X in where.items() if after is None or side != after.side]
+        if after is not None:
+            z.append(after.X_WS.translation()[2])
+        return min(z) + CLIMB_SHARE * (max(z) - min(z))
 
     t = t0
     zmp_t = [t]
@@ -270,7 +303,7 @@ def plan_walking(
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
         floor_t.append(t)
-        floor_z.append(floor())
+        floor_z.append(floor(after=step))  # up or down before the foot lifts: it reaches its foothold
         # Swing.
         p0 = where[step.side].translation()
         p1 = step.X_WS.translation()
@@ -313,8 +346,9 @@ def plan_walking(
     com_z = PiecewisePolynomial.CubicShapePreserving(
         floor_t, (np.array(floor_z) + height)[None, :], True)
     yaw = PiecewisePolynomial.CubicShapePreserving(yaw_t, np.array(yaw_v)[None, :], True)
+    climbs = any(step.X_WS.translation()[2] - soles[step.side].translation()[2] > CLIMB_HEIGHT for step in steps)
     return WalkingPlan(plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
-                       planner.get_nominal_comdd(), com_z, yaw, X_FS, steps)
+                       planner.get_nominal_comdd(), com_z, yaw, X_FS, steps, CLIMB_LEAN if climbs else 0.0)
 
 
 def plan_put_down(

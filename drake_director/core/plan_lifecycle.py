@@ -74,6 +74,8 @@ class ReasonCode(enum.Enum):
     damped (restart the controller, then replan)."""
     OUT_OF_BOUNDS = "out of bounds"
     """The robot refused a plan past its bounds (knots, steps, durations, speeds): it never moved."""
+    FOOT_OFF_SURFACE = "foot off surface"
+    """A foot landed off its planned foothold; the plan stopped there (refit, plan a recovery step)."""
     OTHER = "other"
     """A code this operator side does not know (a newer robot): read the reason."""
     REJECTED = "rejected"
@@ -93,7 +95,8 @@ _REASON_CODES = {plan_status_t.REASON_NONE: ReasonCode.NONE, plan_status_t.REASO
                  plan_status_t.REASON_FELL: ReasonCode.FELL, plan_status_t.REASON_QP_FAILED: ReasonCode.QP_FAILED,
                  plan_status_t.REASON_STALE: ReasonCode.STALE,
                  plan_status_t.REASON_CONTROLLER_LOST: ReasonCode.CONTROLLER_LOST,
-                 plan_status_t.REASON_OUT_OF_BOUNDS: ReasonCode.OUT_OF_BOUNDS}
+                 plan_status_t.REASON_OUT_OF_BOUNDS: ReasonCode.OUT_OF_BOUNDS,
+                 plan_status_t.REASON_FOOT_OFF_SURFACE: ReasonCode.FOOT_OFF_SURFACE}
 
 
 class PlanCommitRefused(RuntimeError):
@@ -155,6 +158,8 @@ class Plan:
     reason: str = ""
     reason_code: ReasonCode = ReasonCode.NONE
     """What ``reason`` says, as a code: set when the plan fails or is stopped."""
+    steps_remaining: int = 0
+    """Footsteps on surfaces planned a few at a time: steps past this plan's to the goal (0: it gets there)."""
     done: Future = field(default_factory=Future, repr=False)
 
     @property
@@ -235,7 +240,8 @@ class PlanManager:
         plan = Plan(next(self._ids), "footsteps" if is_steps else "joint_trajectory", response.summary,
                     bool(response.feasible), checks, StartState.of(start) if start is not None else None,
                     trajectory=None if is_steps else response.trajectory,
-                    footsteps=response.footsteps if is_steps else None, description=description or response.kind)
+                    footsteps=response.footsteps if is_steps else None, description=description or response.kind,
+                    steps_remaining=int(response.steps_remaining) if is_steps else 0)
         return self.add(plan)
 
     def add(self, plan: Plan) -> Plan:

@@ -25,6 +25,10 @@ from drake_director.planning.ik import IkResult, IkSolver
 from drake_director.config.typed_yaml import ConfigError, load_yaml_file
 
 
+HELD_STILL = 1e-3
+"""A joint a plan moves less than this [rad] is one it leaves where it is."""
+
+
 @dataclass
 class JointPlan:
     joint_names: list[str]
@@ -42,6 +46,18 @@ class JointPlan:
         if not bad:
             return f"feasible: {len(self.times)} knots over {self.times[-1]:.1f} s"
         return f"infeasible at knot(s) {bad}: {self.reports[bad[0]].summary()}"
+
+    def moving_only(self, still: float = HELD_STILL) -> "JointPlan":
+        """The plan of the joints it moves (more than ``still`` rad): the
+        others stay under the balance controller (measured: a posture plan
+        that named the standing legs, unchanged, while the arms folded made
+        the balance QP infeasible; the arms alone fold fine). All of them
+        when none moves."""
+        moving = np.ptp(self.positions, axis=0) > still
+        if not moving.any():
+            return self
+        names = [n for n, m in zip(self.joint_names, moving) if m]
+        return JointPlan(names, self.times, self.positions[:, moving], self.reports)
 
     def to_message(self, plan_id: int) -> joint_trajectory_t:
         msg = joint_trajectory_t()
@@ -251,7 +267,8 @@ class JointPlanner:
         """To a named posture: the targets as joint goals, the base held (and
         the feet fixed and the CoM balanced over them, for a robot on feet)."""
         result = self.ik.solve(self.ik.request(q_now, base="fixed", joint_targets=targets))
-        return self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
+        plan = self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
+        return plan.moving_only()
 
 
 def load_postures(path: str | Path, joint_names: list[str]) -> dict[str, dict[str, float]]:

@@ -68,7 +68,7 @@ from scipy.spatial import cKDTree
 
 from drake_director.config.robot_config import StepLimits
 from drake_director.control.plans import PlanRefused
-from drake_director.control.walking import Footstep, check_steps
+from drake_director.control.walking import CLIMB_HEIGHT, Footstep, check_steps
 from drake_director.robot.sole_frames import MAX_NORMAL_TILT, sole_rotation, yaw_and_normal
 
 SAFETY = (0.01, 0.03)
@@ -234,6 +234,12 @@ def _clearance(soles: np.ndarray, poly: np.ndarray) -> np.ndarray:
     return np.maximum(gap, gap2)
 
 
+TREAD_SLACK = 0.005
+"""How far [m] off a tread's middle a foot may land when the tread is about
+as deep as the sole (measured: a heel 1 cm over a nosing pitched the foot
+back off its foothold)."""
+
+
 class _Terrain:
     """The surfaces as the search sees them: where a sole may stand."""
 
@@ -259,6 +265,9 @@ class _Terrain:
         ok = np.ones(len(P), bool)
         if not len(P):
             return ok
+        # On a top its own margin keeps the sole in from its edges: the riser
+        # of the next tread need only be missed (a tread is about a sole deep).
+        clearance = self.margin if on == GROUND else min(self.margin, TREAD_SLACK)
         outlines = self._outlines(P, R)
         for j, poly in enumerate(self.footprints):
             if j == on:
@@ -266,7 +275,7 @@ class _Terrain:
             near = np.linalg.norm(P[:, :2] - self.centres[j], axis=1) < self.radii[j] + self.sole_radius + self.margin
             above = near & (self.top_z[j] > P[:, 2] + 0.01)
             if above.any():
-                ok[above] &= _clearance(outlines[above], poly) >= self.margin - 1e-9
+                ok[above] &= _clearance(outlines[above], poly) >= clearance - 1e-9
         return ok
 
     def on_top(self, k: int, yaw: float, spacing: float, at_xy: np.ndarray | None = None) -> _Candidates:
@@ -283,7 +292,14 @@ class _Terrain:
         along = (abs(c), abs(s))  # how well the sole's length lines up with T's x and y
         for axis in (0, 1):
             if top.size[axis] < self.length + 2 * self.margin and along[axis] > math.cos(math.radians(20)):
-                half[axis] = top.size[axis] / 2 + self.overhang  # a tread: heel or toe may overhang
+                # A tread: the sole centred on it, within TREAD_SLACK (a heel
+                # caught on a nosing tips the foot), overhanging both edges
+                # evenly when the tread is shorter than the sole.
+                extent = float(corners[:, axis].max() - corners[:, axis].min())  # the turned sole's
+                slack = top.size[axis] - extent
+                if slack < -2 * self.overhang:
+                    return _Candidates.empty()
+                half[axis] = extent / 2 + min(max(slack / 2, 0.0), TREAD_SLACK)
         lo, hi = -half - corners.min(0), half - corners.max(0)
         if np.any(lo > hi + 1e-12):
             return _Candidates.empty()
@@ -588,12 +604,17 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
               & (np.abs(d[:, 2]) <= limits.max_height_change - e)
               & (np.abs(_wrap(yaw - yaw[a])) <= limits.max_yaw - ey)
               & (np.abs(P[:, 2] - P[b, 2]) <= limits.max_height_change - e))
+        # How far the moving foot swings, from where it stands (check_steps' travel limits).
+        travel = np.linalg.norm(P[:, :2] - P[b, :2], axis=1)
+        climb = np.abs(P[:, 2] - P[b, 2]) > CLIMB_HEIGHT
+        ok &= travel <= np.where(climb, limits.max_climb_travel, limits.max_swing_travel) - e
         ok[:2] = False
         ok[goal_index[landed]] = False  # the moving foot does not go to the stance foot's goal
         nxt = np.flatnonzero(ok)
         if not len(nxt):
             continue
-        cost = 1.0 + 0.5 * np.abs(lateral[nxt] - width) + 0.3 * np.abs(d[nxt, 2]) + penalty[nxt]
+        cost = (1.0 + 0.5 * np.abs(lateral[nxt] - width) + 0.3 * np.abs(d[nxt, 2]) + penalty[nxt]
+                + 0.2 * travel[nxt])
         for c, step_cost in zip(nxt.tolist(), cost.tolist()):
             k2 = (moving, c, a)
             g2 = g + step_cost

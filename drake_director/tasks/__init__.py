@@ -12,16 +12,18 @@ Planning and fitting run off the task loop's thread, so nothing blocks.
 - planning: PlanReach, PlanRetract, PlanLookAt, PlanPosture, PlanFootsteps
 - turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis)
 - execution: ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
+- locomotion: CrossSurfaces (rounds of fit, plan a few steps, approve, walk)
 - robot: Gripper, StopRobot
 """
 
 from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
+from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
 from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.turning import FinishTurn, PlanTurn
 
-__all__ = ["ApprovePlan", "CommitPlan", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps",
+__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps",
            "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter",
            "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "place_fit"]

@@ -63,6 +63,7 @@ class FitAffordance(Task):
         place_fit(app, affordance, result.affordance)
         for k, other in enumerate(result.others, start=2):
             place_fit(app, f"{affordance} {k}", other)
+        _remove_stale(app, affordance, len(result.others) + 2)
         ctx.store.fits[affordance] = result
         ctx.log(f"fitted {affordance}: quality {result.quality:.3g}. {result.message}".strip())
 
@@ -82,6 +83,18 @@ async def _sensor_data(ctx: TaskContext, after: float, timeout: float, camera: b
             sensors.request_camera()
         await ctx.wait_for(lambda: sensors.latest_image() is not None, timeout, what="a head camera frame")
     return newer
+
+
+def _remove_stale(app, name: str, first: int) -> None:
+    """A refit that found fewer objects than the last one: the numbered ones
+    past its count (``name first``, ...) are gone from the scene."""
+    k = first
+    while True:
+        try:
+            app.affordances.remove(f"{name} {k}")
+        except ObjectModelError:
+            return
+        k += 1
 
 
 def place_fit(app, name: str, fitted) -> None:

@@ -21,3 +21,18 @@ postures:
     r_arm_elx: -1.0
   look_down:
     neck_ay: 0.8
+  arms_tucked:
+    # Forearms folded up, hands before the chest: clear of stair treads,
+    # handrails and block fields while walking on them (the nominal posture's
+    # hands hang 0.3 m ahead of the pelvis, into the next stair). Folded
+    # further (elbows at 3.0 and 2.3 rad) the balance QP fails near the limits;
+    # the shoulders rolled in (shx 1.4; at 1.5 the QP fails too) keep the elbows within the shoulders'
+    # width, clear of a handrail.
+    l_arm_shz: -0.3
+    l_arm_shx: -1.3
+    l_arm_ely: 2.8
+    l_arm_elx: 2.0
+    r_arm_shz: 0.3
+    r_arm_shx: 1.3
+    r_arm_ely: 2.8
+    r_arm_elx: -2.0

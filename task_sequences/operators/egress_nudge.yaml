@@ -1,0 +1,10 @@
+# The egress sequence; the running board's fit is nudged 1 cm toward its
+# edge before it is accepted, the rest approved.
+#   drake-director run egress --operator task_sequences/operators/egress_nudge.yaml --trial 1
+name: nudging operator
+default: accept
+prompts:
+  - match: "Are the fitted support surfaces"
+    nudge: {affordance: surface, xyz: [0.01, 0.0, 0.0]}
+    answer: accept
+    times: 1

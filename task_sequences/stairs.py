@@ -1,0 +1,16 @@
+"""Climb the stairs: tuck the arms, then fit the treads, approve, climb a few steps, refit, to the landing.
+
+The paper's stairs task: the treads and the landing are fitted as support
+surfaces; footsteps go onto them both feet to a tread (the sole centred on
+a tread about as deep as it is), the body leaning forward while it climbs;
+the arms are tucked in, clear of the treads above and the handrail; each
+plan is approved before the robot climbs it, and the stairs are fitted
+again from each new viewpoint until both feet stand on the landing.
+"""
+
+from drake_director.core.task_sequence import TaskSequence
+from drake_director.tasks.locomotion import crossing_sequence
+
+
+def make_sequence() -> TaskSequence:
+    return crossing_sequence("stairs", __doc__.splitlines()[0], what="treads", goal="highest")
