@@ -8,9 +8,23 @@ plan is approved before the robot climbs it, and the stairs are fitted
 again from each new viewpoint until both feet stand on the landing.
 """
 
+from typing import TYPE_CHECKING
+
 from drake_director.core.task_sequence import TaskSequence
 from drake_director.tasks.locomotion import crossing_sequence
+
+if TYPE_CHECKING:
+    from drake_director.app.headless_run import RunSupport
 
 
 def make_sequence() -> TaskSequence:
     return crossing_sequence("stairs", __doc__.splitlines()[0], what="treads", goal="highest")
+
+
+def make_run_support() -> "RunSupport":
+    """What a headless run of this sequence is scored by: the robot at the
+    course's goal and nothing but its feet touching the course, from the
+    sim's ground truth (drake_director/experiments/course_support.py)."""
+    from drake_director.experiments.course_support import course_run_support
+
+    return course_run_support("stairs")

@@ -9,9 +9,23 @@ blocks are fitted again, until a plan puts both feet on the ground
 beyond the field.
 """
 
+from typing import TYPE_CHECKING
+
 from drake_director.core.task_sequence import TaskSequence
 from drake_director.tasks.locomotion import crossing_sequence
+
+if TYPE_CHECKING:
+    from drake_director.app.headless_run import RunSupport
 
 
 def make_sequence() -> TaskSequence:
     return crossing_sequence("terrain", __doc__.splitlines()[0], what="blocks", goal="past")
+
+
+def make_run_support() -> "RunSupport":
+    """What a headless run of this sequence is scored by: the robot at the
+    course's goal and nothing but its feet touching the course, from the
+    sim's ground truth (drake_director/experiments/course_support.py)."""
+    from drake_director.experiments.course_support import course_run_support
+
+    return course_run_support("terrain")

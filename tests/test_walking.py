@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw, RotationMatrix
@@ -258,3 +260,72 @@ def test_stop_while_walking_puts_the_foot_down_and_balances(robot):
         assert frame.translation()[2] == pytest.approx(0.0, abs=0.01)
     assert robot.sim.controller.status.controller_ok
     assert pelvis_pose(robot)[0][2] > 0.8
+
+
+def tilted_block_scenario(tmp_path, pitch_deg: float, top=(0.40, 0.0, 0.15)):
+    """A 0.4 x 0.8 m block whose top (centre ``top``) is pitched ``pitch_deg``
+    about y (negative: rising away from the robot)."""
+    R = RollPitchYaw(0.0, np.radians(pitch_deg), 0.0).ToRotationMatrix()
+    centre = np.asarray(top) - R @ np.array([0.0, 0.0, 0.2])
+    (tmp_path / "tilted.sdf").write_text(f"""<?xml version="1.0"?><sdf version="1.7"><model name="tilted">
+<link name="tilted"><collision name="c"><geometry><box><size>0.4 0.8 0.4</size></box></geometry>
+<drake:proximity_properties><drake:mu_static>1.0</drake:mu_static><drake:mu_dynamic>1.0</drake:mu_dynamic>
+</drake:proximity_properties></collision><visual name="v"><geometry><box><size>0.4 0.8 0.4</size></box></geometry>
+</visual></link></model></sdf>""")
+    path = tmp_path / "tilted.scenario.yaml"
+    path.write_text(f"""include: atlas_on_ground
+name: tilted block
+description: a block with a tilted top
+base: floating
+directives:
+  - add_model:
+      name: tilted
+      file: file://{tmp_path / 'tilted.sdf'}
+  - add_weld:
+      parent: world
+      child: tilted::tilted
+      X_PC:
+        translation: [{centre[0]}, {centre[1]}, {centre[2]}]
+        rotation: !Rpy {{ deg: [0.0, {pitch_deg}, 0.0] }}
+""")
+    return str(path), R.col(2)
+
+
+def test_steps_onto_a_block_tilted_fifteen_degrees_with_the_soles_on_its_face(tmp_path):
+    scenario, normal = tilted_block_scenario(tmp_path, -15.0)
+    run = InProcessSystem.sim_only(scenario=scenario, base="floating")
+    run.advance(0.5)
+    soles = sole_poses(run)
+    yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
+    up = [("left", [0.40, yl, 0.15], 0.0, normal), ("right", [0.40, yr, 0.15], 0.0, normal)]
+    status = walk(run, footstep_message(3, up, swing_height=0.12, step_duration=1.0, transfer=0.8), 15.0)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    for X in sole_poses(run).values():
+        assert X.translation()[2] == pytest.approx(0.15, abs=0.01)
+        tilt = np.degrees(np.arccos(np.clip(X.rotation().col(2) @ normal, -1.0, 1.0)))
+        assert tilt < 2.0  # flat on the tilted face
+    assert pelvis_pose(run)[0][2] > 0.95
+    assert run.sim.controller.status.controller_ok
+
+
+def test_a_foot_that_lands_off_its_foothold_stops_the_plan_with_the_reason(tmp_path):
+    """The plan was made for a 0.10 m block (a bad fit); the block is 0.15 m:
+    the foot comes down on it 5 cm above its foothold, the plan stops there
+    and says so, and the robot stands on its feet where they are."""
+    run = InProcessSystem.sim_only(scenario=block_scenario(tmp_path, 0.15), base="floating")
+    run.advance(0.5)
+    soles = sole_poses(run)
+    yl, yr = soles["left"].translation()[1], soles["right"].translation()[1]
+    up = [("left", [0.41, yl, 0.10], 0.0), ("right", [0.41, yr, 0.10], 0.0)]
+    status = walk(run, footstep_message(5, up, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
+    assert status.status == plan_status_t.FAILED
+    assert status.reason_code == plan_status_t.REASON_FOOT_OFF_SURFACE
+    miss = float(re.search(r"step 0 \(left foot\) landed ([0-9.]+) m from its planned foothold", status.reason)[1])
+    assert miss == pytest.approx(0.05, abs=0.005)
+    assert "refit the surfaces and plan a recovery step" in status.reason
+    run.advance(2.0)
+    after = sole_poses(run)
+    assert after["left"].translation()[2] == pytest.approx(0.15, abs=0.01)  # on the block, as it is
+    assert after["right"].translation()[2] == pytest.approx(0.0, abs=0.01)  # the next step never lifted
+    assert run.sim.controller.status.controller_ok
+    assert pelvis_pose(run)[0][2] > 0.8

@@ -33,6 +33,8 @@ class PlatformFit:
     inliers: int
     candidates: int
     rms: float
+    height: float | None = None
+    """The top's height [m] above the ground in front of the edge (None: no ground in the sweep)."""
 
 
 MIN_INLIERS = 8
@@ -48,7 +50,7 @@ def fit_platform(points: np.ndarray, X_WF: RigidTransform, *, crop=(1.0, 1.0, 0.
     # removal is cheaper on it); then the ground goes, then the crop itself.
     p_F = (points - X_WF.translation()) @ X_WF.rotation().matrix()
     column = (np.abs(p_F[:, 0]) <= half[0]) & (np.abs(p_F[:, 1]) <= half[1]) & (p_F[:, 2] <= half[2])
-    p_F = _remove_ground(p_F[column])
+    p_F, ground = _remove_ground(p_F[column])
     p_F = p_F[np.abs(p_F[:, 2]) <= half[2]]
     if len(p_F) < 20:
         raise FitError(f"only {len(p_F)} points on the platform within {crop[0]:.1f} m of the stance; "
@@ -85,28 +87,30 @@ def fit_platform(points: np.ndarray, X_WF: RigidTransform, *, crop=(1.0, 1.0, 0.
     along = (edge[inlier] - point) @ direction
     mid = point + 0.5 * (along.min() + along.max()) * direction
     surface = float(np.median(p_F[:, 2]))  # the platform plane, in the stance frame
-    y_F = np.array([direction[0], direction[1], 0.0])
-    x_F = np.array([-y_F[1], y_F[0], 0.0])   # across the edge...
+    x_F = np.array([-direction[1], direction[0], 0.0])  # across the edge...
     if x_F[0] > 0:
-        x_F = -x_F                            # ...pointing back into the platform
-    z_F = np.cross(x_F, y_F)
+        x_F = -x_F                                       # ...pointing back into the platform
+    z_F = np.array([0.0, 0.0, 1.0])
+    y_F = np.cross(z_F, x_F)                             # z up (x along the edge would turn it down)
     R_FP = RotationMatrix(np.column_stack([x_F, y_F, z_F]))
     X_WP = X_WF @ RigidTransform(R_FP, [mid[0], mid[1], surface])
+    height = None if ground is None else float(surface - (-(ground[3] + ground[:2] @ mid) / ground[2]))
     normal = np.array([-direction[1], direction[0]])
     rms = float(np.sqrt(np.mean(((edge[inlier] - point) @ normal) ** 2)))
-    return PlatformFit(X_WP, float(along.max() - along.min()), int(inlier.sum()), len(edge), rms)
+    return PlatformFit(X_WP, float(along.max() - along.min()), int(inlier.sum()), len(edge), rms, height)
 
 
-def _remove_ground(p_F: np.ndarray) -> np.ndarray:
+def _remove_ground(p_F: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """Drops the points on the ground plane below the platform (a plane fitted
-    to what lies well below the stance, stance frame), keeping the rest."""
+    to what lies well below the stance, stance frame), keeping the rest; and
+    that plane (a, b, c, d: a x + b y + c z + d = 0), None when too little is seen."""
     points = p_F
     below = points[points[:, 2] < -0.1]
     if len(below) < 100:
-        return points
+        return points, None
     plane, _ = dominant_plane(below, 0.02)
     distance = np.abs(points @ plane[:3] + plane[3])
-    return points[distance > 0.03]
+    return points[distance > 0.03], np.asarray(plane, dtype=float)
 
 
 def _ransac_line(points: np.ndarray, tolerance: float, seed: int, iterations: int = 200):

@@ -88,6 +88,9 @@ def platform(app, hints: dict[str, Any]) -> FitResult:
         stance = ik.stance_frame(ik.q_from_state(state))
     fit = app.compute(fit_platform, _cloud(app, hints), stance)
     board = make_affordance("platform", "platform", fit.X_WP)
+    if fit.height is not None and fit.height > 0.02:  # the ground was seen: the board's height is measured
+        sx, sy, _ = board.dim("size")
+        board = make_affordance("platform", "platform", fit.X_WP, size=(sx, sy, fit.height))
     return FitResult(board, float(fit.inliers), float(MIN_INLIERS),
                      f"edge {fit.edge_length:.2f} m seen, {fit.inliers} of {fit.candidates} edge points on it, "
                      f"RMS {fit.rms * 1e3:.1f} mm", {"fit": fit})

@@ -3,11 +3,11 @@
 postures:
   nominal:
     l_arm_shz: -0.3
-    l_arm_shx: -1.3
+    l_arm_shx: -1.4
     l_arm_ely: 1.85
     l_arm_elx: 0.5
     r_arm_shz: 0.3
-    r_arm_shx: 1.3
+    r_arm_shx: 1.4
     r_arm_ely: 1.85
     r_arm_elx: -0.5
   hands_ready:
@@ -24,15 +24,15 @@ postures:
   arms_tucked:
     # Forearms folded up, hands before the chest: clear of stair treads,
     # handrails and block fields while walking on them (the nominal posture's
-    # hands hang 0.3 m ahead of the pelvis, into the next stair). Folded
-    # further (elbows at 3.0 and 2.3 rad) the balance QP fails near the limits;
-    # the shoulders rolled in (shx 1.4; at 1.5 the QP fails too) keep the elbows within the shoulders'
-    # width, clear of a handrail.
+    # hands hang 0.3 m ahead of the pelvis, into the next stair). The
+    # shoulders rolled in (shx 1.4) keep the elbows within the shoulders'
+    # width, clear of a handrail; every joint stays 0.15 rad or more inside
+    # its limits (the balance QP bounds joints nearer than that).
     l_arm_shz: -0.3
-    l_arm_shx: -1.3
+    l_arm_shx: -1.4
     l_arm_ely: 2.8
     l_arm_elx: 2.0
     r_arm_shz: 0.3
-    r_arm_shx: 1.3
+    r_arm_shx: 1.4
     r_arm_ely: 2.8
     r_arm_elx: -2.0
