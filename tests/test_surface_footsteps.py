@@ -23,7 +23,7 @@ from drake_director.planning.footsteps import footstep_message
 from drake_director.planning.ik import IkSolver
 from drake_director.planning.service import PlannerService
 from drake_director.planning.surface_footsteps import (
-    SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
+    TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
 from drake_director.config.robot_config import load_robot_config
 from ik_helpers import standing_state
 from surface_courses import Course, placed_at, soles_at, stair_flight, terrain_field
@@ -94,9 +94,9 @@ def assert_footholds_on_surfaces(steps, course: Course, sole: np.ndarray) -> Non
             if top.size[axis] < length + 2 * MARGIN:
                 limit = top.size[axis] / 2 + OVERHANG  # a tread
             assert np.all(np.abs(local[:, axis]) <= limit + TOL), f"step {k} leaves top {j} along axis {axis}"
-        for i, other in enumerate(course.tops):  # never under a higher top (the next riser)
+        for i, other in enumerate(course.tops):  # never under a higher top (the next riser), missed by TREAD_SLACK
             if i != j and other.corners()[:, 2].max() > step.X_WS.translation()[2] + 0.01:
-                assert _distance(corners[:, :2], other.corners()[:, :2]) >= MARGIN - TOL
+                assert _distance(corners[:, :2], other.corners()[:, :2]) >= min(MARGIN, TREAD_SLACK) - TOL
 
 
 def assert_walkable(steps, soles, course: Course) -> None:

@@ -47,13 +47,13 @@ class JointPlan:
             return f"feasible: {len(self.times)} knots over {self.times[-1]:.1f} s"
         return f"infeasible at knot(s) {bad}: {self.reports[bad[0]].summary()}"
 
-    def moving_only(self, still: float = HELD_STILL) -> "JointPlan":
-        """The plan of the joints it moves (more than ``still`` rad): the
-        others stay under the balance controller (measured: a posture plan
-        that named the standing legs, unchanged, while the arms folded made
-        the balance QP infeasible; the arms alone fold fine). All of them
-        when none moves."""
-        moving = np.ptp(self.positions, axis=0) > still
+    def moving_only(self, still: float = HELD_STILL, keep=()) -> "JointPlan":
+        """The plan of the joints it moves (more than ``still`` rad) and of
+        those in ``keep`` (a posture's own): the others stay under the balance
+        controller (measured: a posture plan that named the standing legs,
+        unchanged, while the arms folded made the balance QP infeasible; the
+        arms alone fold fine). All of them when none moves."""
+        moving = (np.ptp(self.positions, axis=0) > still) | np.isin(self.joint_names, list(keep))
         if not moving.any():
             return self
         names = [n for n, m in zip(self.joint_names, moving) if m]
@@ -268,7 +268,7 @@ class JointPlanner:
         the feet fixed and the CoM balanced over them, for a robot on feet)."""
         result = self.ik.solve(self.ik.request(q_now, base="fixed", joint_targets=targets))
         plan = self._plan(np.array(q_now, dtype=float), [result.q], [result], speed_fraction, min_segment)
-        return plan.moving_only()
+        return plan.moving_only(keep=targets)
 
 
 def load_postures(path: str | Path, joint_names: list[str]) -> dict[str, dict[str, float]]:

@@ -1,0 +1,69 @@
+"""One randomized trial of a locomotion course (terrain, stairs, egress),
+run headless with the approving operator and scored from the sim's ground
+truth (course_support.CourseWatch): the task experiment's trial
+(tools/task_experiment.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from drake_director.app.headless_run import HeadlessRun
+from drake_director.app.operator_script import OperatorScript, load_operator_script
+from drake_director.config.paths import TASK_SEQUENCES_DIR
+from drake_director.config.scenario import load_scenario
+from drake_director.experiments.course_support import CourseWatch
+from drake_director.experiments.courses import COURSES, CourseName
+
+SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0}
+"""Robot seconds a trial may take before it counts as not done."""
+
+
+@dataclass
+class CourseTrialResult:
+    task: str
+    seed: int
+    success: bool
+    state: str
+    """The queue's last state: finished, paused (a failure nobody resumed) or running (out of time)."""
+    message: str
+    reasons: list[str]
+    """Why the robot is not at the goal, standing and touching with its feet only (empty on success)."""
+    sim_time: float
+    operator_actions: int
+    operator_time: float
+    wall_time: float
+    events: list[str] = field(default_factory=list)
+
+
+def operator_file(task: CourseName, kind: str = "approve") -> Path:
+    """A course's shipped operator file (task_sequences/operators/TASK_KIND.yaml)."""
+    return TASK_SEQUENCES_DIR / "operators" / f"{task}_{kind}.yaml"
+
+
+def run_course_trial(task: CourseName, seed: int, *, script: OperatorScript | None = None,
+                     out_dir: str | Path | None = None) -> CourseTrialResult:
+    """Trial ``seed`` of ``task``'s course with its sequence (task_sequences/TASK.py)."""
+    if task not in COURSES:
+        raise ValueError(f"no course '{task}'; courses are {', '.join(COURSES)}")
+    script = script or load_operator_script(operator_file(task))
+    watch = CourseWatch(task)
+    run = HeadlessRun(load_scenario(task, trial=seed), script, support=watch.support(), out_dir=out_dir,
+                      log=out_dir is not None, hold_for_operator=False)
+    try:
+        result = run.run(task, sim_limit=SIM_LIMIT[task])
+        outcome = watch.outcome(run)
+    finally:
+        run.close()
+    events = [f"{e.time:7.2f} {e.path}: {e.message}" for e in result.events
+              if e.kind == "log" or (e.kind == "task_ended" and e.message.startswith("failed"))]
+    success = outcome.success and result.state == "finished"
+    reasons = list(outcome.reasons)
+    if result.state != "finished":
+        reasons.insert(0, f"the sequence {result.state}: {result.message}")
+    return CourseTrialResult(task, seed, success, result.state, result.message, reasons, result.sim_time,
+                             result.action_count, result.operator_time, result.wall_time, events)
+
+
+__all__ = ["CourseTrialResult", "SIM_LIMIT", "operator_file", "run_course_trial"]

@@ -1,0 +1,121 @@
+"""The locomotion tasks' experiment: N randomized trials of a course's sequence.
+
+    python tools/task_experiment.py TASK [TASK ...] [--trials 10] [--jobs 2]
+
+TASK is terrain, stairs or egress (several may be given). Trial k runs the
+course's scenario of seed k (drake_director/experiments/courses.py) with the
+task's sequence headless and the approving operator
+(task_sequences/operators/TASK_approve.yaml), every trial in a process of
+its own, ``--jobs`` at a time. Success is measured from the sim's ground
+truth (experiments/course_truth.course_outcome): terrain, the pelvis past the
+field's far edge and both feet on the ground beyond it; stairs, both feet on
+the landing; egress, both feet on the ground clear of the vehicle; in every
+case standing, and nothing but the feet touching the course all run long.
+Prints per task the success rate, the median robot time and operator
+actions and why each failure failed; writes docs/TASK_experiment.json and a
+figure (docs/task_experiment.png); prints one JSON object as its last line
+(TASK_success_rate, TASK_sim_time_s, TASK_operator_actions).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+TASKS = ("terrain", "stairs", "egress")
+
+
+def _one(task: str, seed: int) -> None:
+    from drake_director.experiments.course_experiment import run_course_trial
+
+    print(json.dumps(asdict(run_course_trial(task, seed))))
+
+
+def _spawn(task: str, seed: int, timeout: float) -> dict:
+    cmd = [sys.executable, __file__, "--one", task, str(seed)]
+    started = time.monotonic()
+    failed = {"task": task, "seed": seed, "success": False, "sim_time": None, "operator_actions": None,
+              "operator_time": None, "events": []}
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {**failed, "state": "timeout", "message": f"no result within {timeout:.0f} s wall",
+                "reasons": [f"no result within {timeout:.0f} s wall"], "wall_time": time.monotonic() - started}
+    lines = [line for line in out.stdout.splitlines() if line.startswith("{")]
+    if out.returncode != 0 or not lines:
+        tail = " | ".join((out.stderr or out.stdout).strip().splitlines()[-3:])
+        return {**failed, "state": "crashed", "message": tail, "reasons": [tail], "wall_time": time.monotonic() - started}
+    return json.loads(lines[-1])
+
+
+def _median(values):
+    values = sorted(v for v in values if v is not None)
+    if not values:
+        return None
+    mid = len(values) // 2
+    return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("tasks", nargs="+", choices=TASKS, metavar="TASK", help="terrain, stairs or egress")
+    parser.add_argument("--trials", type=int, default=10, help="trials per task (seeds 1..N)")
+    parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
+    parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
+    parser.add_argument("--out", default=str(ROOT / "docs"), help="where the figure and per-trial JSON go")
+    parser.add_argument("--one", nargs=2, metavar=("TASK", "SEED"), help=argparse.SUPPRESS)
+    if "--one" in sys.argv:
+        i = sys.argv.index("--one")
+        _one(sys.argv[i + 1], int(sys.argv[i + 2]))
+        return 0
+    args = parser.parse_args()
+    if args.trials < 1:
+        parser.error("--trials must be >= 1")
+    started = time.monotonic()
+    jobs = [(task, seed) for task in args.tasks for seed in range(1, args.trials + 1)]
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        results = list(pool.map(lambda job: _spawn(job[0], job[1], args.timeout), jobs))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    summary, rows = {}, []
+    print(f"task experiment: {args.trials} randomized trials per task, approving operator; "
+          f"{time.monotonic() - started:.0f} s wall")
+    print(f"{'task':<9}{'success':>9}{'robot s':>9}{'actions':>9}")
+    for task in args.tasks:
+        mine = [r for r in results if r["task"] == task]
+        done = [r for r in mine if r["sim_time"] is not None]
+        rate = sum(bool(r["success"]) for r in mine) / len(mine)
+        robot = _median([r["sim_time"] for r in done])
+        actions = _median([r["operator_actions"] for r in done])
+        print(f"{task:<9}{rate:>9.0%}{robot or 0:>9.1f}{actions or 0:>9.0f}")
+        for r in mine:
+            if not r["success"]:
+                print(f"      trial {r['seed']} failed ({r['state']}): {'; '.join(r['reasons'])[:300]}")
+        summary[f"{task}_success_rate"] = rate
+        summary[f"{task}_sim_time_s"] = robot
+        summary[f"{task}_operator_actions"] = actions
+        (out / f"{task}_experiment.json").write_text(json.dumps({"trials": mine, "summary": {
+            k: v for k, v in summary.items() if k.startswith(task)}}, indent=1))
+        rows.append({"feature_set": task, "label": task, "robot_times": [r["sim_time"] for r in done],
+                     "operator_times": [r["operator_time"] for r in done],
+                     "successes": [bool(r["success"]) for r in done]})
+    from drake_director.ui.timing_plot import plot_feature_sets
+
+    plot = plot_feature_sets(rows, out / "task_experiment.png",
+                             f"locomotion tasks, {args.trials} randomized trials each (simulated robot, modelled "
+                             "operator)")
+    print(f"figure: {plot}")
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
