@@ -127,10 +127,15 @@ class StepLimits:
     max_height_change: float = 0.25
     max_swing_travel: float = 0.75
     """How far [m, horizontal] a foot may swing from where it lifted off."""
-    max_climb_travel: float = 0.45
-    """How far it may swing when it also rises or drops more than
-    CLIMB_HEIGHT (measured: a 0.79 m swing up a 0.23 m stair toppled the
-    robot; 0.41 m onto a 0.2 m block and 0.28 m stair to stair hold)."""
+    max_climb_travel: float = 0.4
+    """How far it may swing when it also rises more than CLIMB_HEIGHT
+    (measured: a 0.79 m swing up a 0.23 m stair toppled the robot, and one of
+    0.44 m from the last tread onto a landing; 0.28-0.4 m stair to stair and
+    0.41 m onto a 0.2 m block hold)."""
+    max_drop_travel: float = 0.45
+    """How far it may swing when it drops more than CLIMB_HEIGHT (off a
+    running board 0.42 m held; a short step down with the CoM left behind
+    did not)."""
     min_swing_height: float = 0.02
     max_swing_height: float = 0.35
     min_step_duration: float = 0.4

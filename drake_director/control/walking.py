@@ -34,7 +34,7 @@ exponentials and four separate trajectories."""
 
 
 CLIMB_HEIGHT = 0.05
-"""A swing that rises or drops more than this [m] climbs (StepLimits.max_climb_travel)."""
+"""A swing that rises (drops) more than this [m] climbs (StepLimits.max_climb_travel, max_drop_travel)."""
 CLIMB_SHARE = 0.2
 """With the feet at two heights the CoM rides this share of the way from the
 lower one toward the higher above its usual height (measured: at the lower
@@ -244,11 +244,13 @@ def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTrans
                               f"[{limits.min_width:g}, {limits.max_width:g}] (feet would cross or "
                               "split)")
         travel = float(np.linalg.norm(step.X_WS.translation()[:2] - where[step.side].translation()[:2]))
-        climb = abs(step.X_WS.translation()[2] - where[step.side].translation()[2]) > CLIMB_HEIGHT
-        longest = limits.max_climb_travel if climb else limits.max_swing_travel
+        rise = step.X_WS.translation()[2] - where[step.side].translation()[2]
+        longest, how = ((limits.max_climb_travel, " while it climbs") if rise > CLIMB_HEIGHT else
+                        (limits.max_drop_travel, " while it drops") if rise < -CLIMB_HEIGHT else
+                        (limits.max_swing_travel, ""))
         if travel > longest:
-            raise PlanRefused(f"{name}: the foot swings {travel:.2f} m, more than {longest:g} m"
-                              f"{' while it climbs or drops' if climb else ''}; take shorter steps")
+            raise PlanRefused(f"{name}: the foot swings {travel:.2f} m, more than {longest:g} m{how}; take "
+                              "shorter steps")
         if abs(p[2]) > limits.max_height_change:
             raise PlanRefused(f"{name}: a {p[2]:+.2f} m height change exceeds "
                               f"{limits.max_height_change:g} m")

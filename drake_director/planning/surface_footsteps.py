@@ -272,10 +272,14 @@ class _Terrain:
         for j, poly in enumerate(self.footprints):
             if j == on:
                 continue
-            near = np.linalg.norm(P[:, :2] - self.centres[j], axis=1) < self.radii[j] + self.sole_radius + self.margin
+            # A tilted block's sides are square to its top: below it they lean
+            # out past its top's outline by the drop times the tilt's tangent.
+            lean = np.maximum(self.top_z[j] - P[:, 2], 0.0) * math.tan(self.tops[j].tilt)
+            near = (np.linalg.norm(P[:, :2] - self.centres[j], axis=1)
+                    < self.radii[j] + self.sole_radius + self.margin + lean)
             above = near & (self.top_z[j] > P[:, 2] + 0.01)
             if above.any():
-                ok[above] &= _clearance(outlines[above], poly) >= clearance - 1e-9
+                ok[above] &= _clearance(outlines[above], poly) >= clearance + lean[above] - 1e-9
         return ok
 
     def on_top(self, k: int, yaw: float, spacing: float, at_xy: np.ndarray | None = None) -> _Candidates:
@@ -606,8 +610,10 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
               & (np.abs(P[:, 2] - P[b, 2]) <= limits.max_height_change - e))
         # How far the moving foot swings, from where it stands (check_steps' travel limits).
         travel = np.linalg.norm(P[:, :2] - P[b, :2], axis=1)
-        climb = np.abs(P[:, 2] - P[b, 2]) > CLIMB_HEIGHT
-        ok &= travel <= np.where(climb, limits.max_climb_travel, limits.max_swing_travel) - e
+        rise = P[:, 2] - P[b, 2]
+        longest = np.where(rise > CLIMB_HEIGHT, limits.max_climb_travel,
+                           np.where(rise < -CLIMB_HEIGHT, limits.max_drop_travel, limits.max_swing_travel))
+        ok &= travel <= longest - e
         ok[:2] = False
         ok[goal_index[landed]] = False  # the moving foot does not go to the stance foot's goal
         nxt = np.flatnonzero(ok)

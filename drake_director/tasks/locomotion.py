@@ -172,8 +172,13 @@ class CrossSurfaces(Task):
             return edge + beyond * heading, yaw
         centres = np.array([t.X_WT.translation()[:2] for t in tops])
         if goal == "highest":
+            # Facing along the landing's side nearest the way up: square to
+            # the risers below it, so neither toe nor shin meets one first.
             top = max(tops, key=lambda t: t.X_WT.translation()[2])
-            return np.asarray(top.X_WT.translation()[:2]), yaw
+            R = top.X_WT.rotation().matrix()
+            axes = [sign * R[:2, k] / np.linalg.norm(R[:2, k]) for k in (0, 1) for sign in (1.0, -1.0)]
+            square = max(axes, key=lambda a: float(a @ heading))
+            return np.asarray(top.X_WT.translation()[:2]), math.atan2(square[1], square[0])
         corners = np.vstack([t.corners()[:, :2] for t in tops])
         far = float(np.max(corners @ heading))
         lateral = np.array([-heading[1], heading[0]])

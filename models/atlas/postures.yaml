@@ -26,13 +26,15 @@ postures:
     # handrails and block fields while walking on them (the nominal posture's
     # hands hang 0.3 m ahead of the pelvis, into the next stair). The
     # shoulders rolled in (shx 1.4) keep the elbows within the shoulders'
-    # width, clear of a handrail; every joint stays 0.15 rad or more inside
-    # its limits (the balance QP bounds joints nearer than that).
+    # width, clear of a handrail. Folded further (elbows 2.8 and 2.0 rad) a
+    # forearm presses on the chest: the arm never reaches its posture, its
+    # integral action winds up and the robot, standing, rises and falls
+    # within seconds (measured); at these angles it stands indefinitely.
     l_arm_shz: -0.3
     l_arm_shx: -1.4
-    l_arm_ely: 2.8
-    l_arm_elx: 2.0
+    l_arm_ely: 2.6
+    l_arm_elx: 1.9
     r_arm_shz: 0.3
     r_arm_shx: 1.4
-    r_arm_ely: 2.8
-    r_arm_elx: -2.0
+    r_arm_ely: 2.6
+    r_arm_elx: -1.9

@@ -1,0 +1,34 @@
+"""The locomotion sequences run headless as their operator would run them,
+scored from the sim's ground truth (experiments/course_support.py)."""
+
+from __future__ import annotations
+
+from drake_director.app.headless_run import HeadlessRun
+from drake_director.app.operator_script import load_operator_script
+from drake_director.config.scenario import load_scenario
+from drake_director.experiments.course_experiment import operator_file
+from drake_director.experiments.course_support import CourseWatch
+
+
+def test_egress_steps_off_the_running_board_and_walks_clear_of_the_vehicle(tmp_path):
+    """Trial 1: the board 0.21 m high; the operator approves the fit and the
+    plan. The robot ends standing on the ground clear of the vehicle, nothing
+    but its feet having touched anything on the way."""
+    watch = CourseWatch("egress")
+    run = HeadlessRun(load_scenario("egress", trial=1), load_operator_script(operator_file("egress")),
+                      support=watch.support(), out_dir=tmp_path, hold_for_operator=False)
+    try:
+        result = run.run("egress", sim_limit=120.0)
+        outcome = watch.outcome(run)
+        board = run.system.app.affordances.get("surface")
+    finally:
+        run.close()
+    assert result.state == "finished", result.message
+    assert outcome.success, outcome.reasons
+    assert watch.touched == set()
+    assert result.change(run.support.gauges[0]) == 1.0  # "at goal": 0 at the start, 1 at the end
+    # The board's fit: its edge and its height, measured (not the affordance's default 0.2 m).
+    assert board.type_name == "platform"
+    assert abs(board.dim("size")[2] - 0.211) < 0.02
+    # The operator approved the posture, the fit and one plan: three answers.
+    assert result.actions["answer"] == 3
