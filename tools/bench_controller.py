@@ -6,6 +6,8 @@ Runs, in rounds of one of each (medians reported, with the spread as noise):
 - standing: 10 s under the whole-body QP controller;
 - reach: a 2 s left-arm joint-space plan and 1 s of settling;
 - walking: 6 steps, 1.5 m forward;
+- climbing: the stairs course's nominal flight, arms tucked, the surface
+  planner's footsteps onto its true treads, timed over 8 s of climbing;
 and times the QP solve alone (p50/p95 over the standing runs: nearly every
 tick the equality-constrained minimizer answers, see qp_solvers.py; the
 share it answered is reported), and every backend by itself, on 2 s of
@@ -110,6 +112,37 @@ def walking() -> float:
     return rtf
 
 
+def climbing() -> float:
+    from drake_director.experiments.course_truth import course_truth
+    from drake_director.planning.footsteps import footstep_message as plan_message
+    from drake_director.planning.joint_plans import load_postures
+    from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfaces, sole_points_in_sole_frames
+
+    run = InProcessSystem.sim_only(scenario="stairs", base="floating", record_states=False)
+    run.advance(0.5)
+    plant, context, robot = run.sim.plant, run.plant_context(), run.sim.robot
+    tuck = load_postures(robot.postures_path(), robot.joint_names)["arms_tucked"]
+    names = list(tuck)
+    run.send_plan(1, names, [0.0, 1.5], [[plant.GetJointByName(n).get_angle(context) for n in names],
+                                         [tuck[n] for n in names]])
+    run.advance(2.0)
+    truth = course_truth(plant, context, "stairs")
+    tops = [SupportTop(t.X_WT, tuple(t.size)) for t in truth]
+    landing = truth[-1].X_WT
+    x = landing.rotation().col(0)
+    steps, _ = plan_on_surfaces(sole_poses(run), tops, landing.translation()[:2], float(np.arctan2(x[1], x[0])),
+                                robot.balance.steps, sole_points_in_sole_frames(plant, context, robot.feet),
+                                ground_z=0.0, max_steps=10)
+    run.publish_plan(plan_message(2, steps))
+    run.advance(0.05)
+    rtf = timed_advance(run.simulator, 8.0)
+    status = run.messages.plan_status.last
+    if status.plan_id != 2 or status.status not in (plan_status_t.EXECUTING, plan_status_t.SUCCEEDED):
+        raise SystemExit(f"bench_controller: the climb did not go on: {status.reason}")
+    run.sim.controller.close()
+    return rtf
+
+
 def median_and_noise(values: list[float]) -> tuple[float, float]:
     m = statistics.median(values)
     return m, (max(values) - min(values)) / m
@@ -121,6 +154,7 @@ def main() -> int:
     # mix of fast and slow moments, and the standing-to-plant ratio is taken
     # per round (paired) before its median.
     plant, stand, reach_runs, walk_runs, solve, tick, shares, startup = [], [], [], [], [], [], [], []
+    climb_runs = []
     for _ in range(RUNS):
         plant.append(plant_alone())
         rtf, s, t, share, start_s = standing()
@@ -131,6 +165,7 @@ def main() -> int:
         shares.append(share)
         reach_runs.append(reach())
         walk_runs.append(walking())
+        climb_runs.append(climbing())
     solve = np.concatenate(solve)
     tick = np.concatenate(tick)
     backends = {}
@@ -140,7 +175,7 @@ def main() -> int:
     out = {}
     noise = {}
     for key, values in (("plant_alone_rtf", plant), ("standing_rtf", stand), ("reach_rtf", reach_runs),
-                        ("walking_rtf", walk_runs)):
+                        ("walking_rtf", walk_runs), ("stairs_rtf", climb_runs)):
         m, n = median_and_noise(values)
         out[key] = round(m, 3)
         noise[key] = round(100 * n, 1)
@@ -155,7 +190,7 @@ def main() -> int:
     out["noise_pct"] = noise
     out["control_period_s"] = 0.002
     print(f"standing {out['standing_rtf']}x (plant alone {out['plant_alone_rtf']}x), "
-          f"reach {out['reach_rtf']}x, walking {out['walking_rtf']}x, "
+          f"reach {out['reach_rtf']}x, walking {out['walking_rtf']}x, climbing {out['stairs_rtf']}x, "
           f"QP solve p50 {out['qp_solve_p50_ms']} ms")
     print(json.dumps(out))
     return 0
