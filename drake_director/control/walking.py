@@ -305,7 +305,12 @@ def plan_walking(
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
         floor_t.append(t)
-        floor_z.append(floor(after=step))  # up or down before the foot lifts: it reaches its foothold
+        # Stepping up, the CoM rises before the foot lifts, so the leg that
+        # climbs is not folded under the body; stepping down it lowers during
+        # the swing (lowered before, the stance leg folds: measured, a 0.24 m
+        # board's step-off crouched the robot until it fell).
+        up = step.X_WS.translation()[2] > where[step.side].translation()[2]
+        floor_z.append(floor(after=step) if up else floor())
         # Swing.
         p0 = where[step.side].translation()
         p1 = step.X_WS.translation()
