@@ -5,7 +5,8 @@
 TASK is terrain, stairs or egress (several may be given). Trial k runs the
 course's scenario of seed k (drake_director/experiments/courses.py) with the
 task's sequence headless and the approving operator
-(task_sequences/operators/TASK_approve.yaml), every trial in a process of
+(task_sequences/operators/TASK_approve.yaml; ``--operator nudge``: the one that
+nudges a fit and resumes after a foot landed off its foothold), every trial in a process of
 its own, ``--jobs`` at a time. Success is measured from the sim's ground
 truth (experiments/course_truth.course_outcome): terrain, the pelvis past the
 field's far edge and both feet on the ground beyond it; stairs, both feet on
@@ -33,14 +34,16 @@ sys.path.insert(0, str(ROOT))
 TASKS = ("terrain", "stairs", "egress")
 
 
-def _one(task: str, seed: int) -> None:
-    from drake_director.experiments.course_experiment import run_course_trial
+def _one(task: str, seed: int, operator: str) -> None:
+    from drake_director.app.operator_script import load_operator_script
+    from drake_director.experiments.course_experiment import operator_file, run_course_trial
 
-    print(json.dumps(asdict(run_course_trial(task, seed))))
+    script = load_operator_script(operator_file(task, operator))
+    print(json.dumps(asdict(run_course_trial(task, seed, script=script))))
 
 
-def _spawn(task: str, seed: int, timeout: float) -> dict:
-    cmd = [sys.executable, __file__, "--one", task, str(seed)]
+def _spawn(task: str, seed: int, timeout: float, operator: str) -> dict:
+    cmd = [sys.executable, __file__, "--one", task, str(seed), "--operator", operator]
     started = time.monotonic()
     failed = {"task": task, "seed": seed, "success": False, "sim_time": None, "operator_actions": None,
               "operator_time": None, "events": []}
@@ -71,10 +74,14 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
     parser.add_argument("--out", default=str(ROOT / "docs"), help="where the figure and per-trial JSON go")
+    parser.add_argument("--operator", choices=("approve", "nudge"), default="approve",
+                        help="the operator file: task_sequences/operators/TASK_OPERATOR.yaml (approve: approvals "
+                        "only; nudge: one nudge, and a resume after a foot landed off its foothold)")
     parser.add_argument("--one", nargs=2, metavar=("TASK", "SEED"), help=argparse.SUPPRESS)
     if "--one" in sys.argv:
         i = sys.argv.index("--one")
-        _one(sys.argv[i + 1], int(sys.argv[i + 2]))
+        operator = sys.argv[sys.argv.index("--operator") + 1] if "--operator" in sys.argv else "approve"
+        _one(sys.argv[i + 1], int(sys.argv[i + 2]), operator)
         return 0
     args = parser.parse_args()
     if args.trials < 1:
@@ -82,11 +89,11 @@ def main() -> int:
     started = time.monotonic()
     jobs = [(task, seed) for task in args.tasks for seed in range(1, args.trials + 1)]
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        results = list(pool.map(lambda job: _spawn(job[0], job[1], args.timeout), jobs))
+        results = list(pool.map(lambda job: _spawn(job[0], job[1], args.timeout, args.operator), jobs))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     summary, rows = {}, []
-    print(f"task experiment: {args.trials} randomized trials per task, approving operator; "
+    print(f"task experiment: {args.trials} randomized trials per task, operator '{args.operator}'; "
           f"{time.monotonic() - started:.0f} s wall")
     print(f"{'task':<9}{'success':>9}{'robot s':>9}{'actions':>9}")
     for task in args.tasks:

@@ -8,3 +8,9 @@ prompts:
     nudge: {affordance: surface, xyz: [0.01, 0.0, 0.0]}
     answer: accept
     times: 1
+pauses:
+  # A foot landed off its foothold: the plan stopped with the robot on its
+  # feet; continuing refits from there and plans the recovery step.
+  - match: "landed .* from its planned foothold"
+    resume: true
+    times: 2
