@@ -15,7 +15,7 @@ and whose height differs from where that foot lifts by at most
 max_height_change (so the swing can clear both). A step costs 1 plus small
 penalties (width away from the nominal stance, height change, tilt, heel or
 toe overhang); the heuristic is the two feet's distance to their goal
-footholds over the reach of a step, weighted (2.5) for speed. The goal is
+footholds over the reach of a step, weighted (6) for speed. The goal is
 both feet squared up at the goal (``stance_width`` apart, on whatever
 surface is there); the last two steps land there. Before searching, a
 surface-to-surface reachability check refuses at once a goal no chain of
@@ -25,7 +25,11 @@ before it is returned.
 Measured (tools/bench_planner.py: 10 random courses each, from the standing
 stance; tests/surface_courses.py): across a DRC terrain field (4 x 3 cells
 of 0.4 m at ~0.15 m, tilts 8-15 degrees, ground to ground; 8-9 steps) the
-search takes 0.044 s median (0.051 s max over 30 fields); up a 4-rise stair
+search took 0.044 s median (0.051 s max over 30 fields) before swings were
+bounded (StepLimits.max_swing_travel: no more one foot a row, 0.8 m, over
+the other); with them a field takes 15-16 steps, and at the weight 2.5 the
+search's median rose to 2.0 s (0.1 to 4.6 s), at 6 it is about 0.2 s
+(up to 1.1 s, with a benchmark running beside it); up a 4-rise stair
 flight (0.20-0.23 m rises, 0.28 m treads, a landing; 10 steps) 0.045 s
 median. Harder layouts (the field turned 0.5 rad from the robot, a start 2 m
 back and 1 m aside, stairs turned 0.7 rad, descending) take 0.1-0.26 s.
@@ -571,7 +575,7 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
             for s in ("left", "right")}
     cos_yaw, sin_yaw = np.cos(yaw), np.sin(yaw)
     stride = limits.max_forward + limits.max_backward
-    weight = 2.5
+    weight = 6.0
     other = {"left": "right", "right": "left"}
 
     def h(landed: str, a: int, b: int) -> float:
