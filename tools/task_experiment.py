@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -43,28 +42,14 @@ def _one(task: str, seed: int, operator: str) -> None:
 
 
 def _spawn(task: str, seed: int, timeout: float, operator: str) -> dict:
-    cmd = [sys.executable, __file__, "--one", task, str(seed), "--operator", operator]
-    started = time.monotonic()
+    from drake_director.experiments.trial_runs import run_trial_process
+
     failed = {"task": task, "seed": seed, "success": False, "sim_time": None, "operator_actions": None,
               "operator_time": None, "events": []}
-    try:
-        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {**failed, "state": "timeout", "message": f"no result within {timeout:.0f} s wall",
-                "reasons": [f"no result within {timeout:.0f} s wall"], "wall_time": time.monotonic() - started}
-    lines = [line for line in out.stdout.splitlines() if line.startswith("{")]
-    if out.returncode != 0 or not lines:
-        tail = " | ".join((out.stderr or out.stdout).strip().splitlines()[-3:])
-        return {**failed, "state": "crashed", "message": tail, "reasons": [tail], "wall_time": time.monotonic() - started}
-    return json.loads(lines[-1])
-
-
-def _median(values):
-    values = sorted(v for v in values if v is not None)
-    if not values:
-        return None
-    mid = len(values) // 2
-    return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+    result = run_trial_process([sys.executable, __file__, "--one", task, str(seed), "--operator", operator], timeout,
+                               failed)
+    result.setdefault("reasons", [result.get("message", "")])
+    return result
 
 
 def main() -> int:
@@ -90,6 +75,8 @@ def main() -> int:
     jobs = [(task, seed) for task in args.tasks for seed in range(1, args.trials + 1)]
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         results = list(pool.map(lambda job: _spawn(job[0], job[1], args.timeout, args.operator), jobs))
+    from drake_director.experiments.trial_runs import median as _median
+
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     summary, rows = {}, []

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -39,29 +38,12 @@ def _one(feature_set: int, seed: int, angle: float) -> None:
 
 
 def _spawn(feature_set: int, seed: int, angle: float, timeout: float) -> dict:
-    cmd = [sys.executable, __file__, "--one", str(feature_set), str(seed), "--angle", str(angle)]
-    started = time.monotonic()
-    try:
-        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {"feature_set": feature_set, "seed": seed, "state": "timeout", "success": False, "sim_time": None,
-                "operator_time": None, "actions": None, "message": f"no result within {timeout:.0f} s wall",
-                "turned_deg": None, "wall_time": time.monotonic() - started}
-    lines = [line for line in out.stdout.splitlines() if line.startswith("{")]
-    if out.returncode != 0 or not lines:
-        tail = (out.stderr or out.stdout).strip().splitlines()[-3:]
-        return {"feature_set": feature_set, "seed": seed, "state": "crashed", "success": False, "sim_time": None,
-                "operator_time": None, "actions": None, "message": " | ".join(tail), "turned_deg": None,
-                "wall_time": time.monotonic() - started}
-    return json.loads(lines[-1])
+    from drake_director.experiments.trial_runs import run_trial_process
 
-
-def _median(values):
-    values = sorted(v for v in values if v is not None)
-    if not values:
-        return None
-    mid = len(values) // 2
-    return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+    failed = {"feature_set": feature_set, "seed": seed, "success": False, "sim_time": None, "operator_time": None,
+              "actions": None, "turned_deg": None}
+    return run_trial_process([sys.executable, __file__, "--one", str(feature_set), str(seed), "--angle", str(angle)],
+                             timeout, failed)
 
 
 def main() -> int:
@@ -81,6 +63,8 @@ def main() -> int:
         return 0
     from drake_director.app.operator_script import OPERATOR_COSTS
     from drake_director.experiments.valve_experiment import FEATURE_SETS, PLACEMENT, SUCCESS_TOLERANCE_DEG
+
+    from drake_director.experiments.trial_runs import median as _median
 
     sets = [int(s) for s in args.feature_sets.split(",") if s.strip()]
     bad = [s for s in sets if s not in FEATURE_SETS]
