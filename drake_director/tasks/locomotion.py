@@ -14,21 +14,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from drake_director.core.affordances import Affordance
 from drake_director.core.object_model import ObjectModelError
 from drake_director.core.task_context import TaskContext
-from drake_director.core.tasks import Task, TaskFailed, choice, execute, number
+from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.tasks import Param, Task, TaskFailed, TaskGroup, choice, execute, number
 from drake_director.planning.surface_footsteps import SupportTop, box_top
 from drake_director.tasks.common import planned, robot_state
-from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution
+from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
 from drake_director.tasks.perception import FitAffordance
-
-if TYPE_CHECKING:
-    from drake_director.core.task_sequence import TaskSequence
+from drake_director.tasks.planning import PlanPosture
+from drake_director.tasks.robot import StopRobot
 
 GOALS = ("past", "highest", "off")
 """Where a crossing ends: ``past`` the farthest fitted surface (a terrain
@@ -190,16 +188,10 @@ __all__ = ["CrossSurfaces", "GOALS"]
 
 
 def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitter: str = "support_surfaces",
-                      refit_each_round: bool = True, beyond: float = 0.5) -> "TaskSequence":
+                      refit_each_round: bool = True, beyond: float = 0.5) -> TaskSequence:
     """A locomotion task sequence (task_sequences/terrain.py, stairs.py,
     egress.py): the arms tucked in, then the crossing; its parameters and
     macros."""
-    from drake_director.core.task_sequence import Macro, TaskSequence
-    from drake_director.core.tasks import Param, TaskGroup
-    from drake_director.tasks.execution import approve_and_execute
-    from drake_director.tasks.planning import PlanPosture
-    from drake_director.tasks.robot import StopRobot
-
     tasks = TaskGroup(name, [
         TaskGroup("arms in", [
             PlanPosture(posture=Param("walk_posture"), plan="tuck"),
