@@ -65,6 +65,20 @@ def stair_flight(rng: np.random.Generator, steps: int = 4, start_gap: float = 0.
     return Course(tops, np.array([x0 + 0.5, 0.0]), 0.0, 0.0)
 
 
+def running_board(rng: np.random.Generator) -> Course:
+    """The egress course's board: a 0.6 m deep, 1.2 m long top 0.18-0.24 m
+    above the ground, the robot at the origin facing +x on it with the
+    board's front edge 0.22-0.32 m ahead, turned up to 8 degrees; the goal
+    on the ground 0.5 m past the edge."""
+    height, edge = rng.uniform(0.18, 0.24), rng.uniform(0.22, 0.32)
+    yaw = math.radians(rng.uniform(-8.0, 8.0))
+    R = RotationMatrix.MakeZRotation(yaw)
+    out = R @ np.array([1.0, 0.0, 0.0])  # the edge's outward normal
+    centre = edge * np.array([1.0, 0.0, 0.0]) - 0.3 * out
+    top = SupportTop(RigidTransform(R, [centre[0], centre[1], height]), (0.6, 1.2))
+    return Course([top], (edge + 0.5) * out[:2], yaw, 0.0)
+
+
 def placed_at(course: Course, soles: dict[str, RigidTransform]) -> Course:
     """The course moved to start from a stance (the point between its soles
     at the course's origin, the ground at the soles' height)."""

@@ -67,9 +67,10 @@ def test_step_up_lands_both_feet_on_the_top_past_the_edge():
 
 
 def test_step_off_goes_over_the_platform_edge_to_the_ground():
-    # A running board 0.2 m high whose edge is at x = 0.3, the robot on it facing +x.
+    # A running board 0.2 m high whose edge is at x = 0.3, the robot on it
+    # facing +x at the edge, toes 2 cm over it (the pattern's stance).
     edge = Surface(RigidTransform(RotationMatrix.MakeZRotation(math.pi), [0.3, 0.0, 0.2]), 0.2)
-    steps = plan_pattern(soles_at(0.05, z=0.2), [edge], PATTERNS["step_off"], LIMITS)
+    steps = plan_pattern(soles_at(0.19, z=0.2), [edge], PATTERNS["step_off"], LIMITS)
     for s in steps:
         p = s.X_WS.translation()
         assert p[0] == pytest.approx(0.48) and p[2] == pytest.approx(0.0)

@@ -26,7 +26,7 @@ from drake_director.planning.surface_footsteps import (
     TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
 from drake_director.config.robot_config import load_robot_config
 from ik_helpers import standing_state
-from surface_courses import Course, placed_at, soles_at, stair_flight, terrain_field
+from surface_courses import Course, placed_at, running_board, soles_at, stair_flight, terrain_field
 
 ROBOT = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
 LIMITS = ROBOT.balance.steps
@@ -171,6 +171,33 @@ def test_a_plan_descends_the_stairs_from_the_landing(sole):
     assert_footholds_on_surfaces(steps, down, sole)
     heights = [s.X_WS.translation()[2] for s in steps]
     assert heights == sorted(heights, reverse=True) and heights[-1] == 0.0
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_plan_steps_off_a_random_running_board_from_its_edge(seed, sole):
+    course = running_board(np.random.default_rng(seed))
+    board = course.tops[0]
+    soles = soles_at(0.0, z=board.X_WT.translation()[2])
+    steps, remaining = plan_on_surfaces(soles, course.tops, course.goal_xy, course.goal_yaw, LIMITS, sole,
+                                        ground_z=course.ground_z)
+    assert remaining == 0
+    assert_walkable(steps, soles, course)  # each drop within the controller's (shorter) drop travel
+    assert_footholds_on_surfaces(steps, course, sole)
+    # Step-to off the edge: both feet go to it first, so neither drop is a
+    # long stride down, and the second lands beside the first.
+    outline = np.concatenate([sole_rectangle(sole), np.zeros((4, 1))], axis=1)
+    where = dict(soles)
+    drops = []
+    for step in steps:
+        if step.X_WS.translation()[2] < where[step.side].translation()[2] - 0.05:
+            toe_gap = board.size[0] / 2 - max((board.X_WT.inverse() @ (where[step.side] @ c))[0] for c in outline)
+            drops.append((step, toe_gap))
+        where[step.side] = step.X_WS
+    assert len(drops) == 2
+    for step, toe_gap in drops:
+        assert toe_gap < MARGIN + 0.06, f"the {step.side} foot dropped from {toe_gap:.2f} m behind the edge"
+    first, second = (d[0].X_WS.translation() for d in drops)
+    assert abs((RigidTransform(board.X_WT.rotation(), first).inverse() @ second)[0]) < 0.1
 
 
 def test_blocks_without_the_ground_are_crossed_block_to_block(sole):

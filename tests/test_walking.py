@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -12,6 +13,10 @@ from conftest import ROOT
 from drake_director.comms.lcmtypes import plan_status_t
 from drake_director.control.modes import Standing, Walking
 from drake_director.app.in_process import InProcessSystem
+from drake_director.robot.sole_frames import yaw_and_normal
+from drake_director.experiments.course_truth import course_outcome, course_truth
+from drake_director.experiments.courses import course_scenario
+from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfaces, sole_points_in_sole_frames
 from lcm_helpers import assert_plan_status
 from walking_helpers import footstep_message, sole_poses, turn_in_place_steps
 
@@ -181,8 +186,11 @@ def test_steps_up_onto_and_down_from_a_block(tmp_path, height):
     for frame in sole_poses(run).values():
         assert frame.translation()[2] == pytest.approx(height, abs=0.01)
     assert pelvis_pose(run)[0][2] > 0.8 + height
-    down = [("left", [0.81, yl, 0.0], 0.0), ("right", [0.81, yr, 0.0], 0.0)]
-    status = walk(run, footstep_message(4, down, swing_height=0.1, step_duration=1.0, transfer=0.8), 15.0)
+    # To its edge, then down one foot beside the other (a stride down is
+    # bounded: StepLimits.drop_travel).
+    down = [("left", [0.49, yl, height], 0.0), ("right", [0.49, yr, height], 0.0),
+            ("left", [0.80, yl, 0.0], 0.0), ("right", [0.80, yr, 0.0], 0.0)]
+    status = walk(run, footstep_message(4, down, swing_height=0.1, step_duration=1.0, transfer=0.8), 20.0)
     assert_walked_to(run, soles, pelvis0, up + down, status)
     for frame in sole_poses(run).values():
         assert frame.translation()[2] == pytest.approx(0.0, abs=0.01)
@@ -329,3 +337,44 @@ def test_a_foot_that_lands_off_its_foothold_stops_the_plan_with_the_reason(tmp_p
     assert after["right"].translation()[2] == pytest.approx(0.0, abs=0.01)  # the next step never lifted
     assert run.sim.controller.status.controller_ok
     assert pelvis_pose(run)[0][2] > 0.8
+
+
+def test_stepping_off_a_running_board_the_trailing_foot_rolls_onto_its_toes():
+    """Egress trial 4's 0.237 m board: the plan takes both feet to its edge
+    and down one beside the other; before the trailing foot lifts, its heel
+    rises about its toes (flat, its ankle would reach its limit and hold the
+    body back from the lower foot), and the robot ends standing clear."""
+    scenario, _ = course_scenario("egress", 4)
+    run = InProcessSystem.sim_only(scenario=scenario, base="floating")
+    run.advance(0.5)
+    plant, feet = run.sim.plant, run.sim.robot.feet
+    board = course_truth(plant, run.plant_context(), "egress")[0]
+    top = SupportTop(board.X_WT, tuple(board.size))
+    out = -board.X_WT.rotation().col(0)[:2]
+    goal = (float(np.max(top.corners()[:, :2] @ out)) + 0.5) * out
+    sole = sole_points_in_sole_frames(plant, run.plant_context(), feet)
+    steps, _ = plan_on_surfaces(sole_poses(run), [top], goal, math.atan2(out[1], out[0]), run.sim.robot.balance.steps,
+                                sole, ground_z=0.0)
+    board_z = board.X_WT.translation()[2]
+    trailing = [s for s in steps if s.X_WS.translation()[2] < 0.01][1].side
+    toe = np.array([np.max(sole[:, 0]), 0.0, 0.0])
+    frame = plant.GetFrameByName(feet[trailing].sole_frame)
+    toe_start = frame.CalcPoseInWorld(run.plant_context()) @ toe
+    run.publish_plan(footstep_message(6, [(s.side, s.X_WS.translation(), yaw_and_normal(s.X_WS.rotation())[0])
+                                          for s in steps], swing_height=0.1, step_duration=1.0, transfer=0.8))
+    heel_lift, t_end = 0.0, run.time + 25.0
+    while run.time < t_end:
+        run.advance(0.02)
+        X = frame.CalcPoseInWorld(run.plant_context())
+        toe_at = X @ toe
+        if np.linalg.norm(toe_at[:2] - toe_start[:2]) > 0.05:
+            toe_start = toe_at  # a step on the board moved it; the roll comes at the edge
+        elif abs(toe_at[2] - board_z) < 0.01:  # the toe still on the board
+            heel_lift = max(heel_lift, float(np.degrees(np.arcsin(np.clip(X.rotation().col(0)[2] * -1.0, -1, 1)))))
+        status = run.messages.plan_status.last
+        if status is not None and status.plan_id == 6 and status.status != plan_status_t.EXECUTING:
+            break
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    assert heel_lift > 8.0, f"the trailing heel rose only {heel_lift:.1f} deg"
+    outcome = course_outcome("egress", plant, run.plant_context(), robot=run.sim.robot)
+    assert outcome.success, outcome.reasons

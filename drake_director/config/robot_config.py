@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, get_args
 
+import numpy as np
+
 from drake_director.config.typed_yaml import ConfigError, field_problem, load_typed_file
 
 Vec3 = tuple[float, float, float]
@@ -133,13 +135,24 @@ class StepLimits:
     0.44 m from the last tread onto a landing; 0.28-0.4 m stair to stair and
     0.41 m onto a 0.2 m block hold)."""
     max_drop_travel: float = 0.45
-    """How far it may swing when it drops more than CLIMB_HEIGHT (off a
-    running board 0.42 m held; a short step down with the CoM left behind
-    did not)."""
+    """How far it may swing when it drops more than CLIMB_HEIGHT, up to
+    shallow_drop (a terrain block's 0.15 m: 0.45 m held)."""
+    max_deep_drop_travel: float = 0.32
+    """How far it may swing dropping deep_drop or more; between the two the
+    limit runs linearly. Off a running board both feet then go to its edge
+    and step down one beside the other (measured: a 0.41 m stride off a
+    0.237 m board put the stance ankle at its limit and the robot fell;
+    0.30 m from the edge, the trailing foot rolling onto its toes, held)."""
+    shallow_drop: float = 0.15
+    deep_drop: float = 0.20
     min_swing_height: float = 0.02
     max_swing_height: float = 0.35
     min_step_duration: float = 0.4
     min_transfer_duration: float = 0.2
+
+    def drop_travel(self, drop):
+        """The longest swing [m] down a drop [m] (positive down; arrays too)."""
+        return np.interp(drop, [self.shallow_drop, self.deep_drop], [self.max_drop_travel, self.max_deep_drop_travel])
 
 
 @dataclass

@@ -40,7 +40,8 @@ from drake_director.control.plans import (
     check_joint_trajectory,
     check_no_servo_joints,
 )
-from drake_director.control.walking import Phase, WalkingPlan, check_steps, footsteps_from, plan_put_down, plan_walking
+from drake_director.control.walking import (Phase, WalkingPlan, check_steps, footsteps_from, plan_put_down, plan_walking,
+                                           restart_swing)
 from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
 from drake_director.robot.joint_map import joints_between
 from drake_director.robot.planned_body import PlannedBody
@@ -446,11 +447,15 @@ class Walking(Mode):
             if off is not None:
                 return off
         if phase is not self.phase:  # support and weights change only between phases
+            if phase.swing is not None and self.phase is not None and self.phase.toe_off == phase.swing:
+                restart_swing(walk, phase, model.soles()[phase.swing])  # off its toes, heel up
             self.phase = phase
             refs.stance = {side: side != phase.swing for side in model.qp.sides}
+            refs.toe_off = phase.toe_off
             refs.posture_weight[:] = 1.0
             refs.posture_weight[model.leg_joints] = model.settings.walking_leg_posture_weight
         refs.swing = {} if phase.swing is None else {phase.swing: walk.swing_target(phase, t)}
+        refs.toe_pitch = walk.toe_pitch_at(phase, t)
         x, xd, xdd = walk.body_references(t)
         refs.com, refs.com_velocity, refs.com_acceleration = x[:3], xd[:3], xdd[:3]
         refs.R_pelvis = refs.R_torso = RotationMatrix.MakeZRotation(x[3]) @ RotationMatrix.MakeYRotation(
@@ -458,6 +463,7 @@ class Walking(Mode):
         if t < walk.duration:
             return None
         refs.swing = {}
+        refs.toe_off = None
         refs.com_velocity[:] = 0.0
         refs.com_acceleration[:] = 0.0
         refs.q_posture = q_joints.copy()
@@ -492,6 +498,7 @@ class Walking(Mode):
         the robot balances between them."""
         refs, qp = self.refs, model.qp
         _hold_still(refs, q_joints)
+        refs.toe_off = None
         down = plan_put_down(self.walk, t, model.soles(), qp.com(), qp.com_velocity(),
                              model.settings.settle_duration)
         if down is not None:

@@ -34,7 +34,7 @@ exponentials and four separate trajectories."""
 
 
 CLIMB_HEIGHT = 0.05
-"""A swing that rises (drops) more than this [m] climbs (StepLimits.max_climb_travel, max_drop_travel)."""
+"""A swing that rises (drops) more than this [m] climbs (StepLimits.max_climb_travel, drop_travel)."""
 CLIMB_SHARE = 0.2
 """With the feet at two heights the CoM rides this share of the way from the
 lower one toward the higher above its usual height (measured: at the lower
@@ -47,6 +47,11 @@ leg's knee (and shin) stays behind the next stair's nosing."""
 SWING_LIFT = 0.15
 """The share of a step's length a swinging foot travels while it rises to
 its clearance height (and, mirrored, while it comes down to its hover)."""
+TOE_OFF_PITCH = 0.35
+"""How far [rad] a foot rolling onto its toes (Phase.toe_off) lifts its heel
+over its weight transfer: a 0.23 m step down puts the trailing ankle past
+its 1.0 rad limit with the foot flat (measured: the CoM held 6 cm behind
+its plan, and the robot fell back once that foot lifted)."""
 TOUCHDOWN_HOVER = 0.03
 """How far [m] above its foothold (along the surface's normal) a swinging
 foot arrives before it comes straight down: it lands where planned, not
@@ -76,6 +81,10 @@ class Phase:
     R_end: np.ndarray = field(default_factory=lambda: np.eye(3))
     step: int | None = None
     """The index of the footstep this swing takes (None: a put-down after a stop)."""
+    toe_off: str | None = None
+    """A weight transfer's foot that may roll onto its toes (the trailing
+    foot on a ledge stepping down: flat, its ankle would reach its limit
+    before the body is over the lower foot; BalanceReferences.toe_off)."""
 
 
 @dataclass
@@ -130,6 +139,13 @@ class WalkingPlan:
         u, w = u * u * (3 - 2 * u), w * w * (3 - 2 * w)
         return self.lean * min(u, w)
 
+    def toe_pitch_at(self, phase: Phase, t: float) -> float:
+        """The heel lift of phase's toe_off foot at t (eased in over the phase)."""
+        if phase.toe_off is None:
+            return 0.0
+        u = min(max((t - phase.start) / (phase.end - phase.start), 0.0), 1.0)
+        return TOE_OFF_PITCH * u * u * (3 - 2 * u)
+
     def phase_at(self, t: float) -> Phase:
         for phase in self.phases:
             if t < phase.end:
@@ -158,6 +174,33 @@ class WalkingPlan:
         V = np.concatenate([blend_d * angle * axis, pd])
         A = np.concatenate([blend_dd * angle * axis, pdd])
         return FootTarget(R_WS @ R_SF, p + R_WS @ p_SF, V, A)
+
+
+def swing_path(p0: np.ndarray, p1: np.ndarray, normal: np.ndarray, t: float, duration: float,
+               swing_height: float) -> PiecewisePolynomial:
+    """A swing from p0 to p1 (sole origins): up to clear the higher of the two
+    by swing_height, across, to TOUCHDOWN_HOVER over the foothold along its
+    normal, then straight down, pressing lightly onto it."""
+    top = max(p0[2], p1[2]) + swing_height
+    T = duration
+    knots = np.column_stack([
+        p0,
+        [*(p0[:2] + SWING_LIFT * (p1[:2] - p0[:2])), top],
+        [*(p0[:2] + (1.0 - SWING_LIFT) * (p1[:2] - p0[:2])), top],
+        p1 + TOUCHDOWN_HOVER * normal,  # over the foothold, then straight down onto it
+        p1 - 0.003 * normal,  # press lightly onto the surface at touchdown
+    ])
+    times = [t, t + 0.3 * T, t + 0.65 * T, t + 0.87 * T, t + T]
+    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, knots, np.zeros(3), np.zeros(3))
+
+
+def restart_swing(walk: WalkingPlan, phase: Phase, X_WS: RigidTransform) -> None:
+    """A swing about to start from where its sole is (X_WS), not where the
+    plan put it down: after a toe-off the heel is up and the foot pitched."""
+    step = walk.steps[phase.step]
+    phase.swing_position = swing_path(X_WS.translation(), step.X_WS.translation(), step.X_WS.rotation().col(2),
+                                      phase.start, phase.end - phase.start, step.swing_height)
+    phase.R_start = X_WS.rotation().matrix()
 
 
 def phase_turn(phase: Phase) -> tuple[np.ndarray, float]:
@@ -246,8 +289,8 @@ def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTrans
         travel = float(np.linalg.norm(step.X_WS.translation()[:2] - where[step.side].translation()[:2]))
         rise = step.X_WS.translation()[2] - where[step.side].translation()[2]
         longest, how = ((limits.max_climb_travel, " while it climbs") if rise > CLIMB_HEIGHT else
-                        (limits.max_drop_travel, " while it drops") if rise < -CLIMB_HEIGHT else
-                        (limits.max_swing_travel, ""))
+                        (float(limits.drop_travel(-rise)), f" while it drops {-rise:.2f} m") if rise < -CLIMB_HEIGHT
+                        else (limits.max_swing_travel, ""))
         if travel > longest:
             raise PlanRefused(f"{name}: the foot swings {travel:.2f} m, more than {longest:g} m{how}; take "
                               "shorter steps")
@@ -299,8 +342,10 @@ def plan_walking(
     for index, step in enumerate(steps):
         stance = next(s for s in sides if s != step.side)
         stance_xy = where[stance].translation()[:2]
-        # Weight transfer onto the stance foot.
-        phases.append(Phase(t, t + step.transfer_duration, None))
+        # Weight transfer onto the stance foot (the other rolling onto its
+        # toes when it steps down off a ledge).
+        drops = where[step.side].translation()[2] - where[stance].translation()[2] > CLIMB_HEIGHT
+        phases.append(Phase(t, t + step.transfer_duration, None, toe_off=step.side if drops else None))
         t += step.transfer_duration
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
@@ -312,21 +357,9 @@ def plan_walking(
         up = step.X_WS.translation()[2] > where[step.side].translation()[2]
         floor_z.append(floor(after=step) if up else floor())
         # Swing.
-        p0 = where[step.side].translation()
-        p1 = step.X_WS.translation()
-        top = max(p0[2], p1[2]) + step.swing_height
-        normal = step.X_WS.rotation().col(2)
         T = step.step_duration
-        knots = np.column_stack([
-            p0,
-            [*(p0[:2] + SWING_LIFT * (p1[:2] - p0[:2])), top],
-            [*(p0[:2] + (1.0 - SWING_LIFT) * (p1[:2] - p0[:2])), top],
-            p1 + TOUCHDOWN_HOVER * normal,  # over the foothold, then straight down onto it
-            p1 - 0.003 * normal,  # press lightly onto the surface at touchdown
-        ])
-        times = [t, t + 0.3 * T, t + 0.65 * T, t + 0.87 * T, t + T]
-        swing = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
-            times, knots, np.zeros(3), np.zeros(3))
+        swing = swing_path(where[step.side].translation(), step.X_WS.translation(), step.X_WS.rotation().col(2),
+                           t, T, step.swing_height)
         phases.append(Phase(t, t + T, step.side, swing, where[step.side].rotation().matrix(),
                             step.X_WS.rotation().matrix(), index))
         t += T

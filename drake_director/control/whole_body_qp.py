@@ -8,7 +8,9 @@ stance feet has its own problem shape and solver).
 Joint torques are not variables: they follow from the actuated rows of the
 dynamics, tau = (M vdot + h - J_c' W beta)[actuated], so torque limits are
 linear inequalities on x, and the unactuated floating-base rows are the
-equality constraints. Stance feet do not accelerate (6 equalities each);
+equality constraints. Stance feet do not accelerate (6 equalities each;
+a foot rolling onto its toes, BalanceReferences.toe_off, keeps its toe
+edge pinned and may pitch about it: 5);
 CoM, pelvis and torso orientation, swing feet and posture are weighted
 least-squares tasks; a small regularization keeps the problem strictly convex.
 
@@ -40,6 +42,22 @@ minutes at 500 Hz): all a benchmark reads, and bounded in a sim that runs
 for days."""
 
 _kV = JacobianWrtVariable.kV
+
+TOE_PITCH_WEIGHT = 0.05
+"""Share of the swing-foot orientation weight with which a foot on its toes
+(BalanceReferences.toe_off) follows its planned heel lift (toe_pitch): the
+foot is otherwise free about its toe edge, and left free it spins under
+the leg (measured: 68 degrees within 0.6 s); held flat, the heel stays
+down against the ankle's limit."""
+TOE_DEPTH = 0.01
+"""Sole points within this [m] of the sole's front (foot x) are its toe edge."""
+
+FLAT, TOE = 1, 2
+"""A stance foot's contact in a layout's key (0: in the air)."""
+
+
+def _skew(r: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
 @dataclass
@@ -73,6 +91,14 @@ class BalanceReferences:
     """Per joint, an acceleration added to the posture task: the plan's
     integral action against loads the QP does not model (None: 0)."""
     swing: dict[str, FootTarget] = field(default_factory=dict)
+    toe_off: str | None = None
+    """A stance foot standing on its toe edge (its heel rising as the body
+    moves ahead of it, the trailing foot stepping down off a ledge): its
+    contact forces at its toe points only, those pinned, its pitch led
+    softly (TOE_PITCH_WEIGHT) to toe_pitch, so an ankle at its limit lifts
+    the heel instead of holding the body back."""
+    toe_pitch: float = 0.0
+    """How far [rad] the toe_off foot's heel is to be lifted now, about its toe edge."""
     torso_weight: float = 1.0
     """Scales the torso orientation task (0 while a plan moves the back)."""
     pelvis_xy: np.ndarray | None = None
@@ -142,6 +168,10 @@ class _Layout:
 
     stance: list[int]
     """Indices into the QP's sides."""
+    toe: list[bool]
+    """Per stance foot: on its toe edge (TOE) rather than flat."""
+    points: list[np.ndarray]
+    """Per stance foot: the indices of its sole points in contact."""
     beta_index: np.ndarray
     """Where this layout's pyramid weights sit in the full beta."""
     solver: object
@@ -191,6 +221,10 @@ class WholeBodyQp:
         self.feet = {side: plant.GetBodyByName(f.link).body_frame() for side, f in robot.feet.items()}
         self.sole_points = {side: np.array(f.sole_points, dtype=float).T for side, f in robot.feet.items()}
         self.sides = list(self.feet)
+        self.toe_points = {side: np.flatnonzero(p[0] >= p[0].max() - TOE_DEPTH) for side, p in self.sole_points.items()}
+        """Per foot, the sole points of its toe edge (the front ones)."""
+        self._toe_R: dict[str, np.ndarray] = {}
+        """A foot on its toes: its attitude when it rose onto them (held softly)."""
         self.n_points = sum(p.shape[1] for p in self.sole_points.values())
         self.n_beta = 4 * self.n_points
         """Pyramid weights of every sole point (QpResult.beta's length)."""
@@ -214,7 +248,7 @@ class WholeBodyQp:
         self._zero3 = np.zeros(3)
         self._solver_name = solver
         self._equality_first = equality_first
-        self._layouts: dict[tuple[bool, ...], _Layout] = {}
+        self._layouts: dict[tuple[int, ...], _Layout] = {}
         self.period = self.settings.control_period
         self.limit_lookahead = 0.05
         self.limit_margin = 0.15
@@ -266,23 +300,26 @@ class WholeBodyQp:
         """Every stance's solver so far."""
         return [layout.solver for layout in self._layouts.values()]
 
-    def _layout_for(self, stance: dict[str, bool]) -> _Layout:
-        key = tuple(bool(stance.get(side)) for side in self.sides)
+    def _layout_for(self, stance: dict[str, bool], toe_off: str | None = None) -> _Layout:
+        key = tuple(0 if not stance.get(side) else TOE if side == toe_off else FLAT for side in self.sides)
         layout = self._layouts.get(key)
         if layout is None:
             nv = self.nv
             feet = [k for k, on in enumerate(key) if on]
-            points = [self.sole_points[self.sides[k]].shape[1] for k in feet]
+            toe = [key[k] == TOE for k in feet]
+            used = [self.toe_points[self.sides[k]] if on_toe else np.arange(self.sole_points[self.sides[k]].shape[1])
+                    for k, on_toe in zip(feet, toe)]
+            points = [len(u) for u in used]
             offsets = np.cumsum([0] + [4 * self.sole_points[side].shape[1] for side in self.sides])
-            beta_index = np.concatenate([np.arange(offsets[k], offsets[k + 1]) for k in feet] +
-                                        [np.zeros(0, dtype=int)])
+            beta_index = np.concatenate([offsets[k] + (4 * u[:, None] + np.arange(4)).ravel()
+                                         for k, u in zip(feet, used)] + [np.zeros(0, dtype=int)])
             n_beta = 4 * sum(points)
-            n, n_eq = nv + n_beta, 6 + 6 * len(feet)
+            n, n_eq = nv + n_beta, 6 + sum(5 if on_toe else 6 for on_toe in toe)
             H = np.zeros((n, n))
             H_diag = H.reshape(-1)[:: n + 1]  # a writable view
             H_diag[nv:] = self.settings.regularization
             layout = self._layouts[key] = _Layout(
-                stance=feet, beta_index=beta_index,
+                stance=feet, toe=toe, points=used, beta_index=beta_index,
                 solver=make_qp_solver(self._solver_name, n, n_eq, self.n_in, n_coupled=nv,
                                       equality_first=self._equality_first),
                 A=np.zeros((n_eq, n)), b=np.zeros(n_eq), C=np.zeros((self.n_in, n)), H=H, H_diag=H_diag,
@@ -336,6 +373,37 @@ class WholeBodyQp:
         return np.hstack(pts) if pts else np.zeros((3, 0))
 
     # --- the QP ----------------------------------------------------------------
+    def _pin_toes(self, k: int, used: np.ndarray, pitch: float, J, V, bias, A, b, row: int, target,
+                  weight) -> int:
+        """A foot on its toes: the middle of its toe edge does not accelerate,
+        nor does the foot turn about its own x (roll) and z (yaw); its pitch
+        is led softly to ``pitch`` from the attitude it rose from. Returns
+        the next row."""
+        side = self.sides[k]
+        rows = slice(6 * k, 6 * k + 6)
+        X = self.frame_pose(self.feet[side])
+        R = X.rotation().matrix()
+        r = R @ self.sole_points[side][:, used].mean(axis=1)  # foot origin to toe edge, world
+        J_ang, J_tr = J[rows][:3], J[rows][3:]
+        w = V[rows][:3]
+        S = _skew(r)
+        J_toe = J_tr - S @ J_ang
+        v_toe = V[rows][3:] + np.cross(w, r)
+        a_bias = bias[rows][3:] - S @ bias[rows][:3] + np.cross(w, np.cross(w, r))
+        A[row:row + 3, :self.nv] = J_toe
+        b[row:row + 3] = -self.settings.foot_damping * v_toe - a_bias
+        axes = R[:, [0, 2]].T  # d/dt (R' w) = R' wdot: the roll and yaw rates' rows
+        A[row + 3:row + 5, :self.nv] = axes @ J_ang
+        b[row + 3:row + 5] = axes @ (-self.settings.foot_damping * w - bias[rows][:3])
+        gains = self.settings.swing_foot
+        R_flat = self._toe_R.get(side, R)
+        c, s_ = math.cos(pitch), math.sin(pitch)
+        R_goal = R_flat @ np.array([[c, 0.0, s_], [0.0, 1.0, 0.0], [-s_, 0.0, c]])  # heel up about the foot's y
+        target[rows.start:rows.start + 3] = (gains.kp * _rotation_error(R_goal, R) - gains.kd * w
+                                             - bias[rows][:3])
+        weight[rows.start:rows.start + 3] = gains.weight * TOE_PITCH_WEIGHT
+        return row + 5
+
     def solve(self, refs: BalanceReferences) -> QpResult:
         plant, ctx, nv = self.plant, self.context, self.nv
         s = self.settings
@@ -349,22 +417,30 @@ class WholeBodyQp:
         # The stacked Jacobians, their J'v (from the change since the last
         # tick: as accurate as Drake's bias terms at this rate, at a fraction
         # of the cost) and velocities J v.
-        L = self._layout = self._layout_for(refs.stance)
+        L = self._layout = self._layout_for(refs.stance, refs.toe_off)
         J, Jp = self._J, L.Jp
         for k, side in enumerate(self.sides):
             J[6 * k:6 * k + 6] = plant.CalcJacobianSpatialVelocity(ctx, _kV, self.feet[side], self._zero3,
                                                                    self.world, self.world)
+        for side in [side for side in self._toe_R if side != refs.toe_off or not refs.stance.get(side)]:
+            del self._toe_R[side]  # down flat (or lifted): the next rise onto the toes starts afresh
         p0 = 0
         blocks = L.pyramid_blocks
-        for k in L.stance:
+        for k, on_toe, used in zip(L.stance, L.toe, L.points):
             side = self.sides[k]
-            pts = self.sole_points[side]
+            pts = self.sole_points[side][:, used]
             p1 = p0 + 3 * pts.shape[1]
             Jp[p0:p1] = plant.CalcJacobianTranslationalVelocity(ctx, _kV, self.feet[side], pts,
                                                                 self.world, self.world)
             # The friction pyramid about the sole's normal: a foot on a tilted
-            # block pushes along that block's normal, not the world's z.
-            pyramid = self.foot_pyramids[side] = self.frame_pose(self.feet[side]).rotation().matrix() @ self.pyramid
+            # block pushes along that block's normal, not the world's z (a
+            # foot on its toes pushes along the normal it stood flat on).
+            R_WF = self.frame_pose(self.feet[side]).rotation().matrix()
+            if on_toe:
+                self._toe_R.setdefault(side, R_WF)
+                pyramid = self.foot_pyramids[side]
+            else:
+                pyramid = self.foot_pyramids[side] = R_WF @ self.pyramid
             for i in range(p0 // 3, p1 // 3):
                 blocks[3 * i:3 * i + 3, 4 * i:4 * i + 4] = pyramid
             p0 = p1
@@ -384,10 +460,15 @@ class WholeBodyQp:
         target, weight = self._task_b, self._task_w
         weight[:] = 0.0
         A, b = L.A, L.b
-        for row, k in enumerate(L.stance):  # stance feet do not accelerate
+        row = 6
+        for k, on_toe, used in zip(L.stance, L.toe, L.points):  # stance feet do not accelerate
             rows = slice(6 * k, 6 * k + 6)
-            A[6 + 6 * row:12 + 6 * row, :nv] = J[rows]
-            b[6 + 6 * row:12 + 6 * row] = -s.foot_damping * V[rows] - bias[rows]
+            if not on_toe:
+                A[row:row + 6, :nv] = J[rows]
+                b[row:row + 6] = -s.foot_damping * V[rows] - bias[rows]
+                row += 6
+                continue
+            row = self._pin_toes(k, used, refs.toe_pitch, J, V, bias, A, b, row, target, weight)
         for k, side in enumerate(self.sides):
             goal = refs.swing.get(side)
             if goal is not None and k not in L.stance:

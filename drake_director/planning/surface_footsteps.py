@@ -344,6 +344,29 @@ class _Terrain:
         n = int(ok.sum())
         return _Candidates(P[ok], R[ok], np.full(n, _wrap(yaw)), np.full(n, GROUND), np.zeros(n))
 
+    def edge_standoffs(self, yaw: float, spacing: float) -> np.ndarray:
+        """Ground points just clear (by the margin) of each top's edges for a
+        sole heading yaw, every ``spacing`` along them: the shortest step off
+        an edge (a running board's drop) is no longer than the margins make
+        it, whatever the ground grid's spacing."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        sole = self.sole @ np.array([[c, s], [-s, c]])  # the sole's corners heading yaw (xy offsets)
+        out = []
+        for k, poly in enumerate(self.footprints):
+            drop = max(self.top_z[k] - (self.ground_z if self.ground_z is not None else 0.0), 0.0)
+            lean = drop * math.tan(self.tops[k].tilt)
+            normals = _edge_normals(poly)
+            e, r = np.roll(poly, -1, axis=0) - poly, poly.mean(0) - poly
+            if np.sum(e[:, 0] * r[:, 1] - e[:, 1] * r[:, 0]) < 0:
+                normals = -normals  # _edge_normals points in for a counter-clockwise outline
+            for a, b, n in zip(poly, np.roll(poly, -1, axis=0), -normals):
+                # The sole's nearest corner to the edge sits margin (+ lean) out from it.
+                standoff = -float(np.min(sole @ n)) + self.margin + lean + 1e-3
+                length = float(np.linalg.norm(b - a))
+                u = np.linspace(0.0, 1.0, max(2, int(math.ceil(length / spacing)) + 1))
+                out.append(a + u[:, None] * (b - a) + standoff * n)
+        return np.vstack(out) if out else np.zeros((0, 2))
+
     def foothold_at(self, xy: np.ndarray, yaw: float) -> _Candidates:
         """The foothold for a foot placed at xy heading yaw: on the highest top
         under it that the sole fits (moved at most 0.1 m to fit), else the ground."""
@@ -493,7 +516,7 @@ def _candidates(terrain: _Terrain, start: _Start, goal_xy, goal_yaw, spacing, gr
         gy = np.arange(lo[1], hi[1] + 1e-9, ground_spacing)
         xy = np.array(np.meshgrid(gx, gy, indexing="ij")).reshape(2, -1).T
         for y in yaws:
-            parts.append(terrain.on_ground(xy, y))
+            parts.append(terrain.on_ground(np.vstack([xy, terrain.edge_standoffs(y, spacing)]), y))
     return _Candidates.concat(parts)
 
 
@@ -616,7 +639,7 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
         travel = np.linalg.norm(P[:, :2] - P[b, :2], axis=1)
         rise = P[:, 2] - P[b, 2]
         longest = np.where(rise > CLIMB_HEIGHT, limits.max_climb_travel,
-                           np.where(rise < -CLIMB_HEIGHT, limits.max_drop_travel, limits.max_swing_travel))
+                           np.where(rise < -CLIMB_HEIGHT, limits.drop_travel(-rise), limits.max_swing_travel))
         ok &= travel <= longest - e
         ok[:2] = False
         ok[goal_index[landed]] = False  # the moving foot does not go to the stance foot's goal
