@@ -137,8 +137,10 @@ def test_a_plan_climbs_a_random_stair_flight_with_both_feet_on_each_tread(seed, 
     assert_footholds_on_surfaces(steps, course, sole)
     for tread in course.tops[:-1]:
         z = tread.X_WT.translation()[2]
-        sides = {s.side for s in steps if abs(s.X_WS.translation()[2] - z) < 1e-6}
-        assert sides == {"left", "right"}, "step-to: both feet on every tread"
+        on = [s for s in steps if abs(s.X_WS.translation()[2] - z) < 1e-6]
+        assert {s.side for s in on} == {"left", "right"}, "step-to: both feet on every tread"
+        for s in on:  # centred along the tread: 1 cm from the riser ahead and the nosing behind
+            assert abs((tread.X_WT.inverse() @ s.X_WS.translation())[0]) < 1e-6
 
 
 def test_a_plan_turns_onto_the_stairs_from_a_stance_facing_away(sole):

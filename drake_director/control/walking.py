@@ -40,6 +40,12 @@ CLIMB_SHARE = 0.2
 lower one toward the higher above its usual height (measured: at the lower
 foot's height a 0.23 m stair folded the climbing leg until its shin struck
 the next nosing)."""
+TRAIL_RISE = 0.10
+"""Stepping up, how far [m] above its usual height over the lifting foot
+(still down) the CoM rises before that foot lifts; the rest it rises
+during the swing. (Measured: risen fully over the higher stance foot
+first, a 0.22 m stair's trailing leg straightened to its knee limit and
+the robot lurched into the landing's riser.)"""
 CLIMB_LEAN = 0.25
 """Forward pitch [rad] of the pelvis and torso on a plan that steps up: the
 CoM goes over the higher foot with the hips kept back, so the climbing
@@ -179,13 +185,16 @@ class WalkingPlan:
 def swing_path(p0: np.ndarray, p1: np.ndarray, normal: np.ndarray, t: float, duration: float,
                swing_height: float) -> PiecewisePolynomial:
     """A swing from p0 to p1 (sole origins): up to clear the higher of the two
-    by swing_height, across, to TOUCHDOWN_HOVER over the foothold along its
+    by swing_height (straight up when it climbs), across, to TOUCHDOWN_HOVER over the foothold along its
     normal, then straight down, pressing lightly onto it."""
     top = max(p0[2], p1[2]) + swing_height
     T = duration
+    # Climbing, the foot rises straight up first: its toe is a centimetre
+    # from the next riser (a stair's tread is about a sole deep).
+    lift = 0.0 if p1[2] - p0[2] > CLIMB_HEIGHT else SWING_LIFT
     knots = np.column_stack([
         p0,
-        [*(p0[:2] + SWING_LIFT * (p1[:2] - p0[:2])), top],
+        [*(p0[:2] + lift * (p1[:2] - p0[:2])), top],
         [*(p0[:2] + (1.0 - SWING_LIFT) * (p1[:2] - p0[:2])), top],
         p1 + TOUCHDOWN_HOVER * normal,  # over the foothold, then straight down onto it
         p1 - 0.003 * normal,  # press lightly onto the surface at touchdown
@@ -354,8 +363,9 @@ def plan_walking(
         # climbs is not folded under the body; stepping down it lowers during
         # the swing (lowered before, the stance leg folds: measured, a 0.24 m
         # board's step-off crouched the robot until it fell).
+        # Not above what the lifting foot, still down, reaches (TRAIL_RISE).
         up = step.X_WS.translation()[2] > where[step.side].translation()[2]
-        floor_z.append(floor(after=step) if up else floor())
+        floor_z.append(min(floor(after=step), where[step.side].translation()[2] + TRAIL_RISE) if up else floor())
         # Swing.
         T = step.step_duration
         swing = swing_path(where[step.side].translation(), step.X_WS.translation(), step.X_WS.rotation().col(2),

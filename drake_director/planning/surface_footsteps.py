@@ -239,9 +239,12 @@ def _clearance(soles: np.ndarray, poly: np.ndarray) -> np.ndarray:
 
 
 TREAD_SLACK = 0.005
-"""How far [m] off a tread's middle a foot may land when the tread is about
-as deep as the sole (measured: a heel 1 cm over a nosing pitched the foot
-back off its foothold)."""
+"""How far [m] a sole on a tread (a top about as deep as the sole) must
+clear the next riser. On a tread the sole is centred, not anywhere within
+a slack: a 0.28 m tread leaves a 0.26 m sole 1 cm each side, and measured,
+a sole 5 mm from the riser (the edge of a 1 cm slack) slid onto it when the
+other foot landed and caught the toe as it lifted; a heel 1 cm over a
+nosing pitched the foot back off its foothold."""
 
 
 class _Terrain:
@@ -298,19 +301,22 @@ class _Terrain:
         corners = self.sole @ np.array([[c, s], [-s, c]])  # rotated by theta, in T
         half = np.array(top.size) / 2 - self.margin
         along = (abs(c), abs(s))  # how well the sole's length lines up with T's x and y
+        treads = []
         for axis in (0, 1):
             if top.size[axis] < self.length + 2 * self.margin and along[axis] > math.cos(math.radians(20)):
-                # A tread: the sole centred on it, within TREAD_SLACK (a heel
-                # caught on a nosing tips the foot), overhanging both edges
-                # evenly when the tread is shorter than the sole.
+                # A tread: the sole centred on it (see TREAD_SLACK),
+                # overhanging both edges evenly when the tread is shorter.
                 extent = float(corners[:, axis].max() - corners[:, axis].min())  # the turned sole's
                 slack = top.size[axis] - extent
                 if slack < -2 * self.overhang:
                     return _Candidates.empty()
-                half[axis] = extent / 2 + min(max(slack / 2, 0.0), TREAD_SLACK)
+                half[axis] = extent / 2 + max(slack / 2, 0.0)
+                treads.append(axis)
         lo, hi = -half - corners.min(0), half - corners.max(0)
         if np.any(lo > hi + 1e-12):
             return _Candidates.empty()
+        for axis in treads:
+            lo[axis] = hi[axis] = (lo[axis] + hi[axis]) / 2
         X = top.X_WT
         if at_xy is not None:
             o, n = X.translation(), top.normal
