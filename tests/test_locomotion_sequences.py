@@ -32,3 +32,25 @@ def test_egress_steps_off_the_running_board_and_walks_clear_of_the_vehicle(tmp_p
     assert abs(board.dim("size")[2] - 0.211) < 0.02
     # The operator approved the posture, the fit and one plan: three answers.
     assert result.actions["answer"] == 3
+
+
+def test_stairs_climbs_the_flight_to_the_landing_with_both_feet_on_every_tread(tmp_path):
+    """Trial 1: rises of 0.228 m (the steepest of the first ten trials). The
+    operator approves the fits and the plans; the robot climbs in two plans
+    (10 steps, then the 2 left) and ends standing on the landing, nothing
+    but its feet having touched the stairs or the handrail."""
+    watch = CourseWatch("stairs")
+    run = HeadlessRun(load_scenario("stairs", trial=1), load_operator_script(operator_file("stairs")),
+                      support=watch.support(), out_dir=tmp_path, hold_for_operator=False)
+    try:
+        result = run.run("stairs", sim_limit=150.0)
+        outcome = watch.outcome(run)
+    finally:
+        run.close()
+    assert result.state == "finished", result.message
+    assert outcome.success, outcome.reasons
+    assert watch.touched == set()
+    logs = [e.message for e in result.events if e.kind == "log"]
+    assert any("at the goal after 2 plans" in m for m in logs), logs
+    # The posture, then per plan its fit and its plan: five answers.
+    assert result.actions["answer"] == 5

@@ -209,12 +209,16 @@ def refusal(soles, case):
         "fast": ([("left", [x + 0.2, yl, 0.0], 0.0)], {"step_duration": 0.05}, "step duration 0.05 s"),
         "NaN": ([("left", [x + 0.2, np.nan, 0.0], 0.0)], {}, "NaN"),
         "unknown foot": ([("middle", [x + 0.2, 0.0, 0.0], 0.0)], {}, "names foot 'middle'"),
+        # 0.74 m onto a face tilted 12 degrees (fine on the level: max_swing_travel is 0.75 m).
+        "long onto a tilt": ([("right", [x + 0.3, yr, 0.0], 0.0),
+                              ("left", [x + 0.74, yl, 0.0], 0.0, [math.sin(0.21), 0.0, math.cos(0.21)])], {},
+                             "more than 0.45 m from or onto a surface tilted 12 deg"),
     }
     return cases[case]
 
 
 @pytest.mark.parametrize("case", ["too long", "crossing", "too high", "turn", "same foot", "fast",
-                                  "NaN", "unknown foot"])
+                                  "NaN", "unknown foot", "long onto a tilt"])
 def test_impossible_footstep_plans_are_refused_and_the_robot_stays(robot, case):
     soles = sole_poses(robot)
     steps, timing, reason = refusal(soles, case)

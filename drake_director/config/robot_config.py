@@ -145,6 +145,11 @@ class StepLimits:
     0.30 m from the edge, the trailing foot rolling onto its toes, held)."""
     shallow_drop: float = 0.15
     deep_drop: float = 0.20
+    max_tilted_travel: float = 0.45
+    """How far it may swing from or onto a surface tilted more than
+    TILTED_SURFACE (measured: a 0.71 m swing over a terrain row onto a
+    block tilted 14 degrees came down on its near edge, flat, 12 degrees
+    off the block's face)."""
     min_swing_height: float = 0.02
     max_swing_height: float = 0.35
     min_step_duration: float = 0.4

@@ -40,6 +40,8 @@ CLIMB_SHARE = 0.2
 lower one toward the higher above its usual height (measured: at the lower
 foot's height a 0.23 m stair folded the climbing leg until its shin struck
 the next nosing)."""
+TILTED_SURFACE = np.radians(5.0)
+"""A foothold tilted more than this is on a tilted surface (StepLimits.max_tilted_travel)."""
 TRAIL_RISE = 0.10
 """Stepping up, how far [m] above its usual height over the lifting foot
 (still down) the CoM rises before that foot lifts; the rest it rises
@@ -58,6 +60,10 @@ TOE_OFF_PITCH = 0.35
 over its weight transfer: a 0.23 m step down puts the trailing ankle past
 its 1.0 rad limit with the foot flat (measured: the CoM held 6 cm behind
 its plan, and the robot fell back once that foot lifted)."""
+TOE_OFF_DROP = 0.17
+"""The least drop [m] from the trailing foot's level foothold to the other
+foot's for which it rolls onto its toes (a terrain block's 0.15 m is
+stepped off flat; a running board's 0.18-0.24 m needs it)."""
 TOUCHDOWN_HOVER = 0.03
 """How far [m] above its foothold (along the surface's normal) a swinging
 foot arrives before it comes straight down: it lands where planned, not
@@ -87,6 +93,10 @@ class Phase:
     R_end: np.ndarray = field(default_factory=lambda: np.eye(3))
     step: int | None = None
     """The index of the footstep this swing takes (None: a put-down after a stop)."""
+    leans: bool = False
+    """Part of a step that climbs (its transfer or swing): the body leans
+    forward (WalkingPlan.lean), easing in over the first such phase and out
+    over the first one after."""
     toe_off: str | None = None
     """A weight transfer's foot that may roll onto its toes (the trailing
     foot on a ledge stepping down: flat, its ankle would reach its limit
@@ -107,8 +117,10 @@ class WalkingPlan:
     """Sole frame in the foot link frame, per side."""
     steps: list[Footstep]
     lean: float = 0.0
-    """Forward pitch [rad] of the pelvis and torso while the plan climbs
-    (CLIMB_LEAN), eased in over its first transfer and out over its settle."""
+    """Forward pitch [rad] of the pelvis and torso over the phases that climb
+    (Phase.leans; CLIMB_LEAN): not on the level strides before or after
+    them, where a pitched pelvis leaves a long stride's legs straight
+    (measured: knees at their limit, the robot fell ahead of its CoM plan)."""
     body: PiecewisePolynomial = field(init=False, repr=False)
     """CoM x, y, z and heading, interpolated (see REFERENCE_SAMPLE)."""
     _X_SF: dict = field(init=False, repr=False)
@@ -139,11 +151,14 @@ class WalkingPlan:
         """The forward lean at t."""
         if self.lean == 0.0:
             return 0.0
-        first, last = self.phases[0], self.phases[-1]
-        u = min(max((t - first.start) / (first.end - first.start), 0.0), 1.0)
-        w = min(max((last.end - t) / (last.end - last.start), 0.0), 1.0)
-        u, w = u * u * (3 - 2 * u), w * w * (3 - 2 * w)
-        return self.lean * min(u, w)
+        k = next((i for i, phase in enumerate(self.phases) if t < phase.end), len(self.phases) - 1)
+        phase = self.phases[k]
+        before = k > 0 and self.phases[k - 1].leans
+        if phase.leans == before:
+            return self.lean if before else 0.0
+        u = min(max((t - phase.start) / (phase.end - phase.start), 0.0), 1.0)
+        u = u * u * (3 - 2 * u)
+        return self.lean * (u if phase.leans else 1.0 - u)
 
     def toe_pitch_at(self, phase: Phase, t: float) -> float:
         """The heel lift of phase's toe_off foot at t (eased in over the phase)."""
@@ -227,6 +242,11 @@ def _yaw(R: RotationMatrix) -> float:
     return yaw_and_normal(R)[0]
 
 
+def _tilt(R: RotationMatrix) -> float:
+    """How far [rad] a sole is tilted from level."""
+    return float(np.arccos(np.clip(R.matrix()[2, 2], -1.0, 1.0)))
+
+
 def footsteps_from(command: FootstepCommand, sides: list[str]) -> list[Footstep]:
     """The footsteps of a command, refusing malformed ones."""
     if len(command.sides) < 1:
@@ -300,6 +320,9 @@ def check_steps(plan_id: int, steps: list[Footstep], soles: dict[str, RigidTrans
         longest, how = ((limits.max_climb_travel, " while it climbs") if rise > CLIMB_HEIGHT else
                         (float(limits.drop_travel(-rise)), f" while it drops {-rise:.2f} m") if rise < -CLIMB_HEIGHT
                         else (limits.max_swing_travel, ""))
+        tilts = max(_tilt(step.X_WS.rotation()), _tilt(where[step.side].rotation()))
+        if tilts > TILTED_SURFACE and limits.max_tilted_travel < longest:
+            longest, how = limits.max_tilted_travel, f" from or onto a surface tilted {np.degrees(tilts):.0f} deg"
         if travel > longest:
             raise PlanRefused(f"{name}: the foot swings {travel:.2f} m, more than {longest:g} m{how}; take "
                               "shorter steps")
@@ -352,9 +375,11 @@ def plan_walking(
         stance = next(s for s in sides if s != step.side)
         stance_xy = where[stance].translation()[:2]
         # Weight transfer onto the stance foot (the other rolling onto its
-        # toes when it steps down off a ledge).
-        drops = where[step.side].translation()[2] - where[stance].translation()[2] > CLIMB_HEIGHT
-        phases.append(Phase(t, t + step.transfer_duration, None, toe_off=step.side if drops else None))
+        # toes when it steps down off a high ledge).
+        drops = (where[step.side].translation()[2] - where[stance].translation()[2] > TOE_OFF_DROP
+                 and _tilt(where[step.side].rotation()) <= TILTED_SURFACE)
+        climbs = step.X_WS.translation()[2] - where[step.side].translation()[2] > CLIMB_HEIGHT
+        phases.append(Phase(t, t + step.transfer_duration, None, leans=climbs, toe_off=step.side if drops else None))
         t += step.transfer_duration
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
@@ -371,7 +396,7 @@ def plan_walking(
         swing = swing_path(where[step.side].translation(), step.X_WS.translation(), step.X_WS.rotation().col(2),
                            t, T, step.swing_height)
         phases.append(Phase(t, t + T, step.side, swing, where[step.side].rotation().matrix(),
-                            step.X_WS.rotation().matrix(), index))
+                            step.X_WS.rotation().matrix(), index, leans=climbs))
         t += T
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
@@ -396,7 +421,7 @@ def plan_walking(
     com_z = PiecewisePolynomial.CubicShapePreserving(
         floor_t, (np.array(floor_z) + height)[None, :], True)
     yaw = PiecewisePolynomial.CubicShapePreserving(yaw_t, np.array(yaw_v)[None, :], True)
-    climbs = any(step.X_WS.translation()[2] - soles[step.side].translation()[2] > CLIMB_HEIGHT for step in steps)
+    climbs = any(phase.leans for phase in phases)
     return WalkingPlan(plan_id, phases, planner.get_nominal_com(), planner.get_nominal_comd(),
                        planner.get_nominal_comdd(), com_z, yaw, X_FS, steps, CLIMB_LEAN if climbs else 0.0)
 

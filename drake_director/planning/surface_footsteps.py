@@ -72,7 +72,7 @@ from scipy.spatial import cKDTree
 
 from drake_director.config.robot_config import StepLimits
 from drake_director.control.plans import PlanRefused
-from drake_director.control.walking import CLIMB_HEIGHT, Footstep, check_steps
+from drake_director.control.walking import CLIMB_HEIGHT, TILTED_SURFACE, Footstep, check_steps
 from drake_director.robot.sole_frames import MAX_NORMAL_TILT, sole_rotation, yaw_and_normal
 
 SAFETY = (0.01, 0.03)
@@ -603,6 +603,7 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
     dist = {s: np.linalg.norm(P[:, :2] - g_xy[s], axis=1) + 0.3 * np.abs(_wrap(yaw - g_yaw[s]))
             for s in ("left", "right")}
     cos_yaw, sin_yaw = np.cos(yaw), np.sin(yaw)
+    tilted = cands.R[:, 2, 2] < math.cos(TILTED_SURFACE)  # check_steps' max_tilted_travel
     stride = limits.max_forward + limits.max_backward
     weight = 6.0
     other = {"left": "right", "right": "left"}
@@ -646,6 +647,8 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
         rise = P[:, 2] - P[b, 2]
         longest = np.where(rise > CLIMB_HEIGHT, limits.max_climb_travel,
                            np.where(rise < -CLIMB_HEIGHT, limits.drop_travel(-rise), limits.max_swing_travel))
+        tilted_pair = tilted | tilted[b]
+        longest = np.where(tilted_pair, np.minimum(longest, limits.max_tilted_travel), longest)
         ok &= travel <= longest - e
         ok[:2] = False
         ok[goal_index[landed]] = False  # the moving foot does not go to the stance foot's goal
