@@ -19,7 +19,8 @@ if TYPE_CHECKING:
 
 
 def make_sequence() -> TaskSequence:
-    return crossing_sequence("terrain", __doc__.splitlines()[0], what="blocks", goal="past")
+    # Abutting blocks tilted alike fit as one top; split into the field's 0.4 m cells.
+    return crossing_sequence("terrain", __doc__.splitlines()[0], what="blocks", goal="past", cell=0.4)
 
 
 def make_run_support() -> "RunSupport":

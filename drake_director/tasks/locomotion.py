@@ -21,7 +21,7 @@ from drake_director.core.object_model import ObjectModelError
 from drake_director.core.task_context import TaskContext
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, Task, TaskFailed, TaskGroup, choice, execute, number
-from drake_director.planning.surface_footsteps import SupportTop, box_top
+from drake_director.planning.surface_footsteps import SupportTop, box_top, split_into_cells
 from drake_director.tasks.common import planned, robot_state
 from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
 from drake_director.tasks.perception import FitAffordance
@@ -57,6 +57,9 @@ class CrossSurfaces(Task):
     beyond: float = number(0.5, minimum=0.2, maximum=2.0, unit="m",
                            doc="past: how far beyond the farthest surface; off: beyond the platform's edge")
     max_steps: int = 10
+    cell: float = number(0.0, minimum=0.0, maximum=2.0, unit="m", doc="the blocks' cell (0: each top as fitted): "
+                         "a top a few cells long, abutting coplanar blocks fitted as one, is split into its cells so "
+                         "that no foot stands across a seam")
     rounds: int = 6
     region: str = ""
     """An optional search box for the fit: 'x0 y0 z0 x1 y1 z1' (world, m)."""
@@ -135,7 +138,8 @@ class CrossSurfaces(Task):
             X_BG, _ = affordance.geometries()[0]  # the box itself (a platform's hangs from its edge)
             X, size = affordance.pose() @ X_BG, np.asarray(affordance.dim("size"), dtype=float)
             top = box_top(X, size)
-            tops.append(top)
+            cell = float(self.value(ctx, "cell"))
+            tops += split_into_cells(top, cell) if cell > 0.0 else [top]
             height = float(size[int(np.argmax(np.abs(X.rotation().matrix()[2])))])
             bottoms.append(float(top.X_WT.translation()[2]) - height)
         return tops, float(np.median(bottoms))
@@ -188,7 +192,7 @@ __all__ = ["CrossSurfaces", "GOALS"]
 
 
 def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitter: str = "support_surfaces",
-                      refit_each_round: bool = True, beyond: float = 0.5) -> TaskSequence:
+                      refit_each_round: bool = True, beyond: float = 0.5, cell: float = 0.0) -> TaskSequence:
     """A locomotion task sequence (task_sequences/terrain.py, stairs.py,
     egress.py): the arms tucked in, then the crossing; its parameters and
     macros."""
@@ -200,7 +204,7 @@ def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitt
         TaskGroup("cross", [
             CrossSurfaces(name=f"cross the {what}", what=what, goal=goal, fitter=fitter,
                           refit_each_round=refit_each_round, beyond=Param("beyond"), max_steps=Param("max_steps"),
-                          region=Param("search_box"), sweep_after=Param("sweep_wait")),
+                          region=Param("search_box"), sweep_after=Param("sweep_wait"), cell=Param("cell")),
         ]),
     ])
     sequence = TaskSequence(name, tasks, description=description)
@@ -208,6 +212,8 @@ def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitt
     params.add("max_steps", 10, minimum=2, maximum=20, doc="footsteps per plan (the paper walked 8 to 10)")
     params.add("beyond", beyond, minimum=0.2, maximum=2.0, step=0.05, decimals=2, unit="m",
                doc="past: how far beyond the farthest surface to stop; off: beyond the platform's edge")
+    params.add("cell", cell, minimum=0.0, maximum=2.0, step=0.05, decimals=2, unit="m",
+               doc="the blocks' cell: fitted tops a few cells long are split into them (0: as fitted)")
     params.add("search_box", "", doc="fit only inside 'x0 y0 z0 x1 y1 z1' (world, m); empty: the whole sweep")
     params.add("sweep_wait", 1.0, minimum=-1.0, maximum=30.0, step=0.5, decimals=1, unit="s",
                doc="each fit waits for a sweep ending this long after its round starts (-1: the latest)")
