@@ -10,19 +10,28 @@ from drake_director.experiments.course_experiment import operator_file
 from drake_director.experiments.course_support import CourseWatch
 
 
+def run_course(task: str, trial: int, out_dir, sim_limit: float, keep=lambda run: None):
+    """Runs the task's sequence on its trial with its approvals-only operator;
+    returns the watch, the run, its result, the outcome and what ``keep``
+    took from the run before it closed."""
+    watch = CourseWatch(task)
+    run = HeadlessRun(load_scenario(task, trial=trial), load_operator_script(operator_file(task)),
+                      support=watch.support(), out_dir=out_dir, hold_for_operator=False)
+    try:
+        result = run.run(task, sim_limit=sim_limit)
+        outcome = watch.outcome(run)
+        kept = keep(run)
+    finally:
+        run.close()
+    return watch, run, result, outcome, kept
+
+
 def test_egress_steps_off_the_running_board_and_walks_clear_of_the_vehicle(tmp_path):
     """Trial 1: the board 0.21 m high; the operator approves the fit and the
     plan. The robot ends standing on the ground clear of the vehicle, nothing
     but its feet having touched anything on the way."""
-    watch = CourseWatch("egress")
-    run = HeadlessRun(load_scenario("egress", trial=1), load_operator_script(operator_file("egress")),
-                      support=watch.support(), out_dir=tmp_path, hold_for_operator=False)
-    try:
-        result = run.run("egress", sim_limit=120.0)
-        outcome = watch.outcome(run)
-        board = run.system.app.affordances.get("surface")
-    finally:
-        run.close()
+    watch, run, result, outcome, board = run_course(
+        "egress", 1, tmp_path, 120.0, keep=lambda run: run.system.app.affordances.get("surface"))
     assert result.state == "finished", result.message
     assert outcome.success, outcome.reasons
     assert watch.touched == set()
@@ -39,14 +48,7 @@ def test_stairs_climbs_the_flight_to_the_landing_with_both_feet_on_every_tread(t
     operator approves the fits and the plans; the robot climbs in two plans
     (10 steps, then the 2 left) and ends standing on the landing, nothing
     but its feet having touched the stairs or the handrail."""
-    watch = CourseWatch("stairs")
-    run = HeadlessRun(load_scenario("stairs", trial=1), load_operator_script(operator_file("stairs")),
-                      support=watch.support(), out_dir=tmp_path, hold_for_operator=False)
-    try:
-        result = run.run("stairs", sim_limit=150.0)
-        outcome = watch.outcome(run)
-    finally:
-        run.close()
+    watch, _, result, outcome, _ = run_course("stairs", 1, tmp_path, 150.0)
     assert result.state == "finished", result.message
     assert outcome.success, outcome.reasons
     assert watch.touched == set()
