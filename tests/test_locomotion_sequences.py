@@ -3,6 +3,8 @@ scored from the sim's ground truth (experiments/course_support.py)."""
 
 from __future__ import annotations
 
+import pytest
+
 from drake_director.app.headless_run import HeadlessRun
 from drake_director.app.operator_script import load_operator_script
 from drake_director.config.scenario import load_scenario
@@ -43,6 +45,7 @@ def test_egress_steps_off_the_running_board_and_walks_clear_of_the_vehicle(tmp_p
     assert result.actions["answer"] == 3
 
 
+@pytest.mark.long  # a minute of climbing; the default suite keeps egress end to end
 def test_stairs_climbs_the_flight_to_the_landing_with_both_feet_on_every_tread(tmp_path):
     """Trial 1: rises of 0.228 m (the steepest of the first ten trials). The
     operator approves the fits and the plans; the robot climbs in two plans
