@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 
 
 def make_sequence() -> TaskSequence:
-    # Abutting blocks tilted alike fit as one top; split into the field's 0.4 m cells.
+    # Abutting blocks tilted alike segment as one top: the fit cuts it into the field's 0.4 m cells.
     return crossing_sequence("terrain", __doc__.splitlines()[0], what="blocks", goal="past", cell=0.4)
 
 

@@ -4,10 +4,11 @@ and each fit's refusals on input it cannot stand behind."""
 
 from __future__ import annotations
 
+import math
 
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_director.core.affordances import make_affordance
 from drake_director.perception.clouds import FitError
@@ -19,6 +20,7 @@ from drake_director.perception.fit_surfaces import fit_support_surfaces
 from drake_director.perception.scene_kit import (
     CELL,
     CELL_HEIGHT,
+    Course,
     SensedScene,
     drc_stairs_course,
     drc_terrain_course,
@@ -145,6 +147,37 @@ def test_each_cell_of_the_terrain_field_is_its_own_surface_from_the_start(seed):
         assert m.tilt_deg <= 2.0, m
         assert max(m.size) <= CELL + 0.04, m  # not bigger than the top but for blurred or bled sides
         assert m.position_m <= (0.02 if seen >= 0.95 else 0.04), (m, seen)
+
+
+def _row_tilted_alike(rng: np.random.Generator) -> Course:
+    """Three abutting blocks pitched alike, as a DRC ridge: each 10-15
+    degrees, its top 0.15 +- 0.01 m, 5 mm apart; 0.7 m ahead."""
+    X_WC, tops = RigidTransform([0.7, 0.0, 0.0]), []
+    for c in range(3):
+        pitch = RollPitchYaw(0.0, -math.radians(rng.uniform(10.0, 15.0)), 0.0)
+        centre = [CELL / 2, (c - 1) * (CELL + 0.005), CELL_HEIGHT + rng.uniform(-0.01, 0.01)]
+        X_WB = X_WC @ RigidTransform(centre) @ RigidTransform(pitch, [0.0, 0.0, 0.0]) \
+            @ RigidTransform([0.0, 0.0, -CELL_HEIGHT])
+        tops.append(make_affordance("box", f"cell {c + 1}", X_WB, size=(CELL, CELL, 2 * CELL_HEIGHT)))
+    return Course(tops, [], X_WC)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_row_of_blocks_tilted_alike_is_fitted_block_by_block_given_the_cell(seed):
+    """Alike is not the same: a degree or two and a centimetre apart, the
+    row's points fit one plane within the range noise and come out one or
+    two tops; told the field's cell, the fit cuts such a top at its seams
+    and gives each block its own plane."""
+    course = _row_tilted_alike(np.random.default_rng(seed))
+    points = course.scene(-0.7).sweep(LidarSettings(seed=seed, range_noise=0.005))
+    found = fit_support_surfaces(points, cell=CELL)
+    matches = course.match(found)
+    assert len(found) == 3 and len({m.surface for m in matches}) == 3, [m.size for m in matches]
+    for m in matches:
+        assert m.position_m <= 0.02 and m.tilt_deg <= 0.5, m  # as a cell of the field in full view
+        assert max(m.size) <= CELL + 0.02, m
+    with pytest.raises(ValueError, match="cell"):
+        fit_support_surfaces(points, cell=-0.4)
 
 
 @pytest.mark.parametrize("seed", TERRAIN_SEEDS)

@@ -23,8 +23,7 @@ from drake_director.planning.footsteps import footstep_message
 from drake_director.planning.ik import IkSolver
 from drake_director.planning.service import PlannerService
 from drake_director.planning.surface_footsteps import (
-    TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle,
-    split_into_cells)
+    TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
 from drake_director.config.robot_config import load_robot_config
 from ik_helpers import standing_state
 from surface_courses import Course, placed_at, running_board, soles_at, stair_flight, terrain_field
@@ -357,20 +356,3 @@ def test_bad_surface_requests_get_error_responses(service, edit, error):
     response = client.request(msg).result(timeout=60)
     assert not response.ok
     assert re.search(error, response.error), response.error
-
-
-def test_a_top_a_row_of_cells_long_is_split_into_its_cells():
-    """Three abutting blocks tilted alike fit as one 1.2 x 0.4 m top; split
-    into 0.4 m cells (each in the row's plane), footholds keep their margin
-    from every seam."""
-    row = SupportTop(RigidTransform(RollPitchYaw(0.0, math.radians(12.0), 0.3), [1.0, 0.2, 0.15]), (0.4, 1.2))
-    cells = split_into_cells(row, 0.4)
-    assert len(cells) == 3 and all(c.size == pytest.approx((0.4, 0.4)) for c in cells)
-    np.testing.assert_allclose(np.mean([c.X_WT.translation() for c in cells], axis=0), row.X_WT.translation())
-    for k, c in enumerate(cells):
-        np.testing.assert_allclose(c.normal, row.normal)
-        local = (row.X_WT.inverse() @ c.X_WT).translation()
-        np.testing.assert_allclose(local, [0.0, 0.4 * (k - 1), 0.0], atol=1e-12)  # side by side along the row
-    assert split_into_cells(SupportTop(RigidTransform(), (0.5, 0.45)), 0.4)[0].size == (0.5, 0.45)  # one cell
-    with pytest.raises(ValueError, match="positive"):
-        split_into_cells(row, 0.0)

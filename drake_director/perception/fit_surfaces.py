@@ -20,8 +20,12 @@ not in position, so the tops are segmented by plane, not by distance alone:
    where the points thin out (not at the farthest stray).
 
 Tops smaller than a foot, or narrower than a sole (a handrail, a post, a roll
-cage bar), are not support and are dropped. Coplanar blocks a seam apart are
-one surface (no sensor tells them apart). The box reaches down to the ground
+cage bar), are not support and are dropped. Abutting blocks in about one
+plane (a row of cells tilted alike) are one top to the segmentation; where
+the course is a field of blocks of a known size (``cell``), such a top is
+split at the seams into its blocks and each gets its own plane from its own
+points, since alike is not the same: 2 degrees and a centimetre apart put a
+foot's edge 1.5 cm off its block. The box reaches down to the ground
 along the normal, as a block or a stair's step does.
 """
 
@@ -82,6 +86,15 @@ MIN_WIDTH = 0.10
 SLICE = 0.01
 EDGE_DENSITY = 0.5
 """A top's side is where 1 cm slices across it hold less than this of the slices just inside."""
+SEAM_SEARCH = 0.05
+"""How far [m] from an equal division of a top a cell's seam is looked for."""
+SEAM_CLEARANCE = 0.03
+"""A cell's plane is fitted on its points this far [m] or more from its seams."""
+MIN_CELL_PART = 0.5
+"""A part cut from a top is a block when it spans this fraction of a cell both ways."""
+CELL_SLACK = 0.15
+"""Pieces are one block while together no longer than a cell and this fraction."""
+"""A cell's plane is fitted on its points this far [m] or more from its seams."""
 GROUND_CLEARANCE = 0.03
 """Points lower than this [m] above the ground are the ground."""
 
@@ -110,9 +123,13 @@ class SupportSurface:
 
 
 def fit_support_surfaces(points: np.ndarray, *, region: tuple[np.ndarray, np.ndarray] | None = None,
-                         ground_z: float | None = None) -> list[SupportSurface]:
-    """``region``: (low, high) corners of a world box to search in. Returns the
-    surfaces, highest first; raises FitError when there is none."""
+                         ground_z: float | None = None, cell: float = 0.0) -> list[SupportSurface]:
+    """``region``: (low, high) corners of a world box to search in; ``cell``:
+    the blocks' size [m] on a field of them (0: each top as segmented), a top
+    1.5 cells long or more is split into its cells. Returns the surfaces,
+    highest first; raises FitError when there is none."""
+    if not np.isfinite(cell) or cell < 0.0:
+        raise ValueError(f"a cell's size is a length of 0 m (none) or more, got {cell}")
     points = check_cloud(points)
     points = crop_to_region(points, region, MIN_POINTS)
     if ground_z is None:
@@ -128,8 +145,8 @@ def fit_support_surfaces(points: np.ndarray, *, region: tuple[np.ndarray, np.nda
     n = n * np.where(n[:, 2] < 0, -1.0, 1.0)[:, None]
     up = n[:, 2] > np.cos(np.radians(MAX_TILT_DEG + NORMAL_SLACK_DEG))
     surfaces = []
-    for top in segment_tops(np.asarray(fine.points), c[up], n[up]):
-        surface = _box_from_top(top, ground_z)
+    for top, plane in segment_tops(np.asarray(fine.points), c[up], n[up], cell=cell):
+        surface = _box_from_top(top, ground_z, plane)
         if surface is not None:
             surfaces.append(surface)
     if not surfaces:
@@ -157,9 +174,13 @@ class _Plane:
     """The coarse points (N x 3) that found it, their normals agreeing."""
 
 
-def segment_tops(fine: np.ndarray, coarse: np.ndarray, normals: np.ndarray, seed: int = 0) -> list[np.ndarray]:
-    """The fine points of each planar top (steps 1-3 of the module's docstring);
-    ``coarse`` and ``normals``: the upward-facing points the planes are found from.
+def segment_tops(fine: np.ndarray, coarse: np.ndarray, normals: np.ndarray, seed: int = 0, cell: float = 0.0
+                 ) -> list[tuple[np.ndarray, tuple[np.ndarray, float]]]:
+    """The fine points of each planar top and its plane (normal, offset)
+    (steps 1-3 of the module's docstring); ``coarse`` and ``normals``: the
+    upward-facing points the planes are found from; ``cell``: the blocks' size
+    on a field of them (0: none), a top spanning several is cut into them
+    each round (``cells``), so each block gets its own plane.
     The band about a plane is set from the scatter about the first one found
     (the range noise; a top facing the sensor gets all of it)."""
     rng = np.random.default_rng(seed)
@@ -170,12 +191,99 @@ def segment_tops(fine: np.ndarray, coarse: np.ndarray, normals: np.ndarray, seed
     planes = _merge_coplanar(_find_planes(coarse, normals, rng, band), band)
     band = _band(fine, planes[0])
     graph = _graph(fine)
-    tops: list[np.ndarray] = []
-    tops: list[tuple[int, np.ndarray]] = []
+    parts: list[tuple[int, np.ndarray, np.ndarray]] = []
     for _ in range(2):  # assign, refit a plane on each top found, assign again
-        tops = _assign(fine, graph, planes, band)
-        planes = [_Plane(*_plane(fine[top]), _core_of(planes[k].core, fine[top])) for k, top in tops]
-    return [fine[top] for _, top in tops]
+        parts = [(k, part, clear) for k, top in _assign(fine, graph, planes, band)
+                 for part, clear in (cells(fine, top, planes[k].normal, cell) if cell > 0.0 else [(top, top)])]
+        if cell > 0.0:
+            parts = _join_pieces(fine, parts, band, cell)
+        planes = [_Plane(*_plane(fine[clear]), _core_of(planes[k].core, fine[part])) for k, part, clear in parts]
+    return [(fine[part], (plane.normal, plane.offset)) for (_, part, _), plane in zip(parts, planes)]
+
+
+def _join_pieces(points: np.ndarray, parts: list[tuple[int, np.ndarray, np.ndarray]], band: float,
+                 cell: float) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """Pieces of one block as one part: touching parts whose planes agree
+    (normals within MERGE_DEG, each's points within the band of the other's
+    plane) and whose union is no bigger than a block. A
+    block cut from a row whose far strip has a plane of its own would
+    otherwise keep two planes competing for it, and end up short."""
+    cos_merge = np.cos(np.radians(MERGE_DEG))
+    planes = [_plane(points[clear]) for _, _, clear in parts]
+    trees = [cKDTree(points[part]) for _, part, _ in parts]
+    groups = [[i] for i in range(len(parts))]
+    owner = list(range(len(parts)))
+    for i in range(len(parts)):
+        for j in range(i + 1, len(parts)):
+            gi, gj = owner[i], owner[j]
+            if gi == gj or planes[i][0] @ planes[j][0] < cos_merge:
+                continue
+            if not np.isfinite(trees[j].query(points[parts[i][1]], distance_upper_bound=LINK)[0]).any():
+                continue
+            off = max(np.median(np.abs(points[parts[i][2]] @ planes[j][0] - planes[j][1])),
+                      np.median(np.abs(points[parts[j][2]] @ planes[i][0] - planes[i][1])))
+            union = np.concatenate([parts[m][1] for m in groups[gi] + groups[gj]])
+            if off < band and _span(points[union], planes[i][0]) <= (1.0 + CELL_SLACK) * cell:
+                groups[gi] += groups[gj]
+                for m in groups[gj]:
+                    owner[m] = gi
+                groups[gj] = []
+    joined = []
+    for group in groups:
+        if group:
+            biggest = max(group, key=lambda m: len(parts[m][1]))
+            joined.append((parts[biggest][0], np.concatenate([parts[m][1] for m in group]),
+                           np.concatenate([parts[m][2] for m in group])))
+    return joined
+
+
+def _turned(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Points in a plane's axes turned to the smallest rectangle about them, (N, 2)."""
+    u, v = _in_plane_axes(normal)
+    uv = np.column_stack([points @ u, points @ v])
+    angle = _min_area_rectangle(uv)
+    c, s = np.cos(angle), np.sin(angle)
+    return uv @ np.array([[c, -s], [s, c]])
+
+
+def _span(points: np.ndarray, normal: np.ndarray) -> float:
+    """The longer side [m] of the smallest rectangle about points in a plane,
+    but for the outermost percent each way (strays; where the points thin
+    out, as a top's sides are found, would stop at a block denser than its
+    neighbour)."""
+    return float(np.ptp(np.percentile(_turned(points, normal), [1, 99], axis=0), axis=0).max())
+
+
+def cells(points: np.ndarray, top: np.ndarray, normal: np.ndarray, cell: float
+          ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The blocks of ``cell`` size a top spans (``top``: indices into
+    ``points``, ``normal``: its plane's): along each side of its rectangle
+    1.5 cells long or more, cut into that many parts at the seams (the
+    emptiest slice near each equal division: a gap between blocks). A part
+    narrower than half a cell is not a block but where a tilted block's top
+    crosses this plane, or a sliver of one with a plane of its own. Each
+    part as (its indices, those clear of its cuts, which its plane is fitted
+    on: a neighbour's edge would tilt it)."""
+    turned = _turned(points[top], normal)
+    lo, hi = np.percentile(turned, [1, 99], axis=0)
+    counts = [max(1, round(side / cell)) if side >= 1.5 * cell else 1 for side in hi - lo]
+    if counts == [1, 1]:
+        return [(top, top)]
+    index, clear = np.zeros((len(top), 2), dtype=int), np.ones(len(top), dtype=bool)
+    for axis, count in enumerate(counts):
+        side = (hi - lo)[axis] / count
+        cuts = [_seam(turned[:, axis], lo[axis] + k * side) for k in range(1, count)]
+        index[:, axis] = np.searchsorted(cuts, turned[:, axis])
+        for cut in cuts:
+            clear &= np.abs(turned[:, axis] - cut) > SEAM_CLEARANCE
+    parts = []
+    for i in range(counts[0]):
+        for j in range(counts[1]):
+            mine = (index[:, 0] == i) & (index[:, 1] == j)
+            spans = np.ptp(np.percentile(turned[mine], [2, 98], axis=0), axis=0) if mine.sum() else (0.0,)
+            if mine.sum() >= MIN_POINTS and min(spans) >= MIN_CELL_PART * cell:
+                parts.append((top[mine], top[mine & clear] if (mine & clear).sum() >= MIN_POINTS else top[mine]))
+    return parts
 
 
 def _core_of(core: np.ndarray, top: np.ndarray) -> np.ndarray:
@@ -307,6 +415,25 @@ def _assign(p: np.ndarray, graph: sparse.csr_matrix, planes: list[_Plane], band:
     return tops
 
 
+def _seam(x: np.ndarray, nominal: float) -> float:
+    """Where the seam near ``nominal`` lies along a top's axis: the middle of
+    the emptiest run of 1 cm slices within SEAM_SEARCH of it (a gap between
+    blocks; no gap seen, the nominal cut)."""
+    edges = np.arange(nominal - SEAM_SEARCH, nominal + SEAM_SEARCH + SLICE / 2, SLICE)
+    counts = np.histogram(x, bins=edges)[0]
+    centres = (edges[:-1] + edges[1:]) / 2
+    if counts.max() == 0 or counts.min() > EDGE_DENSITY * np.median(counts):
+        return nominal
+    emptiest = np.flatnonzero(counts == counts.min())
+    k = int(emptiest[np.argmin(np.abs(centres[emptiest] - nominal))])
+    lo, hi = k, k  # the run of empty slices it is in
+    while lo > 0 and counts[lo - 1] == counts[k]:
+        lo -= 1
+    while hi < len(counts) - 1 and counts[hi + 1] == counts[k]:
+        hi += 1
+    return float((centres[lo] + centres[hi]) / 2)
+
+
 def _plane(points: np.ndarray) -> tuple[np.ndarray, float]:
     """Least-squares plane: upward unit normal and offset (n . x = offset)."""
     centre = points.mean(axis=0)
@@ -315,26 +442,15 @@ def _plane(points: np.ndarray) -> tuple[np.ndarray, float]:
     return normal, float(normal @ centre)
 
 
-def _box_from_top(top: np.ndarray, ground_z: float) -> SupportSurface | None:
-    normal, offset = _plane(top)
+def _box_from_top(top: np.ndarray, ground_z: float, plane: tuple[np.ndarray, float] | None = None
+                  ) -> SupportSurface | None:
+    """The box under a top's points; ``plane``: its plane when not fitted on all of them."""
+    normal, offset = _plane(top) if plane is None else plane
     if normal[2] < np.cos(np.radians(MAX_TILT_DEG)):
         return None
     rms = float(np.sqrt(np.mean((top @ normal - offset) ** 2)))
-    # In-plane axes: u the world x projected onto the plane (y if that is degenerate).
-    u = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)
-    uv = np.column_stack([top @ u, top @ v])
-    for _ in range(2):  # the rectangle, then again on the points inside it
-        angle = _min_area_rectangle(uv)
-        c, s = np.cos(angle), np.sin(angle)
-        turned = uv @ np.array([[c, -s], [s, c]])
-        (lo0, hi0), (lo1, hi1) = _sides(turned[:, 0]), _sides(turned[:, 1])
-        lo, hi = np.array([lo0, lo1]), np.array([hi0, hi1])
-        inside = np.all((turned >= lo - VOXEL) & (turned <= hi + VOXEL), axis=1)
-        if inside.all() or inside.sum() < MIN_POINTS:
-            break
-        uv = uv[inside]
+    u, v = _in_plane_axes(normal)
+    angle, lo, hi = _rectangle(np.column_stack([top @ u, top @ v]))
     extent = hi - lo
     if extent[0] * extent[1] < MIN_AREA or extent.min() < MIN_WIDTH:
         return None
@@ -350,6 +466,30 @@ def _box_from_top(top: np.ndarray, ground_z: float) -> SupportSurface | None:
     R = RotationMatrix(np.column_stack([x, np.cross(normal, x), normal]))
     X_WB = RigidTransform(R, centre - normal * height / 2)
     return SupportSurface(X_WB, (float(extent[0]), float(extent[1]), height), height, len(top), rms)
+
+
+def _in_plane_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Axes in a plane: u the world x projected onto it, v = normal x u."""
+    u = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
+    u /= np.linalg.norm(u)
+    return u, np.cross(normal, u)
+
+
+def _rectangle(uv: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """A top's rectangle from its points' in-plane coordinates: its angle and
+    its sides (low and high corners in the frame turned by it), where the
+    points thin out; found again on the points inside the first one."""
+    for _ in range(2):
+        angle = _min_area_rectangle(uv)
+        c, s = np.cos(angle), np.sin(angle)
+        turned = uv @ np.array([[c, -s], [s, c]])
+        (lo0, hi0), (lo1, hi1) = _sides(turned[:, 0]), _sides(turned[:, 1])
+        lo, hi = np.array([lo0, lo1]), np.array([hi0, hi1])
+        inside = np.all((turned >= lo - VOXEL) & (turned <= hi + VOXEL), axis=1)
+        if inside.all() or inside.sum() < MIN_POINTS:
+            break
+        uv = uv[inside]
+    return angle, lo, hi
 
 
 def _sides(x: np.ndarray) -> tuple[float, float]:

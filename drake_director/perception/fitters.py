@@ -124,7 +124,8 @@ def _region(hints):
 def support_surfaces(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_surfaces import fit_support_surfaces
 
-    found = app.compute(fit_support_surfaces, _cloud(app, hints), region=_region(hints))
+    found = app.compute(fit_support_surfaces, _cloud(app, hints), region=_region(hints),
+                        cell=float(hints.get("cell", 0.0)))
     boxes = [make_affordance("box", f"surface {k + 1}", s.X_WB, size=s.size) for k, s in enumerate(found)]
     return FitResult(boxes[0], float(len(found)), 1.0, f"{len(found)} support surface(s), highest "
                      f"{found[0].top_height:.2f} m", {"surfaces": found}, others=boxes[1:])

@@ -144,23 +144,6 @@ def box_top(X_WB: RigidTransform, size) -> SupportTop:
     return SupportTop(RigidTransform(RotationMatrix(np.column_stack([x, y, z])), centre), (float(size[a]), float(size[b])))
 
 
-def split_into_cells(top: SupportTop, cell: float) -> list[SupportTop]:
-    """A top a few cells long (abutting coplanar blocks, which a fit cannot
-    tell apart) as its cells: along each side of 1.5 cells or more, that
-    many equal parts. Footholds then keep their margin from every seam, so
-    no sole stands across two blocks whose heights and tilts differ."""
-    if cell <= 0.0:
-        raise ValueError(f"a cell's size must be positive, got {cell}")
-    counts = [max(1, round(side / cell)) if side >= 1.5 * cell else 1 for side in top.size]
-    size = (top.size[0] / counts[0], top.size[1] / counts[1])
-    parts = []
-    for i in range(counts[0]):
-        for j in range(counts[1]):
-            offset = [(i + 0.5) * size[0] - top.size[0] / 2, (j + 0.5) * size[1] - top.size[1] / 2, 0.0]
-            parts.append(SupportTop(top.X_WT @ RigidTransform(offset), size))
-    return parts
-
-
 def sole_rectangle(points) -> np.ndarray:
     """The sole's outline in the sole frame, (4, 2), symmetric about its
     axes so one outline serves both feet: the bounding rectangle of the
@@ -696,5 +679,4 @@ def _path(parent: dict, key) -> list[tuple[str, int]]:
     return out[::-1]
 
 
-__all__ = ["SupportTop", "box_top", "plan_on_surfaces", "sole_points_in_sole_frames", "sole_rectangle",
-           "split_into_cells"]
+__all__ = ["SupportTop", "box_top", "plan_on_surfaces", "sole_points_in_sole_frames", "sole_rectangle"]

@@ -21,7 +21,7 @@ from drake_director.core.object_model import ObjectModelError
 from drake_director.core.task_context import TaskContext
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, Task, TaskFailed, TaskGroup, choice, execute, number
-from drake_director.planning.surface_footsteps import SupportTop, box_top, split_into_cells
+from drake_director.planning.surface_footsteps import SupportTop, box_top
 from drake_director.tasks.common import planned, robot_state
 from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
 from drake_director.tasks.perception import FitAffordance
@@ -58,8 +58,8 @@ class CrossSurfaces(Task):
                            doc="past: how far beyond the farthest surface; off: beyond the platform's edge")
     max_steps: int = 10
     cell: float = number(0.0, minimum=0.0, maximum=2.0, unit="m", doc="the blocks' cell (0: each top as fitted): "
-                         "a top a few cells long, abutting coplanar blocks fitted as one, is split into its cells so "
-                         "that no foot stands across a seam")
+                         "the fit cuts a top a few cells long (abutting blocks tilted alike) into its blocks, each "
+                         "with its own plane, so that no foot stands across a seam")
     rounds: int = 6
     region: str = ""
     """An optional search box for the fit: 'x0 y0 z0 x1 y1 z1' (world, m)."""
@@ -109,6 +109,9 @@ class CrossSurfaces(Task):
                                  f"'{self.value(ctx, 'region')}'")
             values = [float(v) for v in region]
             hints["region"] = [values[:3], values[3:]]
+        cell = float(self.value(ctx, "cell"))
+        if cell > 0.0:
+            hints["cell"] = cell
         await execute(FitAffordance(name=f"fit {self.value(ctx, 'what')} ({k})", fitter=fitter, affordance=name,
                                     hints=hints, sweep_after=float(self.value(ctx, "sweep_after"))), ctx)
         answer = await ctx.prompt(SURFACES_PROMPT.format(what=self.value(ctx, "what")))
@@ -138,8 +141,7 @@ class CrossSurfaces(Task):
             X_BG, _ = affordance.geometries()[0]  # the box itself (a platform's hangs from its edge)
             X, size = affordance.pose() @ X_BG, np.asarray(affordance.dim("size"), dtype=float)
             top = box_top(X, size)
-            cell = float(self.value(ctx, "cell"))
-            tops += split_into_cells(top, cell) if cell > 0.0 else [top]
+            tops.append(top)
             height = float(size[int(np.argmax(np.abs(X.rotation().matrix()[2])))])
             bottoms.append(float(top.X_WT.translation()[2]) - height)
         return tops, float(np.median(bottoms))
@@ -213,7 +215,7 @@ def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitt
     params.add("beyond", beyond, minimum=0.2, maximum=2.0, step=0.05, decimals=2, unit="m",
                doc="past: how far beyond the farthest surface to stop; off: beyond the platform's edge")
     params.add("cell", cell, minimum=0.0, maximum=2.0, step=0.05, decimals=2, unit="m",
-               doc="the blocks' cell: fitted tops a few cells long are split into them (0: as fitted)")
+               doc="the blocks' cell: the fit cuts tops a few cells long into their blocks (0: as fitted)")
     params.add("search_box", "", doc="fit only inside 'x0 y0 z0 x1 y1 z1' (world, m); empty: the whole sweep")
     params.add("sweep_wait", 1.0, minimum=-1.0, maximum=30.0, step=0.5, decimals=1, unit="s",
                doc="each fit waits for a sweep ending this long after its round starts (-1: the latest)")
