@@ -59,3 +59,21 @@ def test_stairs_climbs_the_flight_to_the_landing_with_both_feet_on_every_tread(t
     assert any("at the goal after 2 plans" in m for m in logs), logs
     # The posture, then per plan its fit and its plan: five answers.
     assert result.actions["answer"] == 5
+
+
+@pytest.mark.long  # about a minute and a half of walking
+def test_terrain_crosses_the_field_block_by_block_to_the_ground_beyond(tmp_path):
+    """Trial 8: the rolled field (flat rows at either end, cells rolled
+    toward and away from the middle between). The fit cuts the flat rows,
+    one plane each, into their blocks; the operator approves the fits and
+    the plans; the robot crosses in two plans and ends standing on the
+    ground past the far edge, nothing but its feet having touched a block."""
+    watch, _, result, outcome, _ = run_course("terrain", 8, tmp_path, 120.0)
+    assert result.state == "finished", result.message
+    assert outcome.success, outcome.reasons
+    assert watch.touched == set()
+    logs = [e.message for e in result.events if e.kind == "log"]
+    # Both fits found each of the field's 12 blocks (the flat rows, one plane each, cut into theirs).
+    assert sum("12 support surface(s)" in m for m in logs) == 2, logs
+    assert any("at the goal after 2 plans" in m for m in logs), logs
+    assert result.actions["answer"] == 5

@@ -291,6 +291,7 @@ def test_clicks_on_the_camera_view_become_the_rays_and_hints_a_fit_uses(qtbot):
     assert tuple(round(x) for x in view.clicks[0]) == (200, 100)
 
 
+@pytest.mark.long  # half a minute: the docs' screenshots, a tool of their own (`-m long` runs it)
 def test_the_screenshot_tool_writes_the_panels(tmp_path):
     import subprocess
     import sys
