@@ -50,7 +50,7 @@ def _session(controller_process: bool) -> tuple[list[np.ndarray], list[tuple]]:
     return states, statuses
 
 
-@pytest.mark.parametrize("delay", [0.001, 0.0])
+@pytest.mark.parametrize("delay", [0.001, pytest.param(0.0, marks=pytest.mark.long)])  # 0: not the robot's
 def test_its_own_process_moves_the_robot_as_in_the_sims(delay, monkeypatch):
     """With the control delay (the robot's default) the sim collects each
     tick's torques a plant step later; with none it waits for them."""

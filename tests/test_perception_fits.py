@@ -32,15 +32,17 @@ from drake_director.perception.scene_kit import (
 from drake_director.experiments.fit_trials import run_trials
 from drake_director.config.sensor_settings import LidarSettings
 
-TRIALS = 40
+TRIALS = [20, pytest.param(40, marks=pytest.mark.long)]
+"""Scenes per fit: the first 20 in the default suite, all 40 with `-m long`."""
 
 
+@pytest.mark.parametrize("trials", TRIALS)
 @pytest.mark.parametrize("name", ["platform", "door", "drill", "surfaces", "objects"])
-def test_the_fit_is_within_tolerance_in_95_percent_of_random_scenes(name):
-    results = run_trials(name, TRIALS)
+def test_the_fit_is_within_tolerance_in_95_percent_of_random_scenes(name, trials):
+    results = run_trials(name, trials)
     good = sum(r.ok for r in results)
     report = [f"trial {k}: {r.message or r.errors}" for k, r in enumerate(results) if not r.ok]
-    assert good >= 0.95 * TRIALS, "\n".join(report)
+    assert good >= 0.95 * trials, "\n".join(report)
 
 
 def sweep(scene: SensedScene) -> np.ndarray:

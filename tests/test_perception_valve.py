@@ -17,7 +17,8 @@ from drake_director.experiments.fit_trials import run_trials
 from drake_director.experiments.valve_scene import random_valve_scene, sweep
 from drake_director.config.sensor_settings import CameraSettings, LidarSettings
 
-TRIALS = 40
+TRIALS = [20, pytest.param(40, marks=pytest.mark.long)]
+"""Scenes: the first 20 in the default suite, all 40 with `-m long`."""
 POSITION_TOLERANCE = 0.01
 ANGLE_TOLERANCE_DEG = 2.0
 
@@ -28,10 +29,11 @@ def valve_error(fit, scene) -> tuple[float, float]:
     return position, angle
 
 
-def test_the_valve_is_fitted_within_a_centimetre_and_two_degrees_in_95_percent_of_random_scenes():
-    results = run_trials("valve", TRIALS)
+@pytest.mark.parametrize("trials", TRIALS)
+def test_the_valve_is_fitted_within_a_centimetre_and_two_degrees_in_95_percent_of_random_scenes(trials):
+    results = run_trials("valve", trials)
     report = [f"trial {k}: {r.message or r.errors}" for k, r in enumerate(results) if not r.ok]
-    assert sum(r.ok for r in results) >= 0.95 * TRIALS, "\n".join(report)
+    assert sum(r.ok for r in results) >= 0.95 * trials, "\n".join(report)
 
 
 @pytest.fixture(scope="module")

@@ -23,7 +23,7 @@ from drake_director.planning.footsteps import footstep_message
 from drake_director.planning.ik import IkSolver
 from drake_director.planning.service import PlannerService
 from drake_director.planning.surface_footsteps import (
-    TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
+    MAX_TOE_IN, TREAD_SLACK, SupportTop, box_top, plan_on_surfaces, sole_points_in_sole_frames, sole_rectangle)
 from drake_director.config.robot_config import load_robot_config
 from ik_helpers import standing_state
 from surface_courses import Course, placed_at, running_board, soles_at, stair_flight, terrain_field
@@ -102,8 +102,13 @@ def assert_footholds_on_surfaces(steps, course: Course, sole: np.ndarray) -> Non
 def assert_walkable(steps, soles, course: Course) -> None:
     check_steps(0, steps, soles, LIMITS)
     where = dict(soles)
-    for step in steps:  # the swing foot clears both its start and its goal
+    for k, step in enumerate(steps):  # the swing foot clears both its start and its goal
         assert abs(step.X_WS.translation()[2] - where[step.side].translation()[2]) <= LIMITS.max_height_change
+        stance = where["right" if step.side == "left" else "left"]
+        turn = yaw_and_normal(step.X_WS.rotation())[0] - yaw_and_normal(stance.rotation())[0]
+        turn = (turn + math.pi) % (2 * math.pi) - math.pi
+        toe_in = -turn if step.side == "left" else turn
+        assert toe_in <= MAX_TOE_IN + 1e-9, f"step {k} turns {np.degrees(toe_in):.0f} deg in toward the stance foot"
         where[step.side] = step.X_WS
     mid = (where["left"].translation() + where["right"].translation())[:2] / 2
     np.testing.assert_allclose(mid, course.goal_xy, atol=0.02)

@@ -158,7 +158,7 @@ def test_the_same_run_repeats_step_for_step():
     for _ in range(2):
         run = HeadlessRun(load_scenario("valve", trial=21), script(), log=False)
         try:
-            result = run.run("valve", sim_limit=12.0)
+            result = run.run("valve", sim_limit=10.5)  # into the walk to the valve (its execution from 10.1 s)
             runs.append((result.events, run.system.app.robot_link.state()))
         finally:
             run.close()

@@ -7,7 +7,7 @@ import re
 
 import numpy as np
 import pytest
-from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from conftest import ROOT
 from drake_director.comms.lcmtypes import plan_status_t
@@ -173,7 +173,7 @@ def block_scenario(tmp_path, height: float) -> str:
     return str(path)
 
 
-@pytest.mark.parametrize("height", [0.15, 0.20])
+@pytest.mark.parametrize("height", [pytest.param(0.15, marks=pytest.mark.long), 0.20])  # the higher in the default suite
 def test_steps_up_onto_and_down_from_a_block(tmp_path, height):
     run = InProcessSystem.sim_only(scenario=block_scenario(tmp_path, height), base="floating")
     run.advance(0.5)
@@ -317,6 +317,44 @@ def test_steps_onto_a_block_tilted_fifteen_degrees_with_the_soles_on_its_face(tm
         tilt = np.degrees(np.arccos(np.clip(X.rotation().col(2) @ normal, -1.0, 1.0)))
         assert tilt < 2.0  # flat on the tilted face
     assert pelvis_pose(run)[0][2] > 0.95
+    assert run.sim.controller.status.controller_ok
+
+
+def test_stepping_off_a_block_tilted_toes_up_the_pelvis_lowers_the_landing_hip(tmp_path):
+    """A valley field's last row: a block whose top rises 12 degrees toward
+    its far edge. Planned up onto it and down off that edge, the robot
+    steps down with its stance ankle bent by the tilt already; the pelvis
+    rolls the landing leg's hip down, the foot reaches the ground where
+    planned, and the robot ends standing beyond the block."""
+    pitch = -12.0
+    scenario, _ = tilted_block_scenario(tmp_path, pitch, top=(0.55, 0.0, 0.16))
+    run = InProcessSystem.sim_only(scenario=scenario, base="floating")
+    run.advance(0.5)
+    plant, robot = run.sim.plant, run.sim.robot
+    R = RollPitchYaw(0.0, np.radians(pitch), 0.0).ToRotationMatrix()
+    top = SupportTop(RigidTransform(R, [0.55, 0.0, 0.16]), (0.4, 0.8))
+    sole = sole_points_in_sole_frames(plant, run.plant_context(), robot.feet)
+    steps, _ = plan_on_surfaces(sole_poses(run), [top], np.array([1.25, 0.0]), 0.0, robot.balance.steps, sole,
+                                ground_z=0.0)
+    assert [s.X_WS.translation()[2] > 0.1 for s in steps].count(True) >= 2  # up onto the block, then down
+    run.publish_plan(footstep_message(7, [(s.side, s.X_WS.translation(), *yaw_and_normal(s.X_WS.rotation()))
+                                          for s in steps], swing_height=0.1, step_duration=1.0, transfer=0.8))
+    roll, t_end = 0.0, run.time + 30.0
+    while run.time < t_end:
+        run.advance(0.05)
+        soles = sole_poses(run)
+        heights = sorted(X.translation()[2] for X in soles.values())
+        if heights[1] > 0.1 and heights[0] < 0.1:  # one foot on the block, the other below it
+            X_WP = plant.GetBodyByName("pelvis").EvalPoseInWorld(run.plant_context())
+            roll = max(roll, abs(float(np.degrees(RollPitchYaw(X_WP.rotation()).roll_angle()))))
+        status = run.messages.plan_status.last
+        if status is not None and status.plan_id == 7 and status.status != plan_status_t.EXECUTING:
+            break
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    for X in sole_poses(run).values():
+        assert X.translation()[2] == pytest.approx(0.0, abs=0.01) and X.translation()[0] > 0.75 + 0.1
+    assert pelvis_pose(run)[0][2] > 0.8
+    assert roll > 5.0, f"the pelvis rolled only {roll:.1f} deg"
     assert run.sim.controller.status.controller_ok
 
 

@@ -458,8 +458,9 @@ class Walking(Mode):
         refs.toe_pitch = walk.toe_pitch_at(phase, t)
         x, xd, xdd = walk.body_references(t)
         refs.com, refs.com_velocity, refs.com_acceleration = x[:3], xd[:3], xdd[:3]
-        refs.R_pelvis = refs.R_torso = RotationMatrix.MakeZRotation(x[3]) @ RotationMatrix.MakeYRotation(
-            walk.lean_at(t))
+        # The torso upright over a pelvis that rolls a hip down (Phase.pelvic_drop).
+        refs.R_torso = RotationMatrix.MakeZRotation(x[3]) @ RotationMatrix.MakeYRotation(walk.lean_at(t))
+        refs.R_pelvis = refs.R_torso @ RotationMatrix.MakeXRotation(walk.pelvis_roll_at(t))
         if t < walk.duration:
             return None
         refs.swing = {}

@@ -64,6 +64,19 @@ TOE_OFF_DROP = 0.17
 """The least drop [m] from the trailing foot's level foothold to the other
 foot's for which it rolls onto its toes (a terrain block's 0.15 m is
 stepped off flat; a running board's 0.18-0.24 m needs it)."""
+PELVIC_DROP = 0.15
+"""How far [rad] the pelvis rolls down toward a foot that steps down more
+than PELVIC_DROP_DEPTH off a tilted top (Phase.pelvic_drop), its hip lower
+by about 3 cm: a top rising toward its edge bends the stance ankle by its
+tilt, so the stance leg cannot lower the body as far (measured: off a
+block tilted 12 degrees toes-up, the stance ankle at its limit, the landing
+leg straight and its foot 2-4 cm short of the ground; the robot toppled)."""
+PELVIC_DROP_DEPTH = 0.10
+TOE_OFF_TILTED_DROP = 0.12
+"""As TOE_OFF_DROP, off a tilted top: one rising toward its edge has bent
+the trailing ankle by its tilt already (measured: a 0.15 m drop off a
+block tilted 12 degrees held that ankle at its limit through the weight
+transfer)."""
 TOUCHDOWN_HOVER = 0.03
 """How far [m] above its foothold (along the surface's normal) a swinging
 foot arrives before it comes straight down: it lands where planned, not
@@ -101,6 +114,10 @@ class Phase:
     """A weight transfer's foot that may roll onto its toes (the trailing
     foot on a ledge stepping down: flat, its ankle would reach its limit
     before the body is over the lower foot; BalanceReferences.toe_off)."""
+    pelvic_drop: float = 0.0
+    """A swing's roll [rad] of the pelvis about its heading, its hip lowered
+    (PELVIC_DROP): eased in over the swing's first half, out over the
+    weight transfer after it."""
 
 
 @dataclass
@@ -159,6 +176,20 @@ class WalkingPlan:
         u = min(max((t - phase.start) / (phase.end - phase.start), 0.0), 1.0)
         u = u * u * (3 - 2 * u)
         return self.lean * (u if phase.leans else 1.0 - u)
+
+    def pelvis_roll_at(self, t: float) -> float:
+        """The pelvis's roll about its heading at t (Phase.pelvic_drop)."""
+        k = next((i for i, phase in enumerate(self.phases) if t < phase.end), len(self.phases) - 1)
+        phase = self.phases[k]
+        if phase.pelvic_drop != 0.0:
+            u, roll, rising = (t - phase.start) / (0.5 * (phase.end - phase.start)), phase.pelvic_drop, True
+        elif k > 0 and self.phases[k - 1].pelvic_drop != 0.0:
+            u, roll, rising = (t - phase.start) / (phase.end - phase.start), self.phases[k - 1].pelvic_drop, False
+        else:
+            return 0.0
+        u = min(max(u, 0.0), 1.0)
+        u = u * u * (3 - 2 * u)
+        return roll * (u if rising else 1.0 - u)
 
     def toe_pitch_at(self, phase: Phase, t: float) -> float:
         """The heel lift of phase's toe_off foot at t (eased in over the phase)."""
@@ -376,8 +407,9 @@ def plan_walking(
         stance_xy = where[stance].translation()[:2]
         # Weight transfer onto the stance foot (the other rolling onto its
         # toes when it steps down off a high ledge).
-        drops = (where[step.side].translation()[2] - where[stance].translation()[2] > TOE_OFF_DROP
-                 and _tilt(where[step.side].rotation()) <= TILTED_SURFACE)
+        drop = where[step.side].translation()[2] - where[stance].translation()[2]
+        tilted = _tilt(where[step.side].rotation()) > TILTED_SURFACE
+        drops = drop > (TOE_OFF_TILTED_DROP if tilted else TOE_OFF_DROP)
         climbs = step.X_WS.translation()[2] - where[step.side].translation()[2] > CLIMB_HEIGHT
         phases.append(Phase(t, t + step.transfer_duration, None, leans=climbs, toe_off=step.side if drops else None))
         t += step.transfer_duration
@@ -395,8 +427,15 @@ def plan_walking(
         T = step.step_duration
         swing = swing_path(where[step.side].translation(), step.X_WS.translation(), step.X_WS.rotation().col(2),
                            t, T, step.swing_height)
+        # Down off a tilted top: the pelvis rolls the landing leg's hip down.
+        stance_X = where[stance]
+        deep = stance_X.translation()[2] - step.X_WS.translation()[2] > PELVIC_DROP_DEPTH
+        heading = _yaw(stance_X.rotation())
+        leftward = (step.X_WS.translation()[:2] - stance_xy) @ np.array([-np.sin(heading), np.cos(heading)])
+        # Rolled about its forward axis by +angle the pelvis's right hip goes down.
+        roll = float(-np.sign(leftward) * PELVIC_DROP) if deep and _tilt(stance_X.rotation()) > TILTED_SURFACE else 0.0
         phases.append(Phase(t, t + T, step.side, swing, where[step.side].rotation().matrix(),
-                            step.X_WS.rotation().matrix(), index, leans=climbs))
+                            step.X_WS.rotation().matrix(), index, leans=climbs, pelvic_drop=roll))
         t += T
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())

@@ -75,6 +75,16 @@ from drake_director.control.plans import PlanRefused
 from drake_director.control.walking import CLIMB_HEIGHT, TILTED_SURFACE, Footstep, check_steps
 from drake_director.robot.sole_frames import MAX_NORMAL_TILT, sole_rotation, yaw_and_normal
 
+MAX_TOE_IN = 0.2
+"""The most [rad] a stepping foot is turned in toward the stance foot: each
+hip yaws 10 degrees inward at most, the pelvis heads between the feet, and
+the stance hip needs some range left to balance with (measured: a left foot 17 degrees in from the right one put both hips
+at their limits, the stance leg could not hold the body over a tilted
+block, and the robot fell sideways off it). A turn toward the stepping
+foot's side (toe out) is bounded by the controller's max_yaw alone."""
+TURN_COST = 1.0
+"""A step's cost per radian it turns from the stance foot: headings stay
+alike where nothing calls for a turn."""
 SAFETY = (0.01, 0.03)
 """Distance [m] and turn [rad] kept inside each step limit, so the plan
 passes the controller's check with room for rounding."""
@@ -637,10 +647,12 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
         ca, sa = cos_yaw[a], sin_yaw[a]
         d = np.column_stack([ca * v[:, 0] + sa * v[:, 1], -sa * v[:, 0] + ca * v[:, 1], v[:, 2]])
         lateral = d[:, 1] if moving == "left" else -d[:, 1]
+        turn = _wrap(yaw - yaw[a])
+        toe_in = -turn if moving == "left" else turn
         ok = ((d[:, 0] >= -limits.max_backward + e) & (d[:, 0] <= limits.max_forward - e)
               & (lateral >= limits.min_width + e) & (lateral <= limits.max_width - e)
               & (np.abs(d[:, 2]) <= limits.max_height_change - e)
-              & (np.abs(_wrap(yaw - yaw[a])) <= limits.max_yaw - ey)
+              & (np.abs(turn) <= limits.max_yaw - ey) & (toe_in <= MAX_TOE_IN)
               & (np.abs(P[:, 2] - P[b, 2]) <= limits.max_height_change - e))
         # How far the moving foot swings, from where it stands (check_steps' travel limits).
         travel = np.linalg.norm(P[:, :2] - P[b, :2], axis=1)
@@ -656,7 +668,7 @@ def _search(cands: _Candidates, limits: StepLimits, width: float, max_expansions
         if not len(nxt):
             continue
         cost = (1.0 + 0.5 * np.abs(lateral[nxt] - width) + 0.3 * np.abs(d[nxt, 2]) + penalty[nxt]
-                + 0.2 * travel[nxt])
+                + 0.2 * travel[nxt] + TURN_COST * np.abs(turn[nxt]))
         for c, step_cost in zip(nxt.tolist(), cost.tolist()):
             k2 = (moving, c, a)
             g2 = g + step_cost
