@@ -3,7 +3,8 @@
 The paper's stairs task: the treads and the landing are fitted as support
 surfaces; footsteps go onto them both feet to a tread (the sole centred on
 a tread about as deep as it is), the body leaning forward while it climbs;
-the arms are tucked in, clear of the treads above and the handrail; each
+the arms are folded in, clear of the treads above and the handrail (the
+hands clear of each other too: models/atlas/postures.yaml); each
 plan is approved before the robot climbs it, and the stairs are fitted
 again from each new viewpoint until both feet stand on the landing.
 """
@@ -18,7 +19,7 @@ if TYPE_CHECKING:
 
 
 def make_sequence() -> TaskSequence:
-    return crossing_sequence("stairs", __doc__.splitlines()[0], what="treads", goal="highest")
+    return crossing_sequence("stairs", __doc__.splitlines()[0], what="treads", goal="highest", posture="arms_folded")
 
 
 def make_run_support() -> "RunSupport":

@@ -115,13 +115,16 @@ def walking() -> float:
 def climbing() -> float:
     from drake_director.experiments.course_truth import course_truth
     from drake_director.planning.footsteps import footstep_message as plan_message
+    from drake_director.core.task_sequence import load_sequence
     from drake_director.planning.joint_plans import load_postures
     from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfaces, sole_points_in_sole_frames
 
     run = InProcessSystem.sim_only(scenario="stairs", base="floating", record_states=False)
     run.advance(0.5)
     plant, context, robot = run.sim.plant, run.plant_context(), run.sim.robot
-    tuck = load_postures(robot.postures_path(), robot.joint_names)["arms_tucked"]
+    # The arms as the stairs sequence folds them while it climbs.
+    posture = load_sequence("stairs").params.get("walk_posture")
+    tuck = load_postures(robot.postures_path(), robot.joint_names)[posture]
     names = list(tuck)
     run.send_plan(1, names, [0.0, 1.5], [[plant.GetJointByName(n).get_angle(context) for n in names],
                                          [tuck[n] for n in names]])

@@ -194,7 +194,8 @@ __all__ = ["CrossSurfaces", "GOALS"]
 
 
 def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitter: str = "support_surfaces",
-                      refit_each_round: bool = True, beyond: float = 0.5, cell: float = 0.0) -> TaskSequence:
+                      refit_each_round: bool = True, beyond: float = 0.5, cell: float = 0.0,
+                      posture: str = "arms_tucked") -> TaskSequence:
     """A locomotion task sequence (task_sequences/terrain.py, stairs.py,
     egress.py): the arms tucked in, then the crossing; its parameters and
     macros."""
@@ -219,7 +220,7 @@ def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitt
     params.add("search_box", "", doc="fit only inside 'x0 y0 z0 x1 y1 z1' (world, m); empty: the whole sweep")
     params.add("sweep_wait", 1.0, minimum=-1.0, maximum=30.0, step=0.5, decimals=1, unit="s",
                doc="each fit waits for a sweep ending this long after its round starts (-1: the latest)")
-    params.add("walk_posture", "arms_tucked", doc="the arms' posture while walking: clear of stairs and rails")
+    params.add("walk_posture", posture, doc="the arms' posture while walking: clear of stairs and rails")
     sequence.macros += [
         Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan (a swinging foot goes down)"),
         Macro("refit", [FitAffordance(fitter=fitter, affordance="surface", autonomous=True)],

@@ -30,6 +30,11 @@ postures:
     # forearm presses on the chest: the arm never reaches its posture, its
     # integral action winds up and the robot, standing, rises and falls
     # within seconds (measured); at these angles it stands indefinitely.
+    # The hands meet before the chest: the wrists give (to about mwx 1.5,
+    # uwy 0.42, lwy 0.28) until the fingers rest on each other, and the
+    # arms stay jammed so while the robot walks. The block-field walking is
+    # tuned with them so: arms_folded below, whose hands stay clear, cost
+    # the terrain trials three of their ten crossings (measured 2026-12-22).
     l_arm_shz: -0.3
     l_arm_shx: -1.4
     l_arm_ely: 2.6
@@ -38,3 +43,23 @@ postures:
     r_arm_shx: 1.4
     r_arm_ely: 2.6
     r_arm_elx: -1.9
+  arms_folded:
+    # arms_tucked with the wrists turned so the hands stay 3.7 cm apart and
+    # clear of the chest: the stairs' posture. Jammed hands cost the sim's
+    # contact solver about a fifth of its speed while climbing
+    # (bench_controller's stairs_rtf 1.45x jammed, 1.9x with the arms'
+    # collisions filtered); the stairs trials climb 10 of 10 either way.
+    l_arm_shz: -0.3
+    l_arm_shx: -1.4
+    l_arm_ely: 2.6
+    l_arm_elx: 1.9
+    l_arm_uwy: 0.4
+    l_arm_mwx: -1.6
+    l_arm_lwy: 0.3
+    r_arm_shz: 0.3
+    r_arm_shx: 1.4
+    r_arm_ely: 2.6
+    r_arm_elx: -1.9
+    r_arm_uwy: 0.4
+    r_arm_mwx: 1.6
+    r_arm_lwy: 0.3
