@@ -55,6 +55,16 @@ def test_robot_file_loads():
         (lambda d: d["pd_gains"].pop("neck"), "pd_gains.neck", "is missing"),
         (lambda d: d["pd_gains"]["neck"].update(kp="stiff"), "pd_gains.neck.kp", "expected a number"),
         (lambda d: d["hands"].update(middle=d["hands"]["left"]), "hands", "valid choices"),
+        (lambda d: d.update(balance={"steps": {"shallow_drop": 0.2, "deep_drop": 0.15}}), "balance.steps.deep_drop",
+         "must be more than shallow_drop 0.2 m"),
+        (lambda d: d.update(balance={"steps": {"max_deep_drop_travel": 0.5}}), "balance.steps.max_deep_drop_travel",
+         "more than max_drop_travel 0.45 m"),
+        (lambda d: d.update(balance={"steps": {"max_climb_travel": 0.9}}), "balance.steps.max_climb_travel",
+         "more than max_swing_travel 0.75 m"),
+        (lambda d: d.update(balance={"steps": {"min_width": 0.5}}), "balance.steps.min_width",
+         "outside [0, max_width 0.45 m)"),
+        (lambda d: d.update(balance={"steps": {"min_step_duration": 0.0}}), "balance.steps.min_step_duration",
+         "must be more than 0"),
     ],
 )
 def test_robot_file_errors_name_the_field(tmp_path, edit, field, problem):

@@ -7,6 +7,7 @@ robot is supported by writing another such file next to its model.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, get_args
@@ -158,6 +159,32 @@ class StepLimits:
     def drop_travel(self, drop):
         """The longest swing [m] down a drop [m] (positive down; arrays too)."""
         return np.interp(drop, [self.shallow_drop, self.deep_drop], [self.max_drop_travel, self.max_deep_drop_travel])
+
+    def validate(self) -> None:
+        for name in ("max_forward", "max_width", "max_yaw", "max_height_change", "max_swing_travel",
+                     "max_climb_travel", "max_drop_travel", "max_deep_drop_travel", "max_tilted_travel",
+                     "shallow_drop", "min_swing_height", "min_step_duration", "min_transfer_duration"):
+            if not getattr(self, name) > 0.0:
+                raise field_problem(name, f"{getattr(self, name)} must be more than 0")
+        if not 0.0 <= self.max_backward:
+            raise field_problem("max_backward", f"{self.max_backward} m must not be negative")
+        if not 0.0 <= self.min_width < self.max_width:
+            raise field_problem("min_width", f"{self.min_width} m is outside [0, max_width {self.max_width} m)")
+        if not self.max_yaw < math.pi:
+            raise field_problem("max_yaw", f"{self.max_yaw} rad must be less than pi")
+        if not self.shallow_drop < self.deep_drop:
+            raise field_problem("deep_drop", f"{self.deep_drop} m must be more than shallow_drop "
+                                f"{self.shallow_drop} m (the drop travel limit runs linearly between them)")
+        for name in ("max_climb_travel", "max_drop_travel", "max_tilted_travel"):
+            if getattr(self, name) > self.max_swing_travel:
+                raise field_problem(name, f"{getattr(self, name)} m is more than max_swing_travel "
+                                    f"{self.max_swing_travel} m (it bounds a swing that max_swing_travel bounds too)")
+        if self.max_deep_drop_travel > self.max_drop_travel:
+            raise field_problem("max_deep_drop_travel", f"{self.max_deep_drop_travel} m is more than "
+                                f"max_drop_travel {self.max_drop_travel} m (a deeper drop swings shorter)")
+        if self.min_swing_height > self.max_swing_height:
+            raise field_problem("max_swing_height", f"{self.max_swing_height} m is less than min_swing_height "
+                                f"{self.min_swing_height} m")
 
 
 @dataclass
