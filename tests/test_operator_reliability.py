@@ -52,6 +52,21 @@ def wait_until(condition, what: str, timeout: float = WAIT) -> None:
         time.sleep(0.005)  # (polling a condition, not a synchronisation)
 
 
+def publish_until(handle, channel: str, data: bytes, condition, what: str, timeout: float = WAIT) -> None:
+    """Publishes ``data`` every half second until ``condition`` holds, as a
+    live publisher would: a datagram sent just after a storm can be lost in
+    a full socket buffer like the storm's own (seen under a loaded CI run)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        handle.publish(channel, data)
+        resend = time.monotonic() + 0.5
+        while time.monotonic() < resend:
+            if condition():
+                return
+            assert time.monotonic() < deadline, f"no {what} within {timeout:g} s"
+            time.sleep(0.005)
+
+
 # -- valid messages of each channel's type ------------------------------------------------------------
 def state(utime: int = 1_000_000, session: int = 42, positions=None) -> robot_state_t:
     msg = robot_state_t()
@@ -194,12 +209,11 @@ def test_a_storm_of_malformed_messages_is_refused_counted_and_survived(app, peer
     if channel == CHANNELS.affordance_request:
         replies = []
         subscribe(peer, CHANNELS.affordances, lambda data: replies.append(affordance_set_t.decode(data)))
-        peer.publish(channel, affordance_request("after the storm").encode())
-        wait_until(lambda: any(r.reply_to == "after the storm" for r in replies), "answer to a valid request")
+        publish_until(peer, channel, affordance_request("after the storm").encode(),
+                      lambda: any(r.reply_to == "after the storm" for r in replies), "answer to a valid request")
     else:
         valid, taken = _taken(app, channel)
-        peer.publish(channel, valid.encode())
-        wait_until(taken, f"valid message on {channel} taken after the storm")
+        publish_until(peer, channel, valid.encode(), taken, f"valid message on {channel} taken after the storm")
     assert app.pumping, "the App's LCM thread died"
     # Random bytes and cut payloads (half the storm) never decode; a few may be lost on the way.
     assert app.refusals.count(channel) >= STORM // 4, app.refusals.snapshot()
