@@ -197,8 +197,9 @@ def crossing_sequence(name: str, description: str, *, what: str, goal: str, fitt
                       refit_each_round: bool = True, beyond: float = 0.5, cell: float = 0.0,
                       posture: str = "arms_tucked") -> TaskSequence:
     """A locomotion task sequence (task_sequences/terrain.py, stairs.py,
-    egress.py): the arms tucked in, then the crossing; its parameters and
-    macros."""
+    egress.py): the arms in (``posture``, a name in the robot's postures
+    file: the stairs climb with the hands clear of each other), then the
+    crossing; its parameters and macros."""
     tasks = TaskGroup(name, [
         TaskGroup("arms in", [
             PlanPosture(posture=Param("walk_posture"), plan="tuck"),
