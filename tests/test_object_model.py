@@ -183,7 +183,7 @@ def test_operator_frames_are_kept_and_unknown_dimensions_are_refused():
         make_affordance("box", "b", radius=1.0)
     with pytest.raises(PropertyError, match="unknown affordance type 'torus'; choose one of box"):
         make_affordance("torus", "t")
-    with pytest.raises(ObjectModelError, match="no frame 'grasp '; it has: handle, grasp"):
+    with pytest.raises(ObjectModelError, match="no frame 'grasp '; it has: handle, handle_axis, grasp"):
         door.frame("grasp ")
 
 
@@ -192,12 +192,14 @@ def full_scene() -> ObjectModel:
     model = ObjectModel()
     manager = AffordanceManager(model)
     rng = np.random.default_rng(3)
+    named = {}
     for k, type_name in enumerate(sorted(AFFORDANCE_TYPES)):
         X = RigidTransform(RollPitchYaw(*rng.uniform(-1, 1, 3)), rng.uniform(-2, 2, 3))
         aff = manager.create(type_name, f"{type_name} {k}", X)
         aff.properties.set("alpha", float(rng.uniform(0, 1)))
-    manager.get("ring 8").add_frame("operator", RigidTransform(RollPitchYaw(0.1, 0.2, 0.3), [0.1, 0.2, 0.3]))
-    manager.get("mesh 6").properties.set("filename", "package://drake_director_models/atlas/meshes/head.obj")
+        named[type_name] = aff
+    named["ring"].add_frame("operator", RigidTransform(RollPitchYaw(0.1, 0.2, 0.3), [0.1, 0.2, 0.3]))
+    named["mesh"].properties.set("filename", "package://drake_director_models/atlas/meshes/head.obj")
     model.add(FrameItem("goal", RigidTransform([3.0, 1.0, 0.0])), model.container("frames"))
     params = ParameterItem("valve")
     params.properties.add("side", "right", choices=("left", "right"))
@@ -222,7 +224,7 @@ def test_a_scene_saves_and_loads_without_loss(tmp_path):
 @pytest.mark.parametrize("edit, message", [
     (lambda text: "just: text\n", r"not a drake-director scene"),
     (lambda text: text.replace("version: 1", "version: 7"), r"scene version 7 is not supported"),
-    (lambda text: text.replace("radius: 0.18", "radius: -1.0"), r"affordances\[\d+\]: 'ring 8': property 'radius' "
+    (lambda text: text.replace("radius: 0.18", "radius: -1.0"), r"affordances\[\d+\]: 'ring \d+': property 'radius' "
                                                                  r"cannot be -1.0: the minimum is 0.001 m"),
     (lambda text: text.replace("type: ring", "type: torus"), r"unknown affordance type 'torus'"),
     (lambda text: text + "  - [unclosed\n", r"cannot read the scene"),

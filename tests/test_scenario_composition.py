@@ -20,8 +20,12 @@ from drake_director.sim.builder import build_sim
 
 def plain(scenario: Scenario) -> dict:
     """A scenario's fields as YAML data; ``trials`` and ``source`` are not the world."""
-    return {f.name: (dataclasses.asdict(v) if dataclasses.is_dataclass(v := getattr(scenario, f.name)) else v)
-            for f in dataclasses.fields(scenario) if f.name not in ("source", "trials")}
+    def data(v):
+        if dataclasses.is_dataclass(v):
+            return dataclasses.asdict(v)
+        return [data(x) for x in v] if isinstance(v, list) and v and dataclasses.is_dataclass(v[0]) else v
+    return {f.name: data(getattr(scenario, f.name)) for f in dataclasses.fields(scenario)
+            if f.name not in ("source", "trials")}
 
 
 def on_defaults(defaults: dict, changed: dict) -> dict:
@@ -36,7 +40,7 @@ DEFAULTS = plain(Scenario(name="", robot="", directives=[]))
 
 
 BASE_OF = {"panda_table": "panda_on_table", "terrain": "atlas_on_ground", "stairs": "atlas_on_ground",
-           "egress": "atlas_on_ground"}
+           "egress": "atlas_on_ground", "surprise_lever": "atlas_on_ground", "surprise_plug": "atlas_on_ground"}
 """Scenarios made (or, the DRC courses, remade) after the composition, so with no snapshot from before it,
 and their world base."""
 
@@ -166,4 +170,4 @@ def test_a_trial_of_a_scenario_without_trials_is_one_clear_line(capsys):
     assert main(["sim", "--scenario", "empty", "--trial", "1", "--duration", "0.01", "--lcm-url", "memq://"]) == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert "empty.scenario.yaml: field 'trials'" in line
-    assert "scenarios with trials: egress, stairs, terrain, valve" in line
+    assert "scenarios with trials: door, egress, stairs, surprise_lever, surprise_plug, terrain, valve" in line

@@ -106,6 +106,20 @@ def drill() -> WorldModel:
                                       _link("drill", a, 1.5)))
 
 
+def socket() -> WorldModel:
+    a = make_affordance("socket", "socket")
+    return WorldModel("socket", _model("socket", "A square socket standing out of a wall, its mouth chamfered (the "
+                                       "socket affordance): frame \"socket\" at the middle of its mouth, x out of "
+                                       "it, z up; weld it to a wall's face.", _link("socket", a, 0.5)))
+
+
+def plug() -> WorldModel:
+    a = make_affordance("plug", "plug")
+    return WorldModel("plug", _model("plug", "A plug, its square prong and the grip behind it (the plug affordance): "
+                                     "frame \"plug\" at the prong's tip, x along the prong out of the tip, z up. A "
+                                     "free body (its cable is the sim's: sim/mechanisms.py).", _link("plug", a, 0.15)))
+
+
 def table() -> WorldModel:
     a = make_affordance("box", "table", RigidTransform([0.0, 0.0, 0.375]), size=(0.6, 1.0, 0.75))
     parts = [(a.pose(), Box(*a.dim("size")))]
@@ -252,54 +266,132 @@ def course_origin() -> WorldModel:
                                               "x along the course, z up. Its parts are welded to it.", body))
 
 
-DOOR = dict(width=0.9, height=2.0, wall_width=3.0, wall_height=2.5, wall_depth=0.15, recess=0.06)
+DOOR = dict(width=0.88, height=2.0, opening=0.9, wall_width=3.0, wall_height=2.5, wall_depth=0.15, recess=0.06,
+            hinge_damping=5.0, handle_stiffness=1.5, handle_preload=0.3, handle_travel=1.2, handle_mass=0.3)
+"""The DRC's door: a 0.88 m leaf in a 0.9 m frame (1 cm clear each side); the
+handle's return spring [N m / rad] pulls it up against its rest stop with
+``handle_preload`` rad of wind-up (1.6 N m at the 45 degree unlatch angle:
+27 N at the lever's middle); ``handle_travel`` is the lever's stroke [rad]."""
 
 
 def door() -> WorldModel:
-    """A wall with a door on a damped hinge, recessed in its frame."""
+    """A wall with a door on a damped hinge, recessed in its frame, and a
+    lever handle on a sprung joint (the latch is the sim's: sim/mechanisms.py)."""
     d = DOOR
     a = make_affordance("door", "door", width=d["width"], height=d["height"], hinge="left")
-    w, t = d["width"], a.dim("thickness")
-    side = (d["wall_width"] - w) / 2
+    w, t, opening = d["width"], a.dim("thickness"), d["opening"]
+    side = (d["wall_width"] - opening) / 2
     # The wall's front face at x = recess in the door's frame (x out of the door's face).
     front = d["recess"]
-    wall = [(RigidTransform([front - d["wall_depth"] / 2, (w + side) / 2, d["wall_height"] / 2]),
+    wall = [(RigidTransform([front - d["wall_depth"] / 2, (opening + side) / 2, d["wall_height"] / 2]),
              Box(d["wall_depth"], side, d["wall_height"])),
-            (RigidTransform([front - d["wall_depth"] / 2, -(w + side) / 2, d["wall_height"] / 2]),
+            (RigidTransform([front - d["wall_depth"] / 2, -(opening + side) / 2, d["wall_height"] / 2]),
              Box(d["wall_depth"], side, d["wall_height"])),
             (RigidTransform([front - d["wall_depth"] / 2, 0.0, (d["height"] + d["wall_height"]) / 2]),
-             Box(d["wall_depth"], w, d["wall_height"] - d["height"]))]
-    # A left hinge is on +y (the affordance's convention), on the door's back face.
-    hinge = RigidTransform([-t, w / 2, 0.0])
-    door_link = _link("door", a, 20.0)
+             Box(d["wall_depth"], opening, d["wall_height"] - d["height"]))]
+    # A left hinge is on +y (the affordance's convention), on the door's back face, at the frame's side.
+    hinge = RigidTransform([-t, opening / 2, 0.0])
+    leaf, lever = a.geometries()
+    X_leaf, size = leaf[0], np.array([t, w, d["height"]])
+    handle_point = a.frame_pose("handle").translation()
+    X_pivot = a.frame_pose("handle_axis")
+    # The handle link's frame is the pivot's; its lever and the spindle back to the door's face.
+    X_PL = X_pivot.inverse() @ lever[0]
+    # (the pivot frame's z is along the door's normal, as the spindle is)
+    standoff = float(handle_point[0])
+    spindle = RigidTransform(X_pivot.inverse() @ (handle_point - [standoff / 2, 0.0, 0.0]))
+    handle_parts = [(X_PL, lever[1]), (spindle, Cylinder(0.01, standoff - 0.005))]
+    X_handle_box = X_PL
     body = f"""    <link name="door_frame">
 {_inertial(200.0, np.array([d['wall_depth'], d['wall_width'], d['wall_height']]))}
 {_shapes("wall", wall, (0.85, 0.85, 0.8))}
     </link>
-{door_link}
+    <link name="door">
+{_inertial(20.0, size, X_leaf)}
+{_shapes("door", [leaf], a.properties.get("color"))}
+    </link>
+    <link name="handle">
+      <pose relative_to="handle_joint"/>
+{_inertial(d["handle_mass"], np.array([0.02, a.dim("handle_length"), 0.02]), X_handle_box)}
+{_shapes("handle", handle_parts, (0.7, 0.7, 0.72))}
+    </link>
     <joint name="hinge" type="revolute">
       <pose relative_to="door">{_pose(hinge)}</pose>
       <parent>door_frame</parent>
       <child>door</child>
       <axis>
         <xyz>0 0 1</xyz>
-        <limit><lower>-1.7</lower><upper>0.02</upper></limit>
-        <dynamics><damping>5.0</damping></dynamics>
+        <limit><lower>-1.7</lower><upper>0.02</upper><effort>0</effort></limit>
+        <dynamics><damping>{d["hinge_damping"]:g}</damping></dynamics>
+      </axis>
+    </joint>
+    <joint name="handle_joint" type="revolute">
+      <pose relative_to="door">{_pose(X_pivot)}</pose>
+      <parent>door</parent>
+      <child>handle</child>
+      <axis>
+        <xyz>0 0 1</xyz>
+        <limit><lower>0</lower><upper>{d["handle_travel"]:g}</upper><effort>0</effort></limit>
+        <dynamics><damping>0.05</damping><spring_reference>{-d["handle_preload"]:g}</spring_reference>
+          <spring_stiffness>{d["handle_stiffness"]:g}</spring_stiffness></dynamics>
       </axis>
     </joint>"""
-    comment = (f"A {d['wall_width']} m wall with a {w} x {d['height']} m door (the door affordance, hinge left) "
-               f"recessed {d['recess']} m in its frame, on a damped hinge: frame \"door\" (the door link) at the "
-               "middle of the door's bottom edge on its front face, x out of it, z up; \"door_frame\" the same "
-               "with the door closed. The door opens away from the front face.")
+    comment = (f"A {d['wall_width']} m wall with a {opening} m wide frame and a {w} x {d['height']} m door (the "
+               f"door affordance, hinge left) recessed {d['recess']} m in it, on a damped hinge, with a lever handle "
+               "on a sprung joint (handle_joint: positive presses the lever down; the latch that holds the door "
+               "until it is down is the sim's, sim/mechanisms.py): frame \"door\" (the door link) at the middle "
+               "of the door's bottom edge on its front face, x out of it, z up; \"door_frame\" the same with the "
+               "door closed. The door opens away from the front face.")
     return WorldModel("door", _model("door", comment, body))
 
 
+LEVER = dict(stiffness=4.0, preload=0.4, travel=1.6, arm_mass=0.5, damping=0.1)
+"""The surprise task's lever: its return spring [N m / rad] holds the arm up
+against its rest stop with ``preload`` rad of wind-up (4.7 N m at 45
+degrees: 20 N at the grasp, 0.24 m out); ``travel`` is its stroke [rad]."""
+
+
+def lever() -> WorldModel:
+    """A wall panel with a lever on a sprung revolute joint, pulled down."""
+    d = LEVER
+    a = make_affordance("lever", "lever")
+    panel, arm, spindle = a.geometries()
+    X_pivot = a.frame_pose("handle_axis")
+    to_pivot = X_pivot.inverse()
+    arm_parts = [(to_pivot @ arm[0], arm[1]), (to_pivot @ spindle[0], spindle[1])]
+    length, width = a.dim("arm_length"), a.dim("arm_width")
+    body = f"""    <link name="panel">
+{_inertial(5.0, np.array(a.dim("panel_size")), panel[0])}
+{_shapes("panel", [panel], (0.35, 0.38, 0.4))}
+    </link>
+    <link name="lever">
+      <pose relative_to="lever_joint"/>
+{_inertial(d["arm_mass"], np.array([width, length, width]), to_pivot @ arm[0])}
+{_shapes("lever", arm_parts, a.properties.get("color"))}
+    </link>
+    <joint name="lever_joint" type="revolute">
+      <pose relative_to="panel">{_pose(X_pivot)}</pose>
+      <parent>panel</parent>
+      <child>lever</child>
+      <axis>
+        <xyz>0 0 1</xyz>
+        <limit><lower>0</lower><upper>{d["travel"]:g}</upper><effort>0</effort></limit>
+        <dynamics><damping>{d["damping"]:g}</damping><spring_reference>{-d["preload"]:g}</spring_reference>
+          <spring_stiffness>{d["stiffness"]:g}</spring_stiffness></dynamics>
+      </axis>
+    </joint>"""
+    comment = (f"A wall panel with a {length} m lever (the lever affordance) on a sprung joint: lever_joint's "
+               "angle is how far the arm is pulled down (0: at rest, up against its stop); frame \"panel\" at "
+               "the pivot on the panel's face, x out of it, z up.")
+    return WorldModel("lever", _model("lever", comment, body))
+
+
 MODELS = [drill, table, platform, vehicle, terrain_cell, stair_step, stair_landing, handrail_post,
-          handrail_rail, course_origin, door]
+          handrail_rail, course_origin, door, lever, socket, plug]
 
 
 def generate() -> list[WorldModel]:
     return [make() for make in MODELS]
 
 
-__all__ = ["BOARD", "DOOR", "MODELS", "STAIRS", "TERRAIN_CELL", "VEHICLE", "generate"]
+__all__ = ["BOARD", "DOOR", "LEVER", "MODELS", "STAIRS", "TERRAIN_CELL", "VEHICLE", "generate"]

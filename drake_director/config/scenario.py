@@ -35,6 +35,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import ModelDirective, ModelDirectives, PackageMap
 
 from drake_director.config.paths import DIAGRAMS_DIR, MODELS_DIR, MODELS_PACKAGE
+from drake_director.config.mechanism_settings import MechanismSettings
 from drake_director.config.sensor_settings import SensorSettings
 from drake_director.config.typed_yaml import (ConfigError, TaggedMapping, apply_overrides, dump_yaml, field_problem,
                                               from_data, load_yaml_file)
@@ -110,6 +111,9 @@ class Scenario:
     lcm: LcmSettings = field(default_factory=LcmSettings)
     sensors: SensorSettings = field(default_factory=SensorSettings)
     """The head camera and LIDAR (published when the sim runs with LCM)."""
+    mechanisms: MechanismSettings = field(default_factory=MechanismSettings)
+    """What the world's joints and springs alone do not make: a door's latch, a plug's cable
+    (sim/mechanisms.py)."""
     description: str = ""
     trials: str = ""
     """The factory of this scenario's randomized trials, ``module:function``:

@@ -288,11 +288,31 @@ class RingAffordance(Affordance):
         return frames
 
 
+def _lever_frames(pivot: np.ndarray, toward: float, length: float, grasp_at: float,
+                  pregrasp_distance: float) -> dict[str, RigidTransform]:
+    """A lever on a face (x out of it), pivoted at ``pivot``, its arm along
+    ``toward`` y (+1 or -1) at rest: ``handle_axis`` with z along its turning
+    axis (a positive turn presses the arm down), and ``grasp``/``pregrasp``
+    ``grasp_at`` of the way along the arm, palm toward the face, the fingers
+    closing across the arm (a door's handle, a wall panel's lever)."""
+    R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]))
+    on_arm = pivot + [0.0, toward * grasp_at * length, 0.0]
+    return {"handle_axis": RigidTransform(RotationMatrix.MakeYRotation(-toward * math.pi / 2), pivot),
+            "grasp": RigidTransform(R, on_arm),
+            "pregrasp": RigidTransform(R, on_arm + [pregrasp_distance, 0.0, 0.0])}
+
+
 class DoorAffordance(Affordance):
     """A door with a lever handle. Body origin at the middle of the door's
     bottom edge on the handle side's face; x out of that face, y along the
     width toward the hinge when ``hinge`` is left (seen from the handle
-    side), z up."""
+    side), z up.
+
+    Frames: ``handle`` the lever's pivot; ``handle_axis`` the pivot with z
+    along the lever's axis, a positive turn about it pressing the lever
+    down; ``grasp``/``pregrasp`` on the lever's middle; ``stance`` where the
+    robot stands facing the door, in front of the handle; ``push`` where the
+    second hand's palm pushes the door open."""
 
     type_name = "door"
     default_color = (0.6, 0.45, 0.3)
@@ -321,14 +341,160 @@ class DoorAffordance(Affordance):
         return Box(self.dim("thickness"), self.dim("width"), self.dim("height"))
 
     def derived_frames(self) -> dict[str, RigidTransform]:
-        # Palm toward the door (approach +y of the grasp along body -x).
-        R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]))
         handle = self._handle_point()
-        grasp = RigidTransform(R, handle)
-        pre = RigidTransform(R, handle + [self.dim("pregrasp_distance"), 0.0, 0.0])
+        side = 1.0 if self.dim("hinge") == "left" else -1.0
+        # On the lever's middle, where the hand has a lever arm to turn it.
+        frames = _lever_frames(handle, side, self.dim("handle_length"), 0.5, self.dim("pregrasp_distance"))
         stance = RigidTransform(RotationMatrix.MakeZRotation(math.pi),
                                 [self.dim("stance_distance"), handle[1], 0.0])
-        return {"handle": RigidTransform(handle), "grasp": grasp, "pregrasp": pre, "stance": stance}
+        # The second hand's push: palm on the face between the handle and the
+        # door's middle, a little above the handle.
+        push = RigidTransform(frames["grasp"].rotation(), [0.0, handle[1] / 2, self.dim("handle_height") + 0.15])
+        return {"handle": RigidTransform(handle), **frames, "stance": stance, "push": push}
+
+
+class LeverAffordance(Affordance):
+    """A lever on a wall panel (the DRC's day-1 surprise task), pulled down
+    against a spring. Body origin at the pivot on the panel's face, x out of
+    the face, z up; the arm stands off the face by ``arm_standoff`` and
+    points along +y at rest when ``points`` is right (as the robot facing
+    the panel sees it), else along -y.
+
+    Frames: ``handle_axis`` (z along the turning axis: a positive turn pulls
+    the arm down), ``grasp``/``pregrasp`` near the arm's end,
+    ``stance_left``/``stance_right`` where the robot stands on the floor to
+    pull it with that hand."""
+
+    type_name = "lever"
+    default_color = (0.8, 0.15, 0.15)
+    dimensions = (
+        ("arm_length", 0.3, _LENGTH), ("arm_standoff", 0.06, _LENGTH), ("arm_width", 0.025, _LENGTH),
+        ("points", "right", dict(choices=("left", "right"))),
+        ("panel_size", (0.04, 0.6, 0.5), dict(kind="vector", **_LENGTH)),
+        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.6, _LENGTH),
+        ("stance_offset", 0.2, _OFFSET), ("pivot_height", 1.1, _OFFSET),
+    )
+
+    def _toward(self) -> float:
+        return 1.0 if self.dim("points") == "right" else -1.0
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        px, py, pz = self.dim("panel_size")
+        length, standoff, width = self.dim("arm_length"), self.dim("arm_standoff"), self.dim("arm_width")
+        return [(RigidTransform([-px / 2, 0.0, 0.0]), Box(px, py, pz)),
+                (RigidTransform([standoff, self._toward() * length / 2, 0.0]), Box(width, length, width)),
+                (RigidTransform(RotationMatrix.MakeYRotation(math.pi / 2), [standoff / 2, 0.0, 0.0]),
+                 Cylinder(0.015, standoff))]
+
+    def shape(self) -> Shape:
+        return Box(*self.dim("panel_size"))
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        toward = self._toward()
+        frames = _lever_frames(np.array([self.dim("arm_standoff"), 0.0, 0.0]), toward, self.dim("arm_length"),
+                               0.8, self.dim("pregrasp_distance"))
+        frames["handle_axis"] = RigidTransform(frames["handle_axis"].rotation(), [0.0, 0.0, 0.0])
+        # Stance axes in the body: x toward the panel (-x), z up; the robot
+        # stands off to the side of the arm's end so the hand is before it.
+        R_BS = RotationMatrix.MakeZRotation(math.pi)
+        grip_y = toward * 0.8 * self.dim("arm_length")
+        for side, sign in (("left", -1.0), ("right", 1.0)):
+            # seen by the robot facing the panel, its left is the body's -y
+            frames[f"stance_{side}"] = RigidTransform(
+                R_BS, [self.dim("stance_distance"), grip_y - sign * self.dim("stance_offset"),
+                       -self.dim("pivot_height")])
+        return frames
+
+
+class SocketAffordance(Affordance):
+    """A square socket standing out of a wall (the DRC's day-2 surprise task).
+    Body origin at the middle of its mouth, x out of it (toward the robot),
+    z up; the bore runs in along -x, ``depth`` deep, its mouth chamfered
+    ``chamfer`` wider each side so that a plug a few millimetres off is
+    guided in.
+
+    Frames: ``mouth`` (the origin); ``seated``, where a fully inserted plug's
+    frame is (its tip at the bore's bottom, its x into the socket);
+    ``stance_left``/``stance_right``, where the robot stands to work it."""
+
+    type_name = "socket"
+    default_color = (0.2, 0.2, 0.22)
+    dimensions = (
+        ("bore", 0.030, _LENGTH), ("depth", 0.05, _LENGTH), ("wall", 0.012, _LENGTH),
+        ("chamfer", 0.006, _LENGTH), ("stance_distance", 0.6, _LENGTH), ("stance_offset", 0.2, _OFFSET),
+        ("mouth_height", 1.1, _OFFSET),
+    )
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        b, d, w, c = self.dim("bore"), self.dim("depth"), self.dim("wall"), self.dim("chamfer")
+        outer = b + 2 * w
+        body = d - c  # the walls stop short of the mouth; the chamfer faces fill the rest
+        parts = [(RigidTransform([-d - w / 2, 0.0, 0.0]), Box(w, outer, outer))]  # the back
+        thin = 0.004
+        for axis in (1, 2):  # y, then z
+            for sign in (1.0, -1.0):
+                centre = np.zeros(3)
+                centre[0] = -c - body / 2
+                centre[axis] = sign * (b / 2 + w / 2)
+                size = [body, outer, w] if axis == 2 else [body, w, b]
+                parts.append((RigidTransform(centre), Box(*size)))
+                # The chamfer: a face at 45 degrees from the bore's edge at -c out to c wider at the mouth.
+                lean = RotationMatrix.MakeYRotation(-sign * math.pi / 4) if axis == 2 else \
+                    RotationMatrix.MakeZRotation(sign * math.pi / 4)
+                offset = np.zeros(3)  # the face's middle, moved out of the bore by half the face's thickness
+                offset[0] = -c / 2 - thin / math.sqrt(2) / 2
+                offset[axis] = sign * (b / 2 + c / 2 + thin / math.sqrt(2) / 2)
+                size = [c * math.sqrt(2), outer, thin] if axis == 2 else [c * math.sqrt(2), thin, b + 2 * c]
+                parts.append((RigidTransform(lean, offset), Box(*size)))
+        return parts
+
+    def shape(self) -> Shape:
+        outer = self.dim("bore") + 2 * self.dim("wall")
+        return Box(self.dim("depth") + self.dim("wall"), outer, outer)
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        R_BS = RotationMatrix.MakeZRotation(math.pi)
+        frames = {"mouth": RigidTransform(),
+                  "seated": RigidTransform(R_BS, [-self.dim("depth"), 0.0, 0.0])}
+        for side, sign in (("left", -1.0), ("right", 1.0)):
+            # seen by the robot facing the socket, its left is the body's -y
+            frames[f"stance_{side}"] = RigidTransform(
+                R_BS, [self.dim("stance_distance"), -sign * self.dim("stance_offset"), -self.dim("mouth_height")])
+        return frames
+
+
+class PlugAffordance(Affordance):
+    """A plug: a square prong and the grip behind it. Body origin at the
+    prong's tip, x along the prong out of the tip (the way it goes in), z up.
+
+    Frames: ``grasp``/``pregrasp`` on the grip, approaching along x, the
+    fingers closing across it from above and below; ``tail`` where the cable
+    leaves the grip's back."""
+
+    type_name = "plug"
+    default_color = (0.95, 0.6, 0.1)
+    dimensions = (
+        ("prong", 0.028, _LENGTH), ("prong_length", 0.054, _LENGTH),
+        ("grip_size", (0.07, 0.045, 0.04), dict(kind="vector", **_LENGTH)),
+        ("pregrasp_distance", 0.12, _LENGTH),
+    )
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        pl, (gx, gy, gz) = self.dim("prong_length"), self.dim("grip_size")
+        return [(RigidTransform([-pl / 2, 0.0, 0.0]), Box(pl, self.dim("prong"), self.dim("prong"))),
+                (RigidTransform([-pl - gx / 2, 0.0, 0.0]), Box(gx, gy, gz))]
+
+    def shape(self) -> Shape:
+        pl, (gx, gy, gz) = self.dim("prong_length"), self.dim("grip_size")
+        return Box(pl + gx, gy, gz)
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        pl, (gx, _, _) = self.dim("prong_length"), self.dim("grip_size")
+        R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+        grasp = np.array([-pl - gx / 2, 0.0, 0.0])
+        return {"grasp": RigidTransform(R, grasp),
+                "pregrasp": RigidTransform(R, grasp - [self.dim("pregrasp_distance"), 0.0, 0.0]),
+                "tail": RigidTransform([-pl - gx, 0.0, 0.0])}
 
 
 class DrillAffordance(Affordance):
@@ -436,7 +602,8 @@ class MeshAffordance(Affordance):
 
 AFFORDANCE_TYPES: dict[str, type[Affordance]] = {
     cls.type_name: cls for cls in (BoxAffordance, SphereAffordance, CylinderAffordance, CapsuleAffordance,
-                                   RingAffordance, DoorAffordance, DrillAffordance, PlatformAffordance,
+                                   RingAffordance, DoorAffordance, LeverAffordance, SocketAffordance,
+                                   PlugAffordance, DrillAffordance, PlatformAffordance,
                                    ConvexHullAffordance, MeshAffordance)
 }
 
@@ -513,6 +680,6 @@ def apply_data(item: Item, data: dict[str, Any]) -> None:
 
 
 __all__ = ["AFFORDANCE_TYPES", "Affordance", "BoxAffordance", "CapsuleAffordance", "ConvexHullAffordance",
-           "CylinderAffordance", "DoorAffordance", "DrillAffordance", "FrameItem", "MeshAffordance",
+           "CylinderAffordance", "DoorAffordance", "DrillAffordance", "LeverAffordance", "PlugAffordance", "SocketAffordance", "FrameItem", "MeshAffordance",
            "PlatformAffordance", "RingAffordance", "SphereAffordance", "apply_data", "from_data",
            "make_affordance", "to_data"]

@@ -45,6 +45,7 @@ from drake_director.comms.lcmtypes import robot_state_t
 from drake_director.config.robot_config import RobotConfig, load_robot_config
 from drake_director.config.scenario import Scenario, make_package_map
 from drake_director.sim.disturbance import PushDisturbance
+from drake_director.sim.mechanisms import Mechanisms
 from drake_director.sim.robot_interface import (
     JointCommandReceiver,
     RobotStateEncoder,
@@ -255,6 +256,14 @@ def build_sim(
         from drake_director.sim.sensors import add_sensors  # open3d and the renderer: only when used
         sensor_systems = add_sensors(builder, plant, scene_graph, robot, instance, scenario.sensors, lcm, account,
                                      refusals)
+    if scenario.mechanisms:  # the latches: through the plant's generalized-force input
+        try:
+            mechanisms = builder.AddSystem(Mechanisms(plant, scenario.mechanisms))
+        except ValueError as e:
+            raise ConfigError(scenario.source, "mechanisms", str(e)) from e
+        mechanisms.set_name("mechanisms")
+        builder.Connect(plant.get_state_output_port(), mechanisms.get_input_port())
+        builder.Connect(mechanisms.get_output_port(), plant.get_applied_generalized_force_input_port())
     pusher = None
     if pushes:  # a Python system the plant evaluates every step: only when wanted
         pusher = builder.AddSystem(PushDisturbance())

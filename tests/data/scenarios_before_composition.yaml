@@ -29,7 +29,13 @@ door:
         translation: [1.5, 0.1, 0.0]
         rotation: !Rpy
           deg: [0.0, 0.0, 180.0]
-  description: A door in a wall 1.5 m ahead, closed, on a damped hinge.
+  # Changed since (the world, not its composition): the door's latch and its description.
+  description: A latched door in a wall 1.5 m ahead, closed; press its handle, push it open and walk through.
+  mechanisms:
+    latches:
+    - {model: door, hinge: hinge, handle: handle_joint, unlatch_deg: 45.0, throw_deg: 1.5, closed_deg: 0.0, opens: -1,
+       stiffness: 20000.0, damping: 200.0}
+    tethers: []
 drill:
   name: drill
   robot: package://drake_director_models/atlas/robot.yaml
