@@ -67,7 +67,8 @@ def test_bad_ranges_and_a_scenario_without_a_valve_are_refused():
                        r"directive is named 'wall::wall'; valid choices are ground, ground::ground"):
         randomize_valve(0, scenario="empty")
     with pytest.raises(ConfigError, match=r"empty\.scenario\.yaml: field 'trials': this scenario has no randomized "
-                       r"trials .*scenarios with trials: egress, stairs, terrain, valve"):
+                       r"trials .*scenarios with trials: door, egress, stairs, surprise_lever, surprise_plug, "
+                       r"terrain, valve"):
         load_scenario("empty", trial=0)
 
 

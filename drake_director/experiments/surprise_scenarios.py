@@ -15,70 +15,23 @@ each socket and whether it is seated.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from pydrake.math import RigidTransform
 
-
-def _check(what: str, ranges) -> None:
-    for name, (low, high) in asdict(ranges).items():
-        if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-            raise ValueError(f"{what} range '{name}' must be [low, high] with low <= high, got {[low, high]}")
+from drake_director.experiments.wall_trials import WallRanges, draw_wall_trial, wall_overrides
 
 
-@dataclass(frozen=True)
-class WallRanges:
-    """Uniform ranges of a wall-mounted object's trial (metres, degrees)."""
-
-    distance: tuple[float, float] = (1.7, 2.3)
-    """The wall's face ahead of the robot, along its heading."""
-    lateral: tuple[float, float] = (-0.2, 0.2)
-    """The object left (+) or right of the robot's heading line, on the wall."""
-    height: tuple[float, float] = (1.0, 1.2)
-    yaw_deg: tuple[float, float] = (-12.0, 12.0)
-    range_noise: tuple[float, float] = (0.003, 0.008)
-
-    def __post_init__(self):
-        _check("wall", self)
-
-
-@dataclass(frozen=True)
-class WallTrial:
-    seed: int
-    distance: float
-    lateral: float
-    height: float
-    yaw_deg: float
-    range_noise: float
-
-
-def draw_wall_trial(seed: int, ranges: WallRanges = WallRanges(), *, stream: int = 30_000) -> WallTrial:
-    rng = np.random.default_rng(stream + seed)
-    return WallTrial(seed=seed, **{name: float(rng.uniform(*span)) for name, span in asdict(ranges).items()})
-
-
-def wall_overrides(trial: WallTrial, scenario: str, mount: str, standoff: float = 0.0) -> dict[str, Any]:
-    """A wall scenario's data a trial changes: the wall's weld and the weld of
-    ``mount`` (the object's frame, ``standoff`` out of the wall's face) on it.
-    On the wall, "left of the robot" is the wall's -y (the wall faces back)."""
-    lateral = -trial.lateral / max(math.cos(math.radians(trial.yaw_deg)), 1e-6)
-    return {
-        "directives[wall::wall].X_PC.translation": [trial.distance, 0.0, 0.0],
-        "directives[wall::wall].X_PC.rotation.deg": [0.0, 0.0, 180.0 + trial.yaw_deg],
-        f"directives[{mount}].X_PC.translation": [standoff, lateral, trial.height],
-        "sensors.lidar.range_noise": trial.range_noise,
-        "sensors.lidar.seed": trial.seed,
-        "name": f"{scenario} (trial {trial.seed})",
-        "description": (f"{scenario} trial {trial.seed}: wall {trial.distance:.2f} m ahead, yaw "
-                        f"{trial.yaw_deg:+.1f} deg, {trial.height:.2f} m high, {trial.lateral:+.2f} m lateral"),
-    }
+LEVER_RANGES = WallRanges()
+"""The surprise lever's trial ranges (those of any object on a wall)."""
 
 
 def lever_trial_overrides(seed: int) -> dict[str, Any]:
     """The surprise_lever scenario's trial factory (its ``trials:``)."""
-    return wall_overrides(draw_wall_trial(seed), "surprise_lever", "lever::panel")
+    return wall_overrides(draw_wall_trial(seed, LEVER_RANGES, stream=30_000), "surprise_lever", "lever::panel",
+                          what="lever")
 
 
 @dataclass(frozen=True)
@@ -97,7 +50,7 @@ def plug_trial_overrides(seed: int, ranges: PlugRanges = PlugRanges()) -> dict[s
     """The surprise_plug scenario's trial factory (its ``trials:``)."""
     trial = draw_wall_trial(seed, ranges.wall, stream=40_000)
     spacing = float(np.random.default_rng(50_000 + seed).uniform(*ranges.spacing))
-    out = wall_overrides(trial, "surprise_plug", "socket_a::socket", SOCKET_STANDOFF)
+    out = wall_overrides(trial, "surprise_plug", "socket_a::socket", what="sockets", standoff=SOCKET_STANDOFF)
     a = out["directives[socket_a::socket].X_PC.translation"]
     out["directives[socket_b::socket].X_PC.translation"] = [SOCKET_STANDOFF, a[1] - spacing, a[2]]
     out["description"] += f", the second socket {spacing:.2f} m to its left"
@@ -154,5 +107,5 @@ def lever_truth(plant, plant_context) -> LeverTruth:
                       math.degrees(joint.GetOnePosition(plant_context)))
 
 
-__all__ = ["LeverTruth", "PlugRanges", "PlugTruth", "SOCKETS", "SOCKET_STANDOFF", "WallRanges", "plug_trial_overrides", "plug_truth", "WallTrial", "draw_wall_trial", "lever_trial_overrides", "lever_truth",
-           "wall_overrides"]
+__all__ = ["LEVER_RANGES", "LeverTruth", "PlugRanges", "PlugTruth", "SOCKETS", "SOCKET_STANDOFF",
+           "lever_trial_overrides", "lever_truth", "plug_trial_overrides", "plug_truth"]

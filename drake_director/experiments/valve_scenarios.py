@@ -13,20 +13,20 @@ what checks compare fits and turns with.
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
-import numpy as np
 from pydrake.math import RigidTransform
 
 from drake_director.config.scenario import Scenario, load_scenario
+from drake_director.experiments.wall_trials import WallRanges, WallTrial, draw_wall_trial, wall_overrides
 
 
 @dataclass(frozen=True)
-class ValveRanges:
-    """Uniform ranges of a trial (metres, degrees)."""
+class ValveRanges(WallRanges):
+    """Uniform ranges of a valve trial (metres, degrees)."""
 
+    what: ClassVar[str] = "valve"
     distance: tuple[float, float] = (1.8, 2.6)
     """Wall face ahead of the robot's stance, along its heading."""
     lateral: tuple[float, float] = (-0.3, 0.3)
@@ -35,48 +35,19 @@ class ValveRanges:
     """Valve centre above the floor."""
     yaw_deg: tuple[float, float] = (-20.0, 20.0)
     """The wall turned about z (0: facing the robot)."""
-    range_noise: tuple[float, float] = (0.003, 0.008)
-    """LIDAR range noise (standard deviation, m)."""
-
-    def __post_init__(self):
-        for name, (low, high) in asdict(self).items():
-            if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-                raise ValueError(f"valve range '{name}' must be [low, high] with low <= high, got {[low, high]}")
-        if self.distance[0] <= 0.5:
-            raise ValueError(f"the wall must stand more than 0.5 m ahead of the robot, got {self.distance}")
 
 
-@dataclass(frozen=True)
-class ValveTrial:
-    seed: int
-    distance: float
-    lateral: float
-    height: float
-    yaw_deg: float
-    range_noise: float
+ValveTrial = WallTrial
 
 
 def draw_trial(seed: int, ranges: ValveRanges = ValveRanges()) -> ValveTrial:
     """Trial ``seed``'s values (the same seed, the same values)."""
-    rng = np.random.default_rng(seed)
-    return ValveTrial(seed=seed, **{name: float(rng.uniform(*span)) for name, span in asdict(ranges).items()})
+    return draw_wall_trial(seed, ranges)
 
 
 def overrides_of(trial: ValveTrial) -> dict[str, Any]:
     """The valve scenario's data a trial changes (config/scenario.py: overrides)."""
-    # The wall frame: x out of its face, y along it, z up; its face turned toward the robot.
-    # On the wall, "left of the robot" is the wall's -y (the wall faces back).
-    lateral = -trial.lateral / max(math.cos(math.radians(trial.yaw_deg)), 1e-6)
-    return {
-        "directives[wall::wall].X_PC.translation": [trial.distance, 0.0, 0.0],
-        "directives[wall::wall].X_PC.rotation.deg": [0.0, 0.0, 180.0 + trial.yaw_deg],  # keeps its !Rpy
-        "directives[valve::mount].X_PC.translation": [0.0, lateral, trial.height],
-        "sensors.lidar.range_noise": trial.range_noise,
-        "sensors.lidar.seed": trial.seed,
-        "name": f"valve (trial {trial.seed})",
-        "description": (f"valve trial {trial.seed}: wall {trial.distance:.2f} m ahead, yaw {trial.yaw_deg:+.1f} "
-                        f"deg, valve {trial.height:.2f} m high, {trial.lateral:+.2f} m lateral"),
-    }
+    return wall_overrides(trial, "valve", "valve::mount", what="valve")
 
 
 def trial_overrides(seed: int) -> dict[str, Any]:
