@@ -1,16 +1,19 @@
-"""Turn the valve: fit it, walk to it, refit, reach, grasp, turn, let go, stand.
+"""Turn the valve: fit it, walk to it, refit, turn it in grasps, let go, stand.
 
-The paper's valve task (sections 3.2 and 4.3). The robot starts standing a
-few metres from the valve wall. Every motion is planned from the fitted
-valve, shown as a ghost and approved before it is committed; the head
-follows the valve on its own, so the refit sees it from the new stance.
+The paper's valve task (sections 3.2 and 4.3) as the DRC Finals set it: a
+full turn counter-clockwise. The robot starts standing a few metres from the
+valve wall. Every motion is planned from the fitted valve, shown as a ghost
+and approved before it is committed; the head follows the valve on its own,
+so the refit sees it from the new stance. One grasp turns the wheel at most
+about 150 degrees (the wrist's range), so the turn is made in grasps of
+``per_grasp``: reach, close, turn, open, back out, again (TurnInGrasps).
 """
 
 from typing import TYPE_CHECKING
 
-from drake_director.tasks import (ApprovePlan, CommitPlan, FinishTurn, FitAffordance, Gripper,
-                                              PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract, PlanTurn,
-                                              StopRobot, UserPrompt, WaitForExecution, approve_and_execute)
+from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanFootsteps, PlanLookAt,
+                                  PlanPosture, PlanRetract, StopRobot, TurnInGrasps, UserPrompt, WaitForExecution,
+                                  approve_and_execute)
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup, Template
 
@@ -45,25 +48,11 @@ def make_sequence() -> TaskSequence:
             WaitForExecution(plan="look", timeout=30.0),
             *_fit("refit valve", Param("sweep_wait")),
         ]),
-        TaskGroup("reach", [
-            PlanReach(side=hand, affordance="valve", frame="grasp", standoff=Param("standoff"),
-                      turn_angle=Param("turn_angle"), plan="reach"),
-            *approve_and_execute("reach"),
-        ]),
-        TaskGroup("grasp", [
-            # Straight in with the arm alone: the grasp posture was chosen for the turn.
-            PlanReach(name="plan approach", side=hand, affordance="valve", frame="grasp", back="fixed",
-                      plan="approach"),
-            *approve_and_execute("approach"),
-            UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
-            Gripper(side=hand, action="close", settle=1.0),
-        ]),
         TaskGroup("turn", [
-            PlanTurn(side=hand, affordance="valve", angle=Param("turn_angle"), plan="turn"),
-            ApprovePlan(plan="turn"),
-            CommitPlan(plan="turn"),
-            # Waits for the turn, measures it from the hand and turns any shortfall.
-            FinishTurn(side=hand, affordance="valve", angle=Param("turn_angle"), plan="turn"),
+            # Reach, grasp, turn, and while some of the turn is left let go and
+            # grasp again: the DRC's full turn is more than one grasp reaches.
+            TurnInGrasps(side=hand, affordance="valve", angle=Param("turn_angle"), per_grasp=Param("per_grasp"),
+                         standoff=Param("standoff")),
         ]),
         TaskGroup("release", [
             UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
@@ -79,12 +68,14 @@ def make_sequence() -> TaskSequence:
     sequence = TaskSequence("valve", tasks, description=__doc__.splitlines()[0])
     params = sequence.params
     params.add("hand", "left", choices=("left", "right"), doc="the hand that turns the valve")
-    params.add("turn_angle", 90.0, minimum=-180.0, maximum=180.0, step=5.0, decimals=0, unit="deg",
-               doc="how far to turn; positive is counter-clockwise as the robot sees the valve")
+    params.add("turn_angle", 360.0, minimum=-720.0, maximum=720.0, step=5.0, decimals=0, unit="deg",
+               doc="how far to turn; positive is counter-clockwise as the robot sees the valve (the DRC: 360)")
+    params.add("per_grasp", 120.0, minimum=30.0, maximum=150.0, step=5.0, decimals=0, unit="deg",
+               doc="the most one grasp turns (less where the wrist cannot: it is tried shorter)")
     params.add("auto_fit", False, doc="fit the valve without clicks (it is found in the camera's view)")
     params.add("standoff", 0.12, minimum=0.05, maximum=0.3, step=0.01, decimals=2, unit="m",
                doc="pregrasp and retreat distance from the rim, along the approach")
-    params.add("retreat", 0.25, minimum=0.05, maximum=0.4, step=0.01, decimals=2, unit="m",
+    params.add("retreat", 0.12, minimum=0.05, maximum=0.4, step=0.01, decimals=2, unit="m",
                doc="how far the hand backs out of the wheel before the arms go to the stand posture")
     params.add("sweep_wait", 6.0, minimum=0.0, maximum=30.0, step=0.5, decimals=1, unit="s",
                doc="the refit waits for a LIDAR sweep ending this long after the head moved (one sweep)")

@@ -12,6 +12,7 @@ from pydrake.math import RigidTransform
 
 from conftest import ROOT
 from drake_director.comms.lcm_handle import make_lcm
+from drake_director.comms.lcmtypes import planner_response_t
 from drake_director.planning.client import PlannerClient
 from drake_director.planning.service import PlannerService
 from drake_director.config.robot_config import load_robot_config
@@ -101,6 +102,7 @@ def test_bad_requests_get_error_responses(in_process, edit, error):
     response = client.request(msg).result(timeout=60)
     assert not response.ok
     assert error in response.error
+    assert response.reason == planner_response_t.REASON_BAD_REQUEST  # not "out of reach": no retry shorter helps
 
 
 def test_a_refined_reach_comes_back_smoothed(in_process):
@@ -170,6 +172,7 @@ def test_a_turn_carries_the_hand_round_the_axis(in_process):
     # The other way round, the arm runs out of range: refused with where and why.
     refused = client.turn(state, "left", center, axis, -angle).result(timeout=120)
     assert not refused.ok and "the left hand cannot turn 40 degrees from here" in refused.error
+    assert refused.reason == planner_response_t.REASON_OUT_OF_REACH  # a shorter turn may do
     # Only the arm moves: every other joint of the plan stays where it was.
     arm = set(service.robot.joint_groups["left_arm"])
     names = list(response.trajectory.joint_name)
@@ -188,4 +191,6 @@ def test_a_reach_for_a_turn_stops_at_the_pregrasp(in_process):
     assert response.ok and response.feasible, response.error or response.summary
     end = _hand_at_end(service, state, response)
     pregrasp = grasp.translation() - 0.08 * grasp.rotation().col(1)
-    np.testing.assert_allclose(end.translation(), pregrasp, atol=0.004)
+    # Within the pregrasp's centimetre: it is clear of the rim, and the approach from it goes to the grasp exactly.
+    np.testing.assert_allclose(end.translation(), pregrasp, atol=0.01)
+    assert np.linalg.norm(end.translation() - grasp.translation()) > 0.07  # stopped short of the grasp

@@ -1,7 +1,8 @@
 """The valve task end to end, headless: sim with sensors, planner and core in
 one process in lock step, a scripted operator answering the prompts. Each
-run fits the valve, walks to it, refits, reaches, grasps, turns, lets go and
-stands; the valve's turn is read from the simulation."""
+run fits the valve, walks to it, refits, turns it in grasps (reach, grasp,
+turn, let go, again), lets go and stands; the valve's turn is read from the
+simulation."""
 
 from __future__ import annotations
 
@@ -64,35 +65,42 @@ def test_left_hand_from_clicks_with_a_rejected_fit_nudged_then_accepted(tmp_path
 
 
 @pytest.mark.long
-def test_right_hand_automatic_fit_recovers_from_a_planner_failure(tmp_path):
-    def fail_first_reach(run):
+def test_right_hand_full_turn_resumes_after_a_planner_failure_from_where_it_got_to(tmp_path):
+    """The planner fails the second grasp's reach: the queue pauses (a planner
+    error is no reason to grasp for a shorter turn), and the resumed turn goes
+    on from the first grasp's part, not from zero."""
+    def fail_second_reach(run):
         planner, plan = run.system.planner, run.system.planner.plan
-        failed = []
+        reaches = []
 
         def plan_or_fail(msg):
-            if msg.kind == "reach" and msg.turn_angle != 0.0 and not failed:
-                failed.append(msg.request_id)
-                response = planner_response_t()
-                response.request_id, response.kind = msg.request_id, msg.kind
-                response.error = "the planner is restarting (injected failure)"
-                return response
+            if msg.kind == "reach" and msg.turn_angle != 0.0:
+                reaches.append(msg.request_id)
+                if len(reaches) == 2:
+                    response = planner_response_t()
+                    response.request_id, response.kind = msg.request_id, msg.kind
+                    response.error = "the planner is restarting (injected failure)"
+                    return response
             return plan(msg)
 
         planner.plan = plan_or_fail
-        run.failed = failed
 
-    script = OperatorScript(name="test operator", params={"hand": "right", "turn_angle": -90.0, "auto_fit": True},
+    script = OperatorScript(name="test operator", params={"hand": "right", "turn_angle": -360.0, "auto_fit": True},
                             pauses=[OperatorRule(pattern="could not plan", resume=True)])
-    result, trial = _run(12, script, tmp_path / "right", inject=fail_first_reach)
+    result, trial = _run(12, script, tmp_path / "right", inject=fail_second_reach)
     assert result.state == "finished", result.message
-    assert abs(result.change(VALVE_TURN) + 90.0) <= TURN_TOLERANCE_DEG, result.measured
+    assert abs(result.change(VALVE_TURN) + 360.0) <= TURN_TOLERANCE_DEG, result.measured
     failures = [e.message for e in result.events if e.kind == "task_ended" and e.message.startswith("failed")]
     assert len(failures) == 1 and "the planner is restarting (injected failure)" in failures[0]
-    assert any("injected failure" in m for m in _paused_messages(result))
     assert result.actions["resume"] == 1 and result.actions["click"] == 0 and result.actions["nudge"] == 0
+    logs = [e.message for e in result.events if e.kind == "log"]
+    going_on = [m for m in logs if "going on from" in m]
+    assert len(going_on) == 1 and re.search(r"going on from -1[0-4]\d\.\d deg", going_on[0]), going_on
+    grasps = [m for m in logs if re.search(r"grasp \d turned", m)]
+    assert len(grasps) == 3, grasps  # 360 in three grasps of at most 120 degrees, the failed reach not among them
     _, records = read_record(result.record)
-    reach = [r.outcome for r in records if r.path == "valve/reach/plan reach to valve grasp"]
-    assert reach == ["failed", "succeeded"]  # resume retried the planning task
+    turn = [r.outcome for r in records if r.path == "valve/turn/turn valve in grasps"]
+    assert turn == ["failed", "succeeded"]  # resume ran the turn again, from its progress
 
 
 def test_operator_files_are_read_and_checked(tmp_path):
@@ -191,6 +199,8 @@ def test_the_demo_turns_the_valve_from_its_own_start_with_an_operator_who_only_a
     finally:
         run.close()
     assert result.state == "finished", result.message
-    assert abs(result.change(VALVE_TURN) - 90.0) <= TURN_TOLERANCE_DEG, result.measured
+    assert abs(result.change(VALVE_TURN) - 360.0) <= TURN_TOLERANCE_DEG, result.measured  # the DRC's full turn
+    grasps = [e.message for e in result.events if e.kind == "log" and re.search(r"grasp \d turned", e.message)]
+    assert len(grasps) == 3, grasps  # in three grasps: let go and grasped again twice
     # Only approvals: every prompt accepted, nothing clicked, nudged or resumed.
     assert result.actions["click"] == result.actions["nudge"] == result.actions["resume"] == 0

@@ -1,8 +1,8 @@
-"""The locomotion tasks' experiment: N randomized trials of a course's sequence.
+"""The tasks' experiment: N randomized trials of a task's sequence.
 
     python tools/task_experiment.py TASK [TASK ...] [--trials 10] [--jobs 2]
 
-TASK is terrain, stairs or egress (several may be given). Trial k runs the
+TASK is terrain, stairs, egress or valve (several may be given). Trial k runs the
 course's scenario of seed k (drake_director/experiments/courses.py) with the
 task's sequence headless and the approving operator
 (task_sequences/operators/TASK_approve.yaml; ``--operator nudge``: the one that
@@ -10,10 +10,13 @@ nudges a fit and resumes after a foot landed off its foothold), every trial in a
 its own, ``--jobs`` at a time. Success is measured from the sim's ground
 truth (experiments/course_truth.course_outcome): terrain, the pelvis past the
 field's far edge and both feet on the ground beyond it; stairs, both feet on
-the landing; egress, both feet on the ground clear of the vehicle; in every
-case standing, and nothing but the feet touching the course all run long.
+the landing; egress, both feet on the ground clear of the vehicle; valve,
+the wheel turned by the operator file's turn_angle (360) within 5 degrees,
+even seeds with the left hand, odd with the right; in every case standing,
+and nothing but the feet (and for the valve the hands) touching the world
+all run long.
 Prints per task the success rate, the median robot time and operator
-actions and why each failure failed; writes docs/TASK_experiment.json and a
+actions and why each failure failed; writes docs/TASK_experiment.json (the valve's: valve_task_experiment.json) and a
 figure (docs/task_experiment.png); prints one JSON object as its last line
 (TASK_success_rate, TASK_sim_time_s, TASK_operator_actions).
 """
@@ -30,15 +33,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-TASKS = ("terrain", "stairs", "egress")
 
 
 def _one(task: str, seed: int, operator: str) -> None:
     from drake_director.app.operator_script import load_operator_script
-    from drake_director.experiments.course_experiment import operator_file, run_course_trial
+    from drake_director.experiments.course_experiment import operator_file, run_task_trial
 
     script = load_operator_script(operator_file(task, operator))
-    print(json.dumps(asdict(run_course_trial(task, seed, script=script))))
+    print(json.dumps(asdict(run_task_trial(task, seed, script=script))))
 
 
 def _spawn(task: str, seed: int, timeout: float, operator: str) -> dict:
@@ -54,7 +56,9 @@ def _spawn(task: str, seed: int, timeout: float, operator: str) -> dict:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("tasks", nargs="+", choices=TASKS, metavar="TASK", help="terrain, stairs or egress")
+    from drake_director.experiments.course_experiment import TASKS
+
+    parser.add_argument("tasks", nargs="+", choices=TASKS, metavar="TASK", help=", ".join(TASKS))
     parser.add_argument("--trials", type=int, default=10, help="trials per task (seeds 1..N)")
     parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
@@ -96,7 +100,9 @@ def main() -> int:
         summary[f"{task}_success_rate"] = rate
         summary[f"{task}_sim_time_s"] = robot
         summary[f"{task}_operator_actions"] = actions
-        (out / f"{task}_experiment.json").write_text(json.dumps({"trials": mine, "summary": {
+        # The valve's own experiment (tools/valve_experiment.py) has valve_experiment.json.
+        name = f"{task}_task_experiment.json" if task == "valve" else f"{task}_experiment.json"
+        (out / name).write_text(json.dumps({"trials": mine, "summary": {
             k: v for k, v in summary.items() if k.startswith(task)}}, indent=1))
         rows.append({"feature_set": task, "label": task, "robot_times": [r["sim_time"] for r in done],
                      "operator_times": [r["operator_time"] for r in done],
@@ -104,7 +110,7 @@ def main() -> int:
     from drake_director.ui.timing_plot import plot_feature_sets
 
     plot = plot_feature_sets(rows, out / "task_experiment.png",
-                             f"locomotion tasks, {args.trials} randomized trials each (simulated robot, modelled "
+                             f"tasks, {args.trials} randomized trials each (simulated robot, modelled "
                              "operator)")
     print(f"figure: {plot}")
     print(json.dumps(summary))

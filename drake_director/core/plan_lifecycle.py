@@ -103,6 +103,16 @@ class PlanCommitRefused(RuntimeError):
     """Why a plan was not sent to the robot, and what to do instead."""
 
 
+class PlanOutOfReach(PlanCommitRefused):
+    """The planner answered that the robot cannot do this from where it is
+    (a turn beyond the arm's range): a shorter motion, or another stance, may do."""
+
+
+class PlanStartMoved(PlanCommitRefused):
+    """The robot moved since the plan was made (its base, or a joint beyond
+    the tolerance): the same plan made again from here may be sent."""
+
+
 @dataclass(frozen=True)
 class Check:
     name: str
@@ -233,7 +243,8 @@ class PlanManager:
         """A planner's answer becomes a candidate plan (``start``: the state
         it was planned from). A response without a plan is an error."""
         if not response.ok:
-            raise PlanCommitRefused(f"the planner could not plan {description or response.kind}: {response.error}")
+            kind = PlanOutOfReach if response.reason == planner_response_t.REASON_OUT_OF_REACH else PlanCommitRefused
+            raise kind(f"the planner could not plan {description or response.kind}: {response.error}")
         checks = [Check(n, float(v), float(t)) for n, v, t in
                   zip(response.check_name, response.check_violation, response.check_tolerance)]
         is_steps = response.kind == "footsteps"
@@ -333,7 +344,7 @@ class PlanManager:
             moved = float(np.linalg.norm(now.base_position[:2] - plan.start.base_position[:2]))
             turned = abs((now.base_yaw - plan.start.base_yaw + np.pi) % (2 * np.pi) - np.pi)
             if moved > self.base_tolerance or turned > self.yaw_tolerance:
-                raise PlanCommitRefused(f"{where} was made with the robot {moved:.3f} m and {turned:.3f} rad from "
+                raise PlanStartMoved(f"{where} was made with the robot {moved:.3f} m and {turned:.3f} rad from "
                                         f"where it is now; replan from the current state")
         if plan.trajectory is not None and plan.trajectory.num_knots:
             worst, name = 0.0, ""
@@ -343,7 +354,7 @@ class PlanManager:
                     if error > worst:
                         worst, name = error, joint
             if worst > self.joint_tolerance:
-                raise PlanCommitRefused(f"{where} starts {worst:.3f} rad from the current {name} (tolerance "
+                raise PlanStartMoved(f"{where} starts {worst:.3f} rad from the current {name} (tolerance "
                                         f"{self.joint_tolerance:g}); replan from the current state")
         return state
 
@@ -375,4 +386,6 @@ class PlanManager:
                         listener(plan)
 
 
-__all__ = ["Approval", "Check", "Plan", "PlanCommitRefused", "PlanManager", "PlanState", "ReasonCode", "StartState"]
+__all__ = ["Approval", "Check", "Plan", "PlanCommitRefused", "PlanManager", "PlanOutOfReach", "PlanStartMoved",
+           "PlanState", "ReasonCode",
+           "StartState"]

@@ -53,12 +53,18 @@ class TaskStore:
     approval, commit or wait reads); ``fits``: the last fit of each
     affordance; ``hints``: the operator's hints (clicks) for an affordance's
     next fit, used once; ``turn_starts``: where a hand was about an
-    affordance's axis when its turn was planned (unit vector)."""
+    affordance's axis when its turn was planned (unit vector);
+    ``turns_done``: how far an affordance's last finished turn went (rad,
+    measured from the hand); ``turn_progress``: how far a turn made in
+    several grasps has gone so far (rad), so that a resumed one goes on
+    from there."""
 
     plans: dict[str, "Plan"] = field(default_factory=dict)
     fits: dict[str, "FitResult"] = field(default_factory=dict)
     hints: dict[str, dict[str, Any]] = field(default_factory=dict)
     turn_starts: dict[str, "np.ndarray"] = field(default_factory=dict)
+    turns_done: dict[str, float] = field(default_factory=dict)
+    turn_progress: dict[str, float] = field(default_factory=dict)
 
     def plan(self, key: str) -> "Plan":
         """The plan under ``key``; a task failure the operator can act on if none."""

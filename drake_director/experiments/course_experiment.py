@@ -1,11 +1,13 @@
-"""One randomized trial of a locomotion course (terrain, stairs, egress),
-run headless with the approving operator and scored from the sim's ground
-truth (course_support.CourseWatch): the task experiment's trial
-(tools/task_experiment.py).
+"""One randomized trial of a task, run headless with the approving operator
+and scored from the sim's ground truth: the task experiment's trial
+(tools/task_experiment.py). The locomotion courses (terrain, stairs,
+egress) are scored by course_support.CourseWatch; the manipulation tasks
+(the valve) by manipulation_truth.ManipulationWatch.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,8 +18,12 @@ from drake_director.config.scenario import load_scenario
 from drake_director.experiments.course_support import CourseWatch
 from drake_director.experiments.courses import COURSES, CourseName
 
-SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0}
+SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0}
 """Robot seconds a trial may take before it counts as not done."""
+MANIPULATION_TASKS = ("valve",)
+TASKS = (*COURSES, *MANIPULATION_TASKS)
+VALVE_TOLERANCE_DEG = 5.0
+"""A valve trial succeeds with the wheel turned within this of the operator's turn_angle (the issue: 360 ± 5)."""
 
 
 @dataclass
@@ -35,9 +41,11 @@ class CourseTrialResult:
     operator_time: float
     wall_time: float
     events: list[str] = field(default_factory=list)
+    measured: float | None = None
+    """A manipulation task's gauge over the run (the valve: degrees turned); None for a course."""
 
 
-def operator_file(task: CourseName, kind: str = "approve") -> Path:
+def operator_file(task: str, kind: str = "approve") -> Path:
     """A course's shipped operator file (task_sequences/operators/TASK_KIND.yaml)."""
     return TASK_SEQUENCES_DIR / "operators" / f"{task}_{kind}.yaml"
 
@@ -66,4 +74,45 @@ def run_course_trial(task: CourseName, seed: int, *, script: OperatorScript | No
                              result.action_count, result.operator_time, result.wall_time, events)
 
 
-__all__ = ["CourseTrialResult", "SIM_LIMIT", "operator_file", "run_course_trial"]
+def _valve_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun, "ManipulationWatch"]:
+    from drake_director.experiments.manipulation_truth import ManipulationWatch
+    from drake_director.experiments.valve_support import VALVE_TURN, valve_run_support
+
+    # Both hands, as the valve experiment: even seeds the left, odd the right.
+    script = dataclasses.replace(script, params={**script.params, "hand": "left" if seed % 2 == 0 else "right"})
+    watch = ManipulationWatch("valve", VALVE_TURN, float(script.params.get("turn_angle", 360.0)),
+                              VALVE_TOLERANCE_DEG)
+    support = valve_run_support()
+    support.gauges = watch.support().gauges
+    run = HeadlessRun(load_scenario("valve", trial=seed), script, support=support, out_dir=out_dir,
+                      log=out_dir is not None, hold_for_operator=False)
+    return run, watch
+
+
+def run_task_trial(task: str, seed: int, *, script: OperatorScript | None = None,
+                   out_dir: str | Path | None = None) -> CourseTrialResult:
+    """Trial ``seed`` of ``task`` (a course or a manipulation task) with its
+    sequence (task_sequences/TASK.py) and operator (TASK_approve.yaml)."""
+    if task in COURSES:
+        return run_course_trial(task, seed, script=script, out_dir=out_dir)
+    if task not in MANIPULATION_TASKS:
+        raise ValueError(f"no task '{task}'; tasks are {', '.join(TASKS)}")
+    script = script or load_operator_script(operator_file(task))
+    run, watch = _valve_trial(seed, script, out_dir)
+    try:
+        result = run.run(task, sim_limit=SIM_LIMIT[task])
+        outcome = watch.outcome(run, result.change(watch.gauge))
+    finally:
+        run.close()
+    events = [f"{e.time:7.2f} {e.path}: {e.message}" for e in result.events
+              if e.kind == "log" or (e.kind == "task_ended" and e.message.startswith("failed"))]
+    reasons = list(outcome.reasons)
+    if result.state != "finished":
+        reasons.insert(0, f"the sequence {result.state}: {result.message}")
+    return CourseTrialResult(task, seed, outcome.success and result.state == "finished", result.state,
+                             result.message, reasons, result.sim_time, result.action_count, result.operator_time,
+                             result.wall_time, events, measured=outcome.measured)
+
+
+__all__ = ["CourseTrialResult", "MANIPULATION_TASKS", "SIM_LIMIT", "TASKS", "operator_file", "run_course_trial",
+           "run_task_trial"]

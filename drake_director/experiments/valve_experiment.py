@@ -21,6 +21,7 @@ balancing meanwhile, which the sim need not spend its time on).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,7 +30,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from drake_director.core.affordances import make_affordance
 from drake_director.core.object_model import ObjectModelError
 from drake_director.tasks import (FitAffordance, Gripper, PlanFootsteps, PlanLookAt, PlanPosture,
-                                              PlanReach, PlanRetract, PlanTurn, UserPrompt, approve_and_execute)
+                                              PlanReach, PlanRetract, PlanTurn, TurnInGrasps, UserPrompt,
+                                              approve_and_execute)
 from drake_director.core.task_sequence import TaskSequence, load_sequence
 from drake_director.core.tasks import Task, TaskGroup
 from drake_director.app.headless_run import HeadlessRun, Placement
@@ -84,6 +86,8 @@ def _manual(sequence: TaskSequence, place_valve: bool) -> TaskSequence:
             tasks.append(_command(task.name))
         elif isinstance(task, _PLANNING):
             tasks.append(_command(task.name))
+        elif isinstance(task, TurnInGrasps):  # each of its plans asked for in turn
+            task = dataclasses.replace(task, command_each=True)
         tasks.append(task)
     return TaskSequence(f"valve (feature set {3 if not place_valve else 2})", TaskGroup("valve", tasks),
                         parameters=sequence.parameters)

@@ -84,6 +84,11 @@ class PlanningFailed(ValueError):
     """No plan meets the request; the message says which part broke and why."""
 
 
+class OutOfReach(PlanningFailed):
+    """The request is sound but the arm cannot carry it out from here (a turn
+    longer than its range): a shorter one, or another stance, may do."""
+
+
 TURN_STEP = np.radians(10.0)
 """A turn's knots are this far apart about its axis."""
 
@@ -178,11 +183,12 @@ class JointPlanner:
         return IkRequest(q_seed=q_seed, base="fixed", feet={}, joint_locks=others, balance=False)
 
     def _turn_path(self, q_start: np.ndarray, side: str, poses: list[RigidTransform], attempts: int,
-                   what: str):
+                   what: str, *, position_tolerance: float = 0.003, angle_tolerance: float = 0.03):
         path = solve_hand_path(self.ik, q_start, side, poses, self._arm_only(q_start, side),
-                               position_tolerance=0.003, angle_tolerance=0.03, attempts=attempts)
+                               position_tolerance=position_tolerance, angle_tolerance=angle_tolerance,
+                               attempts=attempts)
         if not path.ok:
-            raise PlanningFailed(f"{what}: {path.problem}. Stand closer to or more squarely in front of the "
+            raise OutOfReach(f"{what}: {path.problem}. Stand closer to or more squarely in front of the "
                                  f"axis, use the other hand, or turn less")
         return path
 
@@ -218,7 +224,10 @@ class JointPlanner:
         q_grasp = path.q[0]
         X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() - standoff * X_grasp.rotation().col(1))
         # Seeded with the grasp posture first; random postures of the arm after.
-        pre = self._turn_path(q_grasp, side, [X_pre], 4, f"the {side} hand's pregrasp")
+        # Held looser than the grasp: the pregrasp is clear of the rim, and
+        # the approach from it goes to the grasp exactly.
+        pre = self._turn_path(q_grasp, side, [X_pre], 4, f"the {side} hand's pregrasp", position_tolerance=0.01,
+                              angle_tolerance=0.1)
         q_pre = pre.q[0]
         arm = self.ik.robot.arm_joints(side)
         arm_q = np.array([self.ik.q_index(n) for n in arm])

@@ -33,7 +33,7 @@ from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfac
 from drake_director.planning.constraints import IkRequestError, base_modes
 from drake_director.planning.ik import ConstraintCheck, IkSolver
 from drake_director.planning.ik_messages import ik_request_from_message
-from drake_director.planning.joint_plans import JointPlan, JointPlanner, PlanningFailed, load_postures
+from drake_director.planning.joint_plans import JointPlan, JointPlanner, OutOfReach, PlanningFailed, load_postures
 from drake_director.config.robot_config import RobotConfig
 
 _log = logging.getLogger(__name__)
@@ -159,10 +159,13 @@ class PlannerService:
         except (BadRequest, IkRequestError, PlanRefused, PlanningFailed) as e:
             response = self._response_to(msg)
             response.error = str(e)
+            response.reason = (planner_response_t.REASON_OUT_OF_REACH if isinstance(e, OutOfReach)
+                               else planner_response_t.REASON_BAD_REQUEST)
         except Exception as e:  # noqa: BLE001 - a request the checks missed must not end the worker
             _log.exception("the planner failed on %s request %d of client %s", msg.kind, msg.request_id,
                            msg.client_id or "?")
             response = self._response_to(msg)
+            response.reason = planner_response_t.REASON_PLANNER_FAILED
             response.error = (f"the planner failed on this {msg.kind or 'unnamed'} request "
                               f"({type(e).__name__}: {e}); check the request's values (poses, "
                               "quaternions, sizes) and send it again; the planner's log has the traceback")

@@ -10,7 +10,8 @@ Planning and fitting run off the task loop's thread, so nothing blocks.
 - flow: UserPrompt, Delay, WaitFor, SetParameter, RunSequence
 - perception: FitAffordance (and place_fit, which the UI uses too)
 - planning: PlanReach, PlanRetract, PlanLookAt, PlanPosture, PlanFootsteps
-- turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis)
+- turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis), TurnInGrasps
+  (a turn longer than one grasp reaches: the regrasp cycle)
 - execution: ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
 - locomotion: CrossSurfaces (rounds of fit, plan a few steps, approve, walk)
 - robot: Gripper, StopRobot
@@ -22,8 +23,8 @@ from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserProm
 from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
-from drake_director.tasks.turning import FinishTurn, PlanTurn
+from drake_director.tasks.turning import FinishTurn, PlanTurn, TurnInGrasps
 
 __all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps",
            "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter",
-           "StopRobot", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "place_fit"]
+           "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "place_fit"]

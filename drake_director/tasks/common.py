@@ -10,7 +10,7 @@ from typing import Iterator
 import numpy as np
 
 from drake_director.core.object_model import ObjectModelError
-from drake_director.core.plan_lifecycle import Plan, PlanCommitRefused
+from drake_director.core.plan_lifecycle import Plan, PlanCommitRefused, PlanOutOfReach
 from drake_director.core.properties import PropertyError
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import TaskFailed
@@ -52,14 +52,24 @@ def turn_axis(ctx: TaskContext, affordance: str) -> tuple[np.ndarray, np.ndarray
     return X.translation(), X.rotation().col(2)
 
 
+class OutOfReachFailure(TaskFailed):
+    """A planning task failed because the robot cannot do it from where it is
+    (the planner's REASON_OUT_OF_REACH): a task may try a shorter motion."""
+
+
 async def planned(ctx: TaskContext, key: str, future, start, description: str, timeout: float) -> Plan:
     """The planner's answer to ``future`` as a candidate plan, stored under ``key``."""
     response = await ctx.result(future, timeout, what=f"{description} plan from the planner")
-    with as_task_failure():
+    try:
         plan = ctx.app.plans.add_response(response, start, description)
+    except PlanOutOfReach as refused:
+        raise OutOfReachFailure(str(refused)) from None
+    except REFUSALS as refused:
+        raise TaskFailed(str(refused)) from None
     ctx.store.plans[key] = plan
     ctx.log(f"{description}: {plan.summary} ({'feasible' if plan.feasible else 'INFEASIBLE'})")
     return plan
 
 
-__all__ = ["REFUSALS", "SIDES", "affordance_frame", "as_task_failure", "planned", "robot_state", "turn_axis"]
+__all__ = ["OutOfReachFailure", "REFUSALS", "SIDES", "affordance_frame", "as_task_failure", "planned", "robot_state",
+           "turn_axis"]

@@ -1,19 +1,24 @@
 """Turning tasks: a grasped wheel, handle or lever turned about its
 affordance's axis, planned, then finished against what the robot's joints
-say it turned."""
+say it turned; and a turn longer than one grasp reaches, made in grasps
+(the DRC's valve: a full turn)."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 
-from drake_director.core.plan_lifecycle import Plan, PlanState
+from drake_director.core.plan_lifecycle import Plan, PlanStartMoved, PlanState
 from drake_director.core.task_context import TaskContext
-from drake_director.core.tasks import Task, TaskFailed, choice, number
-from drake_director.tasks.common import SIDES, as_task_failure, planned, robot_state, turn_axis
-from drake_director.tasks.execution import check_ended
+from drake_director.core.tasks import Task, TaskFailed, choice, execute, number
+from drake_director.tasks.common import REFUSALS, SIDES, OutOfReachFailure, as_task_failure, planned, robot_state, turn_axis
+from drake_director.tasks.execution import ApprovePlan, WaitForExecution, check_ended
+from drake_director.tasks.flow import UserPrompt
+from drake_director.tasks.planning import PlanReach, PlanRetract
+from drake_director.tasks.robot import Gripper
 
 
 @dataclass(kw_only=True)
@@ -104,6 +109,7 @@ class FinishTurn(Task):
             if abs(wanted) > math.pi:  # past half a turn the direction alone is ambiguous
                 done += 2 * math.pi * round((wanted - done) / (2 * math.pi))
             remainder = wanted - done
+            ctx.store.turns_done[affordance] = done
             if abs(remainder) <= tolerance:
                 ctx.log(f"turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}")
                 return
@@ -123,4 +129,181 @@ class FinishTurn(Task):
                          "with teleop or run the turn again")
 
 
-__all__ = ["FinishTurn", "PlanTurn"]
+@dataclass(kw_only=True)
+class TurnInGrasps(Task):
+    """Turns ``angle`` in as many grasps as it takes (the regrasp cycle):
+    each grasp reaches for the rim in the posture from which its part of the
+    turn is feasible, goes in, closes, turns, finishes the part against the
+    hand's measured turn (FinishTurn) and, while some is left, opens and
+    backs out for the next. A part is at most ``per_grasp``; when the planner
+    finds the arm cannot turn that far from here, it tries ``shrink`` times
+    as far, down to ``min_grasp``: as far as the wrist allows. Only the last
+    part is finished to ``tolerance``; the last grasp stays closed (the
+    sequence's release follows). A failure pauses with how
+    far the turn has gone; continuing goes on from there.
+
+    Each plan is approved by the operator, each grasp confirmed; with
+    ``command_each`` the operator also asks for each plan (the valve
+    experiment's feature sets 2 and 3, where nothing is planned unasked)."""
+
+    plans_motion = True
+    asks_operator = True
+    approves_plan = True
+    commits_plan = True
+    commits_motion = True
+
+    side: str = choice("left", SIDES)
+    affordance: str = ""
+    angle: float = number(360.0, minimum=-720.0, maximum=720.0, unit="deg")
+    per_grasp: float = number(120.0, minimum=10.0, maximum=180.0, unit="deg",
+                              doc="the most one grasp turns")
+    min_grasp: float = number(30.0, minimum=5.0, maximum=180.0, unit="deg",
+                              doc="a grasp that cannot turn this far fails the task")
+    shrink: float = number(0.75, minimum=0.3, maximum=0.95, doc="a part the arm cannot turn is tried this much shorter")
+    standoff: float = number(0.12, minimum=0.05, maximum=0.3, unit="m",
+                             doc="pregrasp distance from the rim, and how far the hand backs out between grasps")
+    tolerance: float = number(2.0, minimum=0.1, unit="deg", doc="the last part is finished to within this")
+    max_grasps: int = 8
+    command_each: bool = False
+    timeout: float = number(60.0, minimum=0.1, unit="s", doc="longest wait for each motion")
+
+    def default_name(self) -> str:
+        return f"turn {self.affordance} in grasps"
+
+    async def run(self, ctx: TaskContext) -> None:
+        affordance, side = self.value(ctx, "affordance"), self.value(ctx, "side")
+        wanted = math.radians(float(self.value(ctx, "angle")))
+        tolerance = math.radians(float(self.value(ctx, "tolerance")))
+        key = f"{self.name}: {affordance}"
+        done = ctx.store.turn_progress.get(key, 0.0)
+        if done:
+            ctx.log(f"{self.name}: going on from {math.degrees(done):+.1f} deg")
+        for grasp in range(1, int(self.value(ctx, "max_grasps")) + 1):
+            remainder = wanted - done
+            if abs(remainder) <= 2 * tolerance:
+                break
+            if self._holding(ctx):
+                await self._let_go(ctx, grasp)
+            part = await self._grasp(ctx, grasp, remainder)
+            await self._turn(ctx, grasp, part, last=abs(remainder - part) <= 2 * tolerance)
+            done += ctx.store.turns_done[affordance]
+            ctx.store.turn_progress[key] = done
+            ctx.log(f"{self.name}: grasp {grasp} turned {math.degrees(ctx.store.turns_done[affordance]):+.1f} deg, "
+                    f"{math.degrees(done):+.1f} of {math.degrees(wanted):+.0f} so far")
+        else:
+            raise TaskFailed(f"{self.name}: {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f} after "
+                             f"{self.value(ctx, 'max_grasps')} grasps; check the grasp, then continue (it goes on "
+                             "from here)")
+        ctx.store.turn_progress.pop(key, None)
+        ctx.log(f"{self.name}: turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}")
+
+    # --- one grasp's parts -------------------------------------------------------
+    def _holding(self, ctx: TaskContext) -> bool:
+        """A resumed turn: the hand may still hold the rim from the grasp that failed."""
+        return f"{self.name}: {self.value(ctx, 'affordance')}" in ctx.store.turn_progress
+
+    async def _ask(self, ctx: TaskContext, what: str) -> None:
+        if bool(self.value(ctx, "command_each")):
+            await execute(UserPrompt(name=f"operator: {what}",
+                                     message=f"Operator: {what} (pick it in the UI and press it)"), ctx)
+
+    async def _approved(self, ctx: TaskContext, plan: str, what: str, make) -> None:
+        """Plans (``make()``), asks for approval and commits ``plan``; when the
+        arm settled since it was made (a grasp closing moves the wrist), makes
+        it once more from here and asks again."""
+        for attempt in (1, 2):
+            await self._ask(ctx, f"plan the {what}")
+            await make()
+            await execute(ApprovePlan(name=f"approve {what}", plan=plan), ctx)
+            try:
+                ctx.app.plans.commit(ctx.store.plan(plan), by=f"task {self.name}")
+                return
+            except PlanStartMoved as moved:
+                if attempt == 2:
+                    raise TaskFailed(str(moved)) from None
+                ctx.log(f"{self.name}: {moved}: planning the {what} again")
+            except REFUSALS as refused:
+                raise TaskFailed(str(refused)) from None
+
+    async def _motion(self, ctx: TaskContext, plan: str, what: str, make) -> None:
+        await self._approved(ctx, plan, what, make)
+        await execute(WaitForExecution(name=f"wait for {what}", plan=plan, timeout=float(self.value(ctx, "timeout"))),
+                      ctx)
+
+    async def _let_go(self, ctx: TaskContext, grasp: int) -> None:
+        side = self.value(ctx, "side")
+        await execute(Gripper(name=f"open for grasp {grasp}", side=side, action="open", settle=1.0), ctx)
+        retract = PlanRetract(name=f"plan back out for grasp {grasp}", side=side,
+                              distance=float(self.value(ctx, "standoff")), plan="regrasp_retract")
+        await self._motion(ctx, "regrasp_retract", f"back out for grasp {grasp}", lambda: execute(retract, ctx))
+
+    def _parts(self, ctx: TaskContext, remainder: float) -> Iterator[float]:
+        """The parts to try, longest first: at most per_grasp, shrinking to min_grasp."""
+        part = min(abs(remainder), math.radians(float(self.value(ctx, "per_grasp"))))
+        shortest = min(abs(remainder), math.radians(float(self.value(ctx, "min_grasp"))))
+        while True:
+            yield math.copysign(part, remainder)
+            if part <= shortest + 1e-9:
+                return
+            part = max(shortest, part * float(self.value(ctx, "shrink")))
+
+    async def _longest(self, ctx: TaskContext, remainder: float, make, what: str) -> float:
+        """The longest part of ``remainder`` that ``make(part)`` plans."""
+        failure = ""
+        for part in self._parts(ctx, remainder):
+            try:
+                await make(part)
+                return part
+            except OutOfReachFailure as error:  # (any other failure, a planner error say, pauses)
+                failure = str(error)
+                ctx.log(f"{self.name}: the arm cannot turn {math.degrees(part):+.0f} deg {what}")
+        raise TaskFailed(f"{self.name}: no grasp turns even {self.value(ctx, 'min_grasp'):g} deg {what} ({failure}); "
+                         "step closer to or more squarely in front of the axis, or open the hand, then continue")
+
+    async def _grasp(self, ctx: TaskContext, grasp: int, remainder: float) -> float:
+        """Reaches and closes on the rim; the part of the turn the reach was planned for."""
+        side, affordance = self.value(ctx, "side"), self.value(ctx, "affordance")
+        standoff = float(self.value(ctx, "standoff"))
+        chosen = [remainder]
+
+        def reach(part: float):
+            return execute(PlanReach(name=f"plan reach for grasp {grasp} ({math.degrees(part):+.0f} deg)",
+                                     side=side, affordance=affordance, frame="grasp", standoff=standoff,
+                                     turn_angle=math.degrees(part), plan="regrasp_reach"), ctx)
+
+        async def make() -> None:
+            chosen[0] = await self._longest(ctx, remainder, reach, "from a grasp here")
+
+        await self._motion(ctx, "regrasp_reach", f"reach for grasp {grasp}", make)
+        approach = PlanReach(name=f"plan approach for grasp {grasp}", side=side, affordance=affordance,
+                             frame="grasp", back="fixed", plan="regrasp_approach")
+        await self._motion(ctx, "regrasp_approach", f"approach for grasp {grasp}", lambda: execute(approach, ctx))
+        await execute(UserPrompt(name=f"confirm grasp {grasp}",
+                                 message="The hand is on the rim. Close the gripper?"), ctx)
+        key = f"{self.name}: {affordance}"
+        ctx.store.turn_progress.setdefault(key, 0.0)  # from here on a resumed turn lets go first
+        await execute(Gripper(name=f"close for grasp {grasp}", side=side, action="close", settle=1.0), ctx)
+        return chosen[0]
+
+    async def _turn(self, ctx: TaskContext, grasp: int, part: float, last: bool) -> None:
+        """Turns the grasp's part; only the last is finished to the tolerance
+        (an earlier one's shortfall or overshoot is the next one's to make up)."""
+        side, affordance = self.value(ctx, "side"), self.value(ctx, "affordance")
+        chosen = [part]
+
+        def turn(tried: float):
+            return execute(PlanTurn(name=f"plan turn of grasp {grasp} ({math.degrees(tried):+.0f} deg)", side=side,
+                                    affordance=affordance, angle=math.degrees(tried), plan="regrasp_turn"), ctx)
+
+        async def make() -> None:
+            chosen[0] = await self._longest(ctx, part, turn, "from where the hand closed")
+
+        await self._approved(ctx, "regrasp_turn", f"turn of grasp {grasp}", make)
+        target = math.degrees(chosen[0])
+        # Measured only, but the last: the next part makes up what this one missed.
+        tolerance = float(self.value(ctx, "tolerance")) if last else 0.5 * abs(target)
+        await execute(FinishTurn(name=f"finish turn of grasp {grasp}", side=side, affordance=affordance,
+                                 angle=target, plan="regrasp_turn", tolerance=tolerance, settle=1.0,
+                                 timeout=float(self.value(ctx, "timeout"))), ctx)
+
+__all__ = ["FinishTurn", "PlanTurn", "TurnInGrasps"]

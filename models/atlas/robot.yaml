@@ -26,8 +26,8 @@ pd_gains:
   right_arm: {kp: 1500.0, kd: 30.0}
   left_leg: {kp: 5000.0, kd: 100.0}
   right_leg: {kp: 5000.0, kd: 100.0}
-  left_gripper: {kp: 2000.0, kd: 20.0}
-  right_gripper: {kp: 2000.0, kd: 20.0}
+  left_gripper: {kp: 8000.0, kd: 40.0}
+  right_gripper: {kp: 8000.0, kd: 40.0}
 
 # Slightly crouched stance with the arms down and forward, as on the DRC field.
 nominal_posture:

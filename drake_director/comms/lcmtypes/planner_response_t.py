@@ -14,16 +14,24 @@ class planner_response_t(object):
     The planner's answer to one planner_request_t.
     
     ok false: the request could not be planned at all (error says why: bad
-    request, unknown posture...). ok true: a plan was made; feasible says
+    request, unknown posture...; reason says which kind of no, so that a task
+    can try a shorter turn when the arm is out of reach but not when the
+    request is bad). ok true: a plan was made; feasible says
     whether every constraint holds, and the checks list each constraint with
     its violation and tolerance (the operator reviews these before approving).
     """
 
-    __slots__ = ["utime", "client_id", "request_id", "kind", "ok", "error", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps", "steps_remaining"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "ok", "error", "reason", "feasible", "summary", "solve_time", "num_checks", "check_name", "check_violation", "check_tolerance", "trajectory", "footsteps", "steps_remaining"]
 
-    __typenames__ = ["int64_t", "string", "int64_t", "string", "boolean", "string", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t", "int32_t"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "boolean", "string", "int8_t", "boolean", "string", "double", "int32_t", "string", "double", "double", "drake_director.comms.lcmtypes.joint_trajectory_t", "drake_director.comms.lcmtypes.footstep_plan_t", "int32_t"]
 
-    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None, None, None, None, ["num_checks"], ["num_checks"], ["num_checks"], None, None, None]
+
+    REASON_NONE = 0
+    """ when not ok: one of REASON_* """
+    REASON_BAD_REQUEST = 1
+    REASON_OUT_OF_REACH = 2
+    REASON_PLANNER_FAILED = 3
 
     def __init__(self):
         self.utime = 0
@@ -42,6 +50,8 @@ class planner_response_t(object):
         """ LCM Type: boolean """
         self.error = ""
         """ LCM Type: string """
+        self.reason = 0
+        """ LCM Type: int8_t """
         self.feasible = False
         """ LCM Type: boolean """
         self.summary = ""
@@ -97,7 +107,7 @@ class planner_response_t(object):
         buf.write(struct.pack('>I', len(__error_encoded)+1))
         buf.write(__error_encoded)
         buf.write(b"\0")
-        buf.write(struct.pack(">b", self.feasible))
+        buf.write(struct.pack(">bb", self.reason, self.feasible))
         __summary_encoded = self.summary.encode('utf-8')
         buf.write(struct.pack('>I', len(__summary_encoded)+1))
         buf.write(__summary_encoded)
@@ -138,6 +148,7 @@ class planner_response_t(object):
         self.ok = bool(struct.unpack('b', buf.read(1))[0])
         __error_len = struct.unpack('>I', buf.read(4))[0]
         self.error = buf.read(__error_len)[:-1].decode('utf-8', 'replace')
+        self.reason = struct.unpack(">b", buf.read(1))[0]
         self.feasible = bool(struct.unpack('b', buf.read(1))[0])
         __summary_len = struct.unpack('>I', buf.read(4))[0]
         self.summary = buf.read(__summary_len)[:-1].decode('utf-8', 'replace')
@@ -157,7 +168,7 @@ class planner_response_t(object):
     def _get_hash_recursive(parents):
         if planner_response_t in parents: return 0
         newparents = parents + [planner_response_t]
-        tmphash = (0xc56c80e7a91de06c+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
+        tmphash = (0xd3fab44d124e0fbb+ drake_director.comms.lcmtypes.joint_trajectory_t._get_hash_recursive(newparents)+ drake_director.comms.lcmtypes.footstep_plan_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
