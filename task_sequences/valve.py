@@ -11,11 +11,10 @@ about 150 degrees (the wrist's range), so the turn is made in grasps of
 
 from typing import TYPE_CHECKING
 
-from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanFootsteps, PlanLookAt,
-                                  PlanPosture, PlanRetract, StopRobot, TurnInGrasps, UserPrompt, WaitForExecution,
-                                  approve_and_execute)
+from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanPosture, PlanRetract, StopRobot,
+                                  TurnInGrasps, UserPrompt, WaitForExecution, approve_and_execute, fit_walk_refit)
 from drake_director.core.task_sequence import Macro, TaskSequence
-from drake_director.core.tasks import Param, TaskGroup, Template
+from drake_director.core.tasks import Param, TaskGroup
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
@@ -37,17 +36,7 @@ def _fit(name: str, sweep_after) -> list:
 def make_sequence() -> TaskSequence:
     hand = Param("hand")
     tasks = TaskGroup("valve", [
-        TaskGroup("fit from afar", _fit("fit valve", -1.0)),
-        TaskGroup("walk to the valve", [
-            PlanFootsteps(affordance="valve", frame=Template("stance_{hand}"), plan="walk"),
-            *approve_and_execute("walk", timeout=120.0),
-        ]),
-        TaskGroup("refit from the stance", [
-            PlanLookAt(affordance="valve", plan="look"),
-            CommitPlan(plan="look", autonomous=True),  # the head only: the operator's view, not the robot's pose
-            WaitForExecution(plan="look", timeout=30.0),
-            *_fit("refit valve", Param("sweep_wait")),
-        ]),
+        *fit_walk_refit("valve", _fit, sweep_wait=Param("sweep_wait")),
         TaskGroup("turn", [
             # Reach, grasp, turn, and while some of the turn is left let go and
             # grasp again: the DRC's full turn is more than one grasp reaches.

@@ -163,11 +163,11 @@ def test_task_names_show_the_parameters_they_follow(qtbot):
         qtbot.addWidget(widget)
         tab = widget.queue_tabs["valve"]
         assert "plan footsteps to valve stance_left" in tab.task_names()
-        assert "close left gripper" in tab.task_names()
+        assert "open left gripper" in tab.task_names()
         assert not any("{" in name for name in tab.task_names())
         queue.context.params.set("hand", "right")  # from the core (any thread): the tree follows
         qtbot.waitUntil(lambda: "plan footsteps to valve stance_right" in tab.task_names(), timeout=5000)
-        assert "close right gripper" in tab.task_names() and "close left gripper" not in tab.task_names()
+        assert "open right gripper" in tab.task_names() and "open left gripper" not in tab.task_names()
     finally:
         app.close()
 

@@ -131,12 +131,15 @@ def test_the_shipped_operator_files_load_and_set_real_parameters():
     assert files
     for path in files:
         script = load_operator_script(path)
-        params = load_sequence("valve").params
+        # The sequence a file is for: its name's first word (door_approve: door), else reach_and_grasp's.
+        name = path.stem.split("_")[0]
+        name = name if (TASK_SEQUENCES_DIR / f"{name}.py").exists() else "reach_and_grasp"
+        params = load_sequence(name).params
         for key, value in script.params.items():
             params.set(key, value)  # raises for a parameter the sequence lacks or a bad value
             assert params.get(key) == value
-        clickable = set(sequence_run_support("valve", [TASK_SEQUENCES_DIR]).click_targets)
-        assert all(rule.clicks in {"", *clickable} for rule in script.prompts)
+        clickable = set(sequence_run_support(name, [TASK_SEQUENCES_DIR]).click_targets)
+        assert all(rule.clicks in {"", *clickable} for rule in script.prompts), path.name
 
 
 def test_the_valve_sequence_brings_its_own_run_support_and_the_runner_checks_scripts_against_it():

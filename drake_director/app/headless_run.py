@@ -200,8 +200,9 @@ class HeadlessRun:
             support.placements[rule.place](self)
             delay += self._cost("place")
         if rule is not None and rule.clicks:
-            queue.context.store.hints[rule.clicks] = self._clicks_on(support, rule.clicks)
-            delay += self._cost("click", 2)
+            hints = self._clicks_on(support, rule.clicks)
+            queue.context.store.hints[rule.clicks] = hints
+            delay += self._cost("click", len(hints["clicks"]))
         if rule is not None and rule.nudge:
             self.nudge(rule.nudge)
             delay += self._cost("nudge")
@@ -214,8 +215,9 @@ class HeadlessRun:
         image = self.system.app.sensors.latest_image()
         if image is None:
             raise RuntimeError("no camera frame to click on yet")
-        clicks = support.click_targets[name](self, CameraModel.from_message(image))
-        return {"clicks": [[float(u), float(v)] for u, v in clicks], "camera": image}
+        clicks = [[float(u), float(v)] for u, v in support.click_targets[name](self, CameraModel.from_message(image))]
+        # As the camera view gives them: all the clicks, and the last alone for a one-click fit.
+        return {"clicks": clicks, "click": clicks[-1], "camera": image}
 
     def nudge(self, nudge: dict) -> None:
         """Moves an affordance by xyz (m, world) and rpy_deg, as the keyboard does."""

@@ -311,8 +311,10 @@ class DoorAffordance(Affordance):
     Frames: ``handle`` the lever's pivot; ``handle_axis`` the pivot with z
     along the lever's axis, a positive turn about it pressing the lever
     down; ``grasp``/``pregrasp`` on the lever's middle; ``stance`` where the
-    robot stands facing the door, in front of the handle; ``push`` where the
-    second hand's palm pushes the door open."""
+    robot stands facing the door, in front of the handle, and
+    ``stance_left``/``stance_right`` with that hand's shoulder before it;
+    ``hinge_axis`` the hinge's line, z so that a positive turn opens the
+    door; ``push`` where the second hand's palm pushes the door open."""
 
     type_name = "door"
     default_color = (0.6, 0.45, 0.3)
@@ -322,6 +324,7 @@ class DoorAffordance(Affordance):
         ("handle_height", 1.0, _LENGTH), ("handle_inset", 0.08, _LENGTH),
         ("handle_length", 0.12, _LENGTH), ("handle_standoff", 0.06, _LENGTH),
         ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.6, _LENGTH),
+        ("stance_offset", 0.2, _OFFSET),
     )
 
     def _handle_point(self) -> np.ndarray:
@@ -345,8 +348,18 @@ class DoorAffordance(Affordance):
         side = 1.0 if self.dim("hinge") == "left" else -1.0
         # On the lever's middle, where the hand has a lever arm to turn it.
         frames = _lever_frames(handle, side, self.dim("handle_length"), 0.5, self.dim("pregrasp_distance"))
-        stance = RigidTransform(RotationMatrix.MakeZRotation(math.pi),
-                                [self.dim("stance_distance"), handle[1], 0.0])
+        facing = RotationMatrix.MakeZRotation(math.pi)  # x toward the door, z up
+        stance = RigidTransform(facing, [self.dim("stance_distance"), handle[1], 0.0])
+        # stance_<hand>: that hand's shoulder before the handle's grasp (the
+        # robot's left is the door's -y: it faces the door).
+        grasp_y = float(frames["grasp"].translation()[1])
+        for hand, sign in (("left", -1.0), ("right", 1.0)):
+            frames[f"stance_{hand}"] = RigidTransform(
+                facing, [self.dim("stance_distance"), grasp_y - sign * self.dim("stance_offset"), 0.0])
+        # The hinge's line, on the back face at the hinge's edge; z so that a
+        # positive turn about it opens the door (away from its front face).
+        frames["hinge_axis"] = RigidTransform(RotationMatrix.MakeXRotation(math.pi if side > 0 else 0.0),
+                                              [-self.dim("thickness"), side * self.dim("width") / 2, 0.0])
         # The second hand's push: palm on the face between the handle and the
         # door's middle, a little above the handle.
         push = RigidTransform(frames["grasp"].rotation(), [0.0, handle[1] / 2, self.dim("handle_height") + 0.15])

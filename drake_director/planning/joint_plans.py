@@ -90,7 +90,17 @@ class OutOfReach(PlanningFailed):
 
 
 TURN_STEP = np.radians(10.0)
-"""A turn's knots are this far apart about its axis."""
+"""A turn's knots are at most this far apart about its axis,"""
+TURN_ARC = 0.04
+"""and the hand's at most this far [m] along its arc (a door swung about its hinge, the hand 0.8 m out)."""
+
+
+def turn_knots(X_WG: RigidTransform, center, axis, angle: float) -> int:
+    """How many knots a turn of the grasp frame X_WG about the axis takes."""
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    r = np.asarray(X_WG.translation()) - np.asarray(center, dtype=float)
+    radius = float(np.linalg.norm(r - (r @ axis) * axis))
+    return max(2, int(np.ceil(abs(angle) / TURN_STEP)), int(np.ceil(abs(angle) * radius / TURN_ARC)))
 
 
 class JointPlanner:
@@ -200,8 +210,7 @@ class JointPlanner:
         if not np.isfinite(angle) or abs(angle) < 1e-6:
             raise PlanningFailed(f"a turn needs a non-zero finite angle, not {angle}")
         X0 = self.ik.frame_pose(q_now, self.ik.robot.hands[side].grasp_frame)
-        knots = max(2, int(np.ceil(abs(angle) / TURN_STEP)))
-        poses = [X0, *arc_poses(X0, center, axis, angle, knots)]
+        poses = [X0, *arc_poses(X0, center, axis, angle, turn_knots(X0, center, axis, angle))]
         path = self._turn_path(np.array(q_now, dtype=float), side, poses, 1,
                                f"the {side} hand cannot turn {np.degrees(angle):.0f} degrees from here")
         return self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
@@ -216,8 +225,8 @@ class JointPlanner:
         The hand moves along a line, its posture cost pulled toward it."""
         if not standoff > 0.0:
             raise PlanningFailed(f"a reach for a turn goes to a pregrasp: the standoff must be > 0, not {standoff}")
-        turn_knots = max(2, int(np.ceil(abs(angle) / TURN_STEP)))
-        grasp_and_turn = [X_grasp, *arc_poses(X_grasp, center, axis, angle, turn_knots)]
+        knots = turn_knots(X_grasp, center, axis, angle)
+        grasp_and_turn = [X_grasp, *arc_poses(X_grasp, center, axis, angle, knots)]
         q0 = np.array(q_now, dtype=float)
         path = self._turn_path(q0, side, grasp_and_turn, 6, f"no grasp posture of the {side} hand turns "
                                f"{np.degrees(angle):.0f} degrees")

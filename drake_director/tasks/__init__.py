@@ -8,23 +8,28 @@ plans, fits and hints through ``ctx.store`` (core.task_context.TaskStore).
 Planning and fitting run off the task loop's thread, so nothing blocks.
 
 - flow: UserPrompt, Delay, WaitFor, SetParameter, RunSequence
-- perception: FitAffordance (and place_fit, which the UI uses too)
+- perception: FitAffordance (and place_fit, which the UI uses too); fit_walk_refit, a
+  manipulation task's first stages
 - planning: PlanReach, PlanRetract, PlanLookAt, PlanPosture, PlanFootsteps
-- turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis), TurnInGrasps
+- turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis), FollowTurn (the
+  affordance moved as the turn moved the object), TurnInGrasps
   (a turn longer than one grasp reaches: the regrasp cycle)
-- execution: ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
+- execution: ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute, PlanApproveCommit
+  (planned again and approved again when the robot moved while it was approved)
 - locomotion: CrossSurfaces (rounds of fit, plan a few steps, approve, walk)
 - robot: Gripper, StopRobot
 """
 
-from drake_director.tasks.execution import ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute
+from drake_director.tasks.execution import (ApprovePlan, CommitPlan, PlanApproveCommit, WaitForExecution,
+                                            approve_and_execute, planned_and_executed)
 from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
-from drake_director.tasks.perception import FitAffordance, place_fit
+from drake_director.tasks.perception import FitAffordance, fit_walk_refit, place_fit
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
-from drake_director.tasks.turning import FinishTurn, PlanTurn, TurnInGrasps
+from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
-__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "Gripper", "PlanFootsteps",
-           "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter",
-           "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "place_fit"]
+__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "FollowTurn", "Gripper", "PlanFootsteps",
+           "PlanApproveCommit", "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter",
+           "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "fit_walk_refit", "place_fit",
+           "planned_and_executed"]

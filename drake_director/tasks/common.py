@@ -44,11 +44,13 @@ def affordance_frame(ctx: TaskContext, affordance: str, frame: str):
         return ctx.app.affordances.get(affordance).frame_pose(frame)
 
 
-def turn_axis(ctx: TaskContext, affordance: str) -> tuple[np.ndarray, np.ndarray]:
-    """An affordance's turning axis: its body z through its origin (a ring's
-    axis, pointing at the robot)."""
+def turn_axis(ctx: TaskContext, affordance: str, frame: str = "") -> tuple[np.ndarray, np.ndarray]:
+    """An affordance's turning axis: the z axis through the origin of its
+    ``frame`` (empty: its body; a ring's axis points at the robot; a door's
+    ``handle_axis`` turns its handle down, its ``hinge_axis`` opens it)."""
     with as_task_failure():
-        X = ctx.app.affordances.get(affordance).pose()
+        item = ctx.app.affordances.get(affordance)
+        X = item.frame_pose(frame) if frame else item.pose()
     return X.translation(), X.rotation().col(2)
 
 

@@ -3,12 +3,13 @@ robot, and the robot's end of it is awaited and judged."""
 
 from __future__ import annotations
 
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
 
-from drake_director.core.plan_lifecycle import Plan, PlanState, ReasonCode
+from drake_director.core.plan_lifecycle import Plan, PlanStartMoved, PlanState, ReasonCode
 from drake_director.core.task_context import TaskContext
-from drake_director.core.tasks import Task, TaskFailed, number
-from drake_director.tasks.common import as_task_failure
+from drake_director.core.tasks import Task, TaskFailed, execute, number
+from drake_director.tasks.common import REFUSALS, as_task_failure
 
 
 @dataclass(kw_only=True)
@@ -109,6 +110,50 @@ def check_ended(ctx: TaskContext, plan: Plan, short_ok: bool) -> None:
     raise TaskFailed(f"{plan.description} {plan.state.value}: {plan.reason or 'no reason given'}")
 
 
+async def plan_approve_commit(ctx: TaskContext, plan: str, make: Callable[[], Awaitable[object]], *,
+                              by: str, approval: str = "") -> None:
+    """Plans (``make()``, which stores ``plan``), asks for its approval and
+    commits it; when the robot moved since it was made (a closing grasp or a
+    sprung handle settling the wrist while the operator looked), makes it
+    once more from here and asks again."""
+    for attempt in (1, 2):
+        await make()
+        await execute(ApprovePlan(name=approval or f"approve {plan} plan", plan=plan), ctx)
+        try:
+            ctx.app.plans.commit(ctx.store.plan(plan), by=by)
+            return
+        except PlanStartMoved as moved:
+            if attempt == 2:
+                raise TaskFailed(str(moved)) from None
+            ctx.log(f"{moved}: planning it again from here")
+        except REFUSALS as refused:
+            raise TaskFailed(str(refused)) from None
+
+
+@dataclass(kw_only=True)
+class PlanApproveCommit(Task):
+    """Its ``planner`` task, the approval and the commit of that plan, made
+    again from where the robot is (and approved again) when it moved while
+    the operator looked (plan_approve_commit)."""
+
+    plans_motion = True
+    asks_operator = True
+    approves_plan = True
+    commits_plan = True
+    commits_motion = True
+
+    planner: Task | None = None
+
+    def default_name(self) -> str:
+        return f"{self.planner.name if self.planner else 'plan'}, approved"
+
+    async def run(self, ctx: TaskContext) -> None:
+        if self.planner is None or not self.planner.plans_motion:
+            raise TaskFailed(f"{self.name}: give the planning task to approve")
+        key = self.planner.value(ctx, "plan")
+        await plan_approve_commit(ctx, key, lambda: execute(self.planner, ctx), by=f"task {self.name}")
+
+
 def approve_and_execute(plan: str, timeout: float = 60.0, short_ok: bool = False) -> list[Task]:
     """The steps after planning ``plan``: the operator approves, it is
     committed, the robot executes it (see WaitForExecution for short_ok)."""
@@ -116,4 +161,12 @@ def approve_and_execute(plan: str, timeout: float = 60.0, short_ok: bool = False
             WaitForExecution(plan=plan, timeout=timeout, short_ok=short_ok)]
 
 
-__all__ = ["ApprovePlan", "CommitPlan", "WaitForExecution", "approve_and_execute", "check_ended"]
+def planned_and_executed(planner: Task, timeout: float = 60.0, short_ok: bool = False) -> list[Task]:
+    """``planner``, approved, committed (made again if the robot moved while
+    it was approved) and executed."""
+    return [PlanApproveCommit(planner=planner),
+            WaitForExecution(plan=planner.plan, timeout=timeout, short_ok=short_ok)]
+
+
+__all__ = ["ApprovePlan", "CommitPlan", "PlanApproveCommit", "WaitForExecution", "approve_and_execute", "check_ended",
+           "plan_approve_commit", "planned_and_executed"]

@@ -34,6 +34,8 @@ class PlanReach(Task):
     turn_angle: float = number(0.0, minimum=-360.0, maximum=360.0, unit="deg",
                                doc="non-zero: stop at the pregrasp (standoff > 0) in the arm posture from "
                                    "which the grasp and then this turn about the affordance's axis are feasible")
+    axis_frame: str = ""
+    """With turn_angle: the affordance's frame whose z is the turn's axis (empty: its body's)."""
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -50,7 +52,7 @@ class PlanReach(Task):
             boxes = [a.bounding_box() for a in app.affordances.affordances()
                      if a is not target and a.properties.get("visible")]
         angle = math.radians(float(self.value(ctx, "turn_angle")))
-        turn = (*turn_axis(ctx, affordance), angle) if angle else None
+        turn = (*turn_axis(ctx, affordance, self.value(ctx, "axis_frame")), angle) if angle else None
         standoff = float(self.value(ctx, "standoff"))
         future = app.planner.reach(state, self.value(ctx, "side"), X, base=self.value(ctx, "base"), boxes=boxes,
                                    standoff=standoff, refine=bool(self.value(ctx, "refine")), turn=turn,

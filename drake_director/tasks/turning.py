@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_director.core.plan_lifecycle import Plan, PlanStartMoved, PlanState
+from drake_director.core.plan_lifecycle import Plan, PlanState
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import Task, TaskFailed, choice, execute, number
-from drake_director.tasks.common import REFUSALS, SIDES, OutOfReachFailure, as_task_failure, planned, robot_state, turn_axis
-from drake_director.tasks.execution import ApprovePlan, WaitForExecution, check_ended
+from drake_director.tasks.common import SIDES, OutOfReachFailure, as_task_failure, planned, robot_state, turn_axis
+from drake_director.tasks.execution import WaitForExecution, check_ended, plan_approve_commit
 from drake_director.tasks.flow import UserPrompt
 from drake_director.tasks.planning import PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper
@@ -31,6 +31,8 @@ class PlanTurn(Task):
 
     side: str = choice("left", SIDES)
     affordance: str = ""
+    axis_frame: str = ""
+    """The affordance's frame whose z is the axis (empty: its body's)."""
     angle: float = number(90.0, minimum=-360.0, maximum=360.0, unit="deg")
     plan: str = "turn"
     timeout: float = number(60.0, minimum=0.1, unit="s")
@@ -41,7 +43,7 @@ class PlanTurn(Task):
     async def run(self, ctx: TaskContext) -> None:
         state = robot_state(ctx)
         affordance, side, angle = self.value(ctx, "affordance"), self.value(ctx, "side"), float(self.value(ctx, "angle"))
-        center, axis = turn_axis(ctx, affordance)
+        center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
         ctx.store.turn_starts[affordance] = _hand_about(ctx, state, side, center, axis)
         future = ctx.app.planner.turn(state, side, center, axis, math.radians(angle))
         await planned(ctx, self.value(ctx, "plan"), future, state,
@@ -78,11 +80,15 @@ class FinishTurn(Task):
 
     side: str = choice("left", SIDES)
     affordance: str = ""
+    axis_frame: str = ""
+    """The affordance's frame whose z is the axis (empty: its body's), as the turn's."""
     angle: float = number(90.0, minimum=-360.0, maximum=360.0, unit="deg")
     plan: str = "turn"
     """The committed turn to wait for first (its end, however it ended)."""
     tolerance: float = number(2.0, minimum=0.1, unit="deg")
     attempts: int = 3
+    short: str = ""
+    """What the operator is told when it stays short (empty: a grasp's check); what it turned is added."""
     settle: float = number(0.5, minimum=0.0, unit="s", doc="wait before measuring")
     timeout: float = number(60.0, minimum=0.1, unit="s")
     autonomous: bool = True
@@ -96,7 +102,7 @@ class FinishTurn(Task):
         start = ctx.store.turn_starts.get(affordance)
         if start is None:
             raise TaskFailed(f"no turn of {affordance} was planned: run its PlanTurn first")
-        center, axis = turn_axis(ctx, affordance)
+        center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
         wanted = math.radians(float(self.value(ctx, "angle")))
         tolerance = math.radians(float(self.value(ctx, "tolerance")))
         timeout = float(self.value(ctx, "timeout"))
@@ -124,9 +130,42 @@ class FinishTurn(Task):
                 ctx.app.plans.approve(plan, by="autonomy")
                 ctx.app.plans.commit(plan, by=f"task {self.name}")
             await _turn_ended(ctx, plan, timeout)
-        raise TaskFailed(f"the {affordance} turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f} "
-                         f"after {self.value(ctx, 'attempts')} corrections; check the grasp, then turn the rest "
-                         "with teleop or run the turn again")
+        turned = f"{math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}"
+        if self.value(ctx, "short"):
+            raise TaskFailed(f"{self.value(ctx, 'short')} (turned {turned})")
+        raise TaskFailed(f"the {affordance} turned {turned} after {self.value(ctx, 'attempts')} corrections; check "
+                         "the grasp, then turn the rest with teleop or run the turn again")
+
+
+@dataclass(kw_only=True)
+class FollowTurn(Task):
+    """Moves an affordance as its last finished turn moved the object (a door
+    swung about its hinge by the hand that holds it): rotated about the axis
+    of its ``axis_frame`` by what the hand measured, so that what is planned
+    next (the handle let up, a push) is planned on the object where it is."""
+
+    affordance: str = ""
+    axis_frame: str = ""
+    autonomous: bool = True  # it moves the model, not the robot
+
+    def default_name(self) -> str:
+        return f"move {self.affordance} as it turned"
+
+    async def run(self, ctx: TaskContext) -> None:
+        from pydrake.common.eigen_geometry import AngleAxis
+        from pydrake.math import RigidTransform, RotationMatrix
+
+        affordance = self.value(ctx, "affordance")
+        done = ctx.store.turns_done.get(affordance)
+        if done is None:
+            raise TaskFailed(f"no finished turn of {affordance} to follow: run its FinishTurn first")
+        center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
+        R = RotationMatrix(AngleAxis(done, axis))
+        with as_task_failure():
+            item = ctx.app.affordances.get(affordance)
+            X = item.pose()
+            item.set_pose(RigidTransform(R @ X.rotation(), center + R.matrix() @ (X.translation() - center)))
+        ctx.log(f"{affordance} moved {math.degrees(done):+.1f} deg about its {self.value(ctx, 'axis_frame') or 'axis'}")
 
 
 @dataclass(kw_only=True)
@@ -154,6 +193,8 @@ class TurnInGrasps(Task):
 
     side: str = choice("left", SIDES)
     affordance: str = ""
+    axis_frame: str = ""
+    """The affordance's frame whose z is the axis (empty: its body's)."""
     angle: float = number(360.0, minimum=-720.0, maximum=720.0, unit="deg")
     per_grasp: float = number(120.0, minimum=10.0, maximum=180.0, unit="deg",
                               doc="the most one grasp turns")
@@ -208,22 +249,12 @@ class TurnInGrasps(Task):
                                      message=f"Operator: {what} (pick it in the UI and press it)"), ctx)
 
     async def _approved(self, ctx: TaskContext, plan: str, what: str, make) -> None:
-        """Plans (``make()``), asks for approval and commits ``plan``; when the
-        arm settled since it was made (a grasp closing moves the wrist), makes
-        it once more from here and asks again."""
-        for attempt in (1, 2):
+        """Plans (``make()``), asks for approval and commits ``plan``, made again
+        if the arm settled meanwhile (a grasp closing moves the wrist)."""
+        async def ask_and_make():
             await self._ask(ctx, f"plan the {what}")
             await make()
-            await execute(ApprovePlan(name=f"approve {what}", plan=plan), ctx)
-            try:
-                ctx.app.plans.commit(ctx.store.plan(plan), by=f"task {self.name}")
-                return
-            except PlanStartMoved as moved:
-                if attempt == 2:
-                    raise TaskFailed(str(moved)) from None
-                ctx.log(f"{self.name}: {moved}: planning the {what} again")
-            except REFUSALS as refused:
-                raise TaskFailed(str(refused)) from None
+        await plan_approve_commit(ctx, plan, ask_and_make, by=f"task {self.name}", approval=f"approve {what}")
 
     async def _motion(self, ctx: TaskContext, plan: str, what: str, make) -> None:
         await self._approved(ctx, plan, what, make)
@@ -269,7 +300,8 @@ class TurnInGrasps(Task):
         def reach(part: float):
             return execute(PlanReach(name=f"plan reach for grasp {grasp} ({math.degrees(part):+.0f} deg)",
                                      side=side, affordance=affordance, frame="grasp", standoff=standoff,
-                                     turn_angle=math.degrees(part), plan="regrasp_reach"), ctx)
+                                     turn_angle=math.degrees(part), axis_frame=self.value(ctx, "axis_frame"),
+                                     plan="regrasp_reach"), ctx)
 
         async def make() -> None:
             chosen[0] = await self._longest(ctx, remainder, reach, "from a grasp here")
@@ -293,7 +325,8 @@ class TurnInGrasps(Task):
 
         def turn(tried: float):
             return execute(PlanTurn(name=f"plan turn of grasp {grasp} ({math.degrees(tried):+.0f} deg)", side=side,
-                                    affordance=affordance, angle=math.degrees(tried), plan="regrasp_turn"), ctx)
+                                    affordance=affordance, axis_frame=self.value(ctx, "axis_frame"),
+                                    angle=math.degrees(tried), plan="regrasp_turn"), ctx)
 
         async def make() -> None:
             chosen[0] = await self._longest(ctx, part, turn, "from where the hand closed")
@@ -303,7 +336,8 @@ class TurnInGrasps(Task):
         # Measured only, but the last: the next part makes up what this one missed.
         tolerance = float(self.value(ctx, "tolerance")) if last else 0.5 * abs(target)
         await execute(FinishTurn(name=f"finish turn of grasp {grasp}", side=side, affordance=affordance,
-                                 angle=target, plan="regrasp_turn", tolerance=tolerance, settle=1.0,
+                                 axis_frame=self.value(ctx, "axis_frame"), angle=target, plan="regrasp_turn",
+                                 tolerance=tolerance, settle=1.0,
                                  timeout=float(self.value(ctx, "timeout"))), ctx)
 
-__all__ = ["FinishTurn", "PlanTurn", "TurnInGrasps"]
+__all__ = ["FinishTurn", "FollowTurn", "PlanTurn", "TurnInGrasps"]
