@@ -178,8 +178,8 @@ class TurnInGrasps(Task):
     finds the arm cannot turn that far from here, it tries ``shrink`` times
     as far, down to ``min_grasp``: as far as the wrist allows. Only the last
     part is finished to ``tolerance``; the last grasp stays closed (the
-    sequence's release follows). A failure pauses with how
-    far the turn has gone; continuing goes on from there.
+    sequence's release follows). A failure pauses with how far the turn has
+    gone; continuing goes on from there.
 
     Each plan is approved by the operator, each grasp confirmed; with
     ``command_each`` the operator also asks for each plan (the valve
