@@ -16,9 +16,9 @@ from typing import TYPE_CHECKING
 
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup
-from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanPosture,
-                                  PlanReach, PlanRetract, PlanTurn, StopRobot, UserPrompt, approve_and_execute,
-                                  fit_walk_refit, planned_and_executed)
+from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanReach,
+                                  PlanTurn, StopRobot, UserPrompt, add_stage_params, approve_and_execute,
+                                  fit_walk_refit, let_go, planned_and_executed, stand)
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
@@ -42,7 +42,7 @@ def _fit(name: str, sweep_after) -> list:
 def make_sequence() -> TaskSequence:
     hand = Param("hand")
     tasks = TaskGroup("door", [
-        *fit_walk_refit("door", _fit, sweep_wait=Param("sweep_wait")),
+        *fit_walk_refit("door", _fit),
         TaskGroup("press the handle", [
             PlanReach(side=hand, affordance="door", frame="grasp", standoff=Param("standoff"),
                       turn_angle=Param("handle_turn"), axis_frame="handle_axis", plan="reach"),
@@ -73,32 +73,19 @@ def make_sequence() -> TaskSequence:
             *planned_and_executed(PlanTurn(name="plan letting the handle up", side=hand, affordance="door",
                                            axis_frame="handle_axis", angle=Param("handle_up"), plan="handle_up"),
                                   short_ok=True),
-            UserPrompt(name="confirm release", message="The door is ajar. Open the gripper?"),
-            Gripper(side=hand, action="open", settle=1.0),
-            PlanRetract(side=hand, distance=Param("retreat"), plan="retract"),
-            *approve_and_execute("retract"),
+            *let_go("The door is ajar. Open the gripper?"),
         ]),
-        TaskGroup("stand", [
-            PlanPosture(posture=Param("stand_posture"), plan="stand"),
-            *approve_and_execute("stand"),
-        ]),
+        stand(),
     ])
     sequence = TaskSequence("door", tasks, description=__doc__.splitlines()[0])
     params = sequence.params
-    params.add("hand", "left", choices=("left", "right"), doc="the hand that presses the handle")
+    add_stage_params(params, hand_doc="the hand that presses the handle", what="handle")
     params.add("handle_turn", 60.0, minimum=10.0, maximum=68.0, step=5.0, decimals=0, unit="deg",
                doc="how far to press the handle down, to within 8 degrees (the latch lets go past 45)")
     params.add("ajar", 20.0, minimum=5.0, maximum=40.0, step=5.0, decimals=0, unit="deg",
                doc="how far to swing the door open with the handle held down")
     params.add("handle_up", -45.0, minimum=-68.0, maximum=0.0, step=5.0, decimals=0, unit="deg",
                doc="the handle let up this far before the hand lets go (the rest its spring takes)")
-    params.add("standoff", 0.12, minimum=0.05, maximum=0.3, step=0.01, decimals=2, unit="m",
-               doc="pregrasp distance from the handle, along the approach")
-    params.add("retreat", 0.12, minimum=0.05, maximum=0.4, step=0.01, decimals=2, unit="m",
-               doc="how far the hand backs out of the handle before the arms go to the stand posture")
-    params.add("sweep_wait", 6.0, minimum=0.0, maximum=30.0, step=0.5, decimals=1, unit="s",
-               doc="the refit waits for a LIDAR sweep ending this long after the head moved (one sweep)")
-    params.add("stand_posture", "hands_ready", doc="the posture to end in")
     sequence.macros += [
         Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
         Macro("refit", [FitAffordance(fitter="door", affordance="door", ask=CLICK_HINT, autonomous=True)],

@@ -11,8 +11,8 @@ about 150 degrees (the wrist's range), so the turn is made in grasps of
 
 from typing import TYPE_CHECKING
 
-from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanPosture, PlanRetract, StopRobot,
-                                  TurnInGrasps, UserPrompt, WaitForExecution, approve_and_execute, fit_walk_refit)
+from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanPosture, StopRobot, TurnInGrasps,
+                                  UserPrompt, WaitForExecution, add_stage_params, fit_walk_refit, let_go, stand)
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup
 
@@ -36,39 +36,24 @@ def _fit(name: str, sweep_after) -> list:
 def make_sequence() -> TaskSequence:
     hand = Param("hand")
     tasks = TaskGroup("valve", [
-        *fit_walk_refit("valve", _fit, sweep_wait=Param("sweep_wait")),
+        *fit_walk_refit("valve", _fit),
         TaskGroup("turn", [
             # Reach, grasp, turn, and while some of the turn is left let go and
             # grasp again: the DRC's full turn is more than one grasp reaches.
             TurnInGrasps(side=hand, affordance="valve", angle=Param("turn_angle"), per_grasp=Param("per_grasp"),
                          standoff=Param("standoff")),
         ]),
-        TaskGroup("release", [
-            UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
-            Gripper(side=hand, action="open", settle=1.0),
-            PlanRetract(side=hand, distance=Param("retreat"), plan="retract"),
-            *approve_and_execute("retract"),
-        ]),
-        TaskGroup("stand", [
-            PlanPosture(posture=Param("stand_posture"), plan="stand"),
-            *approve_and_execute("stand"),
-        ]),
+        TaskGroup("release", let_go("The valve is turned. Open the gripper?")),
+        stand(),
     ])
     sequence = TaskSequence("valve", tasks, description=__doc__.splitlines()[0])
     params = sequence.params
-    params.add("hand", "left", choices=("left", "right"), doc="the hand that turns the valve")
+    add_stage_params(params, hand_doc="the hand that turns the valve", what="rim")
     params.add("turn_angle", 360.0, minimum=-720.0, maximum=720.0, step=5.0, decimals=0, unit="deg",
                doc="how far to turn; positive is counter-clockwise as the robot sees the valve (the DRC: 360)")
     params.add("per_grasp", 120.0, minimum=30.0, maximum=150.0, step=5.0, decimals=0, unit="deg",
                doc="the most one grasp turns (less where the wrist cannot: it is tried shorter)")
     params.add("auto_fit", False, doc="fit the valve without clicks (it is found in the camera's view)")
-    params.add("standoff", 0.12, minimum=0.05, maximum=0.3, step=0.01, decimals=2, unit="m",
-               doc="pregrasp and retreat distance from the rim, along the approach")
-    params.add("retreat", 0.12, minimum=0.05, maximum=0.4, step=0.01, decimals=2, unit="m",
-               doc="how far the hand backs out of the wheel before the arms go to the stand posture")
-    params.add("sweep_wait", 6.0, minimum=0.0, maximum=30.0, step=0.5, decimals=1, unit="s",
-               doc="the refit waits for a LIDAR sweep ending this long after the head moved (one sweep)")
-    params.add("stand_posture", "hands_ready", doc="the posture to end in")
     # A button press is the operator's decision, hence autonomous.
     sequence.macros += [
         Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),

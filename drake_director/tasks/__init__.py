@@ -8,8 +8,9 @@ plans, fits and hints through ``ctx.store`` (core.task_context.TaskStore).
 Planning and fitting run off the task loop's thread, so nothing blocks.
 
 - flow: UserPrompt, Delay, WaitFor, SetParameter, RunSequence
-- perception: FitAffordance (and place_fit, which the UI uses too); fit_walk_refit, a
-  manipulation task's first stages
+- perception: FitAffordance (and place_fit, which the UI uses too)
+- stages: fit_walk_refit, let_go, stand, add_stage_params (what the manipulation
+  sequences share)
 - planning: PlanReach, PlanRetract, PlanLookAt, PlanPosture, PlanFootsteps
 - turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis), FollowTurn (the
   affordance moved as the turn moved the object), TurnInGrasps
@@ -24,12 +25,14 @@ from drake_director.tasks.execution import (ApprovePlan, CommitPlan, PlanApprove
                                             approve_and_execute, planned_and_executed)
 from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
-from drake_director.tasks.perception import FitAffordance, fit_walk_refit, place_fit
+from drake_director.tasks.perception import FitAffordance, place_fit
+from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stand
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
-__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "FollowTurn", "Gripper", "PlanFootsteps",
-           "PlanApproveCommit", "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract", "PlanTurn", "RunSequence", "SetParameter",
-           "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor", "WaitForExecution", "approve_and_execute", "fit_walk_refit", "place_fit",
-           "planned_and_executed"]
+__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "FollowTurn",
+           "Gripper", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract",
+           "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
+           "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",
+           "planned_and_executed", "stand"]

@@ -4,16 +4,13 @@ operator's hints, and placing it in the scene."""
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from drake_director.core.object_model import ObjectModelError
 from drake_director.core.task_context import TaskContext
-from drake_director.core.tasks import Task, TaskFailed, TaskGroup, Template, number
+from drake_director.core.tasks import Task, TaskFailed, number
 from drake_director.tasks.common import robot_state
-from drake_director.tasks.execution import CommitPlan, WaitForExecution, approve_and_execute
-from drake_director.tasks.planning import PlanFootsteps, PlanLookAt
 
 
 @dataclass(kw_only=True)
@@ -118,26 +115,4 @@ def place_fit(app, name: str, fitted) -> None:
     app.affordances.add(fitted)
 
 
-
-
-def fit_walk_refit(affordance: str, fit: Callable[[str, Any], list], *, sweep_wait: Any) -> list:
-    """A manipulation task's first stages (the valve's, the door's): fit the
-    object from afar, walk to its ``stance_<hand>`` frame, point the head at
-    it and refit from there after a fresh sweep. ``fit(name, sweep_after)``
-    gives a fit's tasks (the fit and its approval)."""
-    return [
-        TaskGroup("fit from afar", fit(f"fit {affordance}", -1.0)),
-        TaskGroup(f"walk to the {affordance}", [
-            PlanFootsteps(affordance=affordance, frame=Template("stance_{hand}"), plan="walk"),
-            *approve_and_execute("walk", timeout=120.0),
-        ]),
-        TaskGroup("refit from the stance", [
-            PlanLookAt(affordance=affordance, plan="look"),
-            CommitPlan(plan="look", autonomous=True),  # the head only: the operator's view, not the robot's pose
-            WaitForExecution(plan="look", timeout=30.0),
-            *fit(f"refit {affordance}", sweep_wait),
-        ]),
-    ]
-
-
-__all__ = ["FitAffordance", "fit_walk_refit", "place_fit"]
+__all__ = ["FitAffordance", "place_fit"]
