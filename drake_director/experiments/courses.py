@@ -19,13 +19,14 @@ files' own (no ``--trial``).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
 import numpy as np
 
 from drake_director.app.world_models import STAIRS
 from drake_director.config.scenario import Scenario, load_scenario
+from drake_director.experiments.trial_ranges import check_spans, draw_spans
 
 CourseName = Literal["terrain", "stairs", "egress"]
 COURSES: tuple[CourseName, ...] = ("terrain", "stairs", "egress")
@@ -45,17 +46,6 @@ TERRAIN_PATTERNS: dict[str, tuple[str, ...]] = {
 from the robot's right (-y) to its left: ridges and valleys across the path
 (the DRC Finals' pitched rows), and rolled cells that lean toward or away
 from the middle."""
-
-
-def _check_spans(what: str, ranges: Any) -> None:
-    for f in fields(ranges):
-        low, high = getattr(ranges, f.name)
-        if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-            raise ValueError(f"{what} range '{f.name}' must be [low, high] with low <= high, got {[low, high]}")
-
-
-def _draw(rng: np.random.Generator, ranges: Any) -> dict[str, float]:
-    return {f.name: float(rng.uniform(*getattr(ranges, f.name))) for f in fields(ranges)}
 
 
 def _pose(translation, rpy_deg) -> dict[str, Any]:
@@ -110,7 +100,7 @@ class TerrainRanges:
     """Each cell's top centre above or below the field's nominal height."""
 
     def __post_init__(self):
-        _check_spans("terrain", self)
+        check_spans("terrain", self)
         if self.tilt_deg[1] > 15.0 or self.tilt_deg[0] < 0.0:
             raise ValueError(f"terrain tilts must lie in [0, 15] degrees (the blocks' 0.35 m reach below a "
                              f"tilted top ends at 15), got {self.tilt_deg}")
@@ -203,7 +193,7 @@ class StairsRanges:
     rise: tuple[float, float] = (0.20, 0.23)
 
     def __post_init__(self):
-        _check_spans("stairs", self)
+        check_spans("stairs", self)
         reach = STAIRS["step_depth"] / (STAIRS["steps"] - 1)
         if self.rise[0] <= 0.0 or self.rise[1] > reach:
             raise ValueError(f"a rise must lie in (0, {reach:.2f}] m (the treads' boxes reach "
@@ -230,7 +220,7 @@ class StairsTrial:
 
 def draw_stairs(seed: int, ranges: StairsRanges = StairsRanges()) -> StairsTrial:
     """Stairs trial ``seed``'s values (the same seed, the same values)."""
-    return StairsTrial(seed, **_draw(np.random.default_rng(seed), ranges))
+    return StairsTrial(seed, **draw_spans(np.random.default_rng(seed), ranges))
 
 
 def stairs_overrides(trial: StairsTrial) -> dict[str, Any]:
@@ -283,7 +273,7 @@ class EgressRanges:
     """The edge turned from square to the robot's heading."""
 
     def __post_init__(self):
-        _check_spans("egress", self)
+        check_spans("egress", self)
         if self.height[0] <= 0.0 or self.height[1] > 0.3:
             raise ValueError(f"the board's height must lie in (0, 0.3] m (its 0.3 m box reaches the ground), "
                              f"got {self.height}")
@@ -304,7 +294,7 @@ class EgressTrial:
 
 def draw_egress(seed: int, ranges: EgressRanges = EgressRanges()) -> EgressTrial:
     """Egress trial ``seed``'s values (the same seed, the same values)."""
-    return EgressTrial(seed, **_draw(np.random.default_rng(seed), ranges))
+    return EgressTrial(seed, **draw_spans(np.random.default_rng(seed), ranges))
 
 
 def egress_overrides(trial: EgressTrial) -> dict[str, Any]:

@@ -11,11 +11,13 @@ scored by (open past 70 degrees, the robot through the frame).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from pydrake.math import RigidTransform
+
+from drake_director.experiments.trial_ranges import check_spans, draw_spans
 
 
 @dataclass(frozen=True)
@@ -31,9 +33,7 @@ class DoorRanges:
     range_noise: tuple[float, float] = (0.003, 0.008)
 
     def __post_init__(self):
-        for name, (low, high) in asdict(self).items():
-            if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-                raise ValueError(f"door range '{name}' must be [low, high] with low <= high, got {[low, high]}")
+        check_spans("door", self)
         if self.distance[0] <= 0.8:
             raise ValueError(f"the door must stand more than 0.8 m ahead of the robot, got {self.distance}")
 
@@ -48,8 +48,7 @@ class DoorTrial:
 
 
 def draw_door(seed: int, ranges: DoorRanges = DoorRanges()) -> DoorTrial:
-    rng = np.random.default_rng(20_000 + seed)
-    return DoorTrial(seed=seed, **{name: float(rng.uniform(*span)) for name, span in asdict(ranges).items()})
+    return DoorTrial(seed=seed, **draw_spans(np.random.default_rng(20_000 + seed), ranges))
 
 
 def door_overrides(trial: DoorTrial) -> dict[str, Any]:

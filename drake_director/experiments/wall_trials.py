@@ -7,10 +7,12 @@ from its seed and turns it into the overrides of its welds."""
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+
+from drake_director.experiments.trial_ranges import check_spans, draw_spans
 
 
 @dataclass(frozen=True)
@@ -31,10 +33,7 @@ class WallRanges:
     """LIDAR range noise (standard deviation, m)."""
 
     def __post_init__(self):
-        for name, (low, high) in asdict(self).items():
-            if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-                raise ValueError(f"{self.what} range '{name}' must be [low, high] with low <= high, got "
-                                 f"{[low, high]}")
+        check_spans(self.what, self)
         if self.distance[0] <= 0.5:
             raise ValueError(f"the wall must stand more than 0.5 m ahead of the robot, got {self.distance}")
 
@@ -52,8 +51,7 @@ class WallTrial:
 def draw_wall_trial(seed: int, ranges: WallRanges = WallRanges(), *, stream: int = 0) -> WallTrial:
     """Trial ``seed``'s values (the same seed, the same values); ``stream``
     keeps one scenario's draws apart from another's."""
-    rng = np.random.default_rng(stream + seed)
-    return WallTrial(seed=seed, **{name: float(rng.uniform(*span)) for name, span in asdict(ranges).items()})
+    return WallTrial(seed=seed, **draw_spans(np.random.default_rng(stream + seed), ranges))
 
 
 def wall_overrides(trial: WallTrial, scenario: str, mount: str, *, what: str = "", standoff: float = 0.0
