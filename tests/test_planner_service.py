@@ -90,6 +90,12 @@ def test_an_infeasible_reach_comes_back_with_the_violated_constraint(in_process)
     (lambda m: (setattr(m, "turn_axis", [1.0, 0.0, 0.0]), setattr(m, "turn_angle", 7.0)), "more than one revolution"),
     (lambda m: (setattr(m, "turn_axis", [1.0, 0.0, 0.0]), setattr(m, "turn_angle", 0.5)), "standoff must be > 0"),
     (lambda m: setattr(m, "back_mode", "twisted"), "unknown back mode 'twisted'"),
+    (lambda m: (setattr(m, "kind", "push"), setattr(m, "push_distance", 0.1), setattr(m, "push_force", 40.0)),
+     "the push direction [0.0, 0.0, 0.0] is not a finite non-zero vector"),
+    (lambda m: (setattr(m, "kind", "push"), setattr(m, "push_direction", [1.0, 0.0, 0.0]),
+                setattr(m, "push_distance", 0.1)), "the push force must be finite and > 0 N, got 0.0"),
+    (lambda m: (setattr(m, "kind", "push"), setattr(m, "push_direction", [1.0, 0.0, 0.0]),
+                setattr(m, "push_force", 40.0), setattr(m, "push_distance", 3.0)), "a push goes 0 to 1 m, not 3.0 m"),
 ])
 def test_bad_requests_get_error_responses(in_process, edit, error):
     _, client, _ = in_process

@@ -188,6 +188,29 @@ class StepLimits:
 
 
 @dataclass
+class PushSettings:
+    """A hand pushing along a direction with a force limit (a door pushed
+    open): the arm held compliant along the push, stiff across it."""
+
+    across: TaskGains = field(default_factory=lambda: TaskGains(kp=400.0, kd=40.0, weight=50.0))
+    """The hand's position across the push follows the plan's hand path."""
+    along: TaskGains = field(default_factory=lambda: TaskGains(kp=25.0, kd=10.0, weight=50.0))
+    """Along the push, softly: the hand may lag behind its path."""
+    lag_at_limit: float = 0.05
+    """How far [m] behind its planned point along the push the hand lags
+    when it pushes with the force limit: the force the controller expects
+    back (and balances against) grows with the lag up to the limit."""
+    arm_posture_weight: float = 0.1
+    """The pushing arm's posture weight (the null space of the hand's position)."""
+    arm_posture_kp_scale: float = 0.1
+    """...and its posture kp's scale: the planned arm posture shapes the arm, it does not push it."""
+    max_force: float = 150.0
+    """N: the most a plan may push with."""
+    reached: float = 0.03
+    """A push succeeds when, at its end, the hand is this close [m] to its planned end along the push."""
+
+
+@dataclass
 class BalanceSettings:
     """Tuning of the whole-body QP balance controller (see drake_director/control)."""
 
@@ -234,6 +257,7 @@ class BalanceSettings:
     stops (the paper's clipped foot: an edge caught, a block not where it was
     fitted); twice its value in rad, how far the sole may tilt from the plan's."""
     steps: StepLimits = field(default_factory=StepLimits)
+    push: PushSettings = field(default_factory=lambda: PushSettings())
 
     def validate(self) -> None:
         if not 0.0 < self.control_period <= 0.01:

@@ -15,7 +15,7 @@ import numpy as np
 
 from drake_director.comms.lcmtypes import footstep_plan_t, gripper_command_t, joint_trajectory_t, robot_stop_t
 from drake_director.comms.refusals import Refused
-from drake_director.control.commands import FootstepCommand, JointTrajectoryCommand, LoadChange, StopCommand
+from drake_director.control.commands import FootstepCommand, HandPush, JointTrajectoryCommand, LoadChange, StopCommand
 
 _UNDECODABLE = (ValueError, IndexError, struct.error, TypeError, OverflowError, MemoryError)
 """What lcm-gen's decoders (and the arrays made of what they decode) raise on bytes of another type or cut short."""
@@ -34,8 +34,9 @@ def decoded(what: str, data: bytes, decode: Callable[[bytes], _M]) -> _M:
 
 def joint_trajectory_command(msg: joint_trajectory_t) -> JointTrajectoryCommand:
     positions = np.asarray(msg.positions, dtype=float).reshape(msg.num_knots, msg.num_joints)
+    push = HandPush.checked(msg.push_side, msg.push_direction, msg.push_force) if msg.push_side else None
     return JointTrajectoryCommand(int(msg.plan_id), tuple(msg.joint_name), np.asarray(msg.times, dtype=float),
-                                  positions)
+                                  positions, push)
 
 
 def footstep_command(msg: footstep_plan_t) -> FootstepCommand:

@@ -16,6 +16,31 @@ import numpy as np
 
 
 @dataclass(frozen=True, eq=False)
+class HandPush:
+    """A plan's hand pushing along a direction with at most a force (a door
+    pushed open): the controller holds that arm compliant along the push and
+    balances against the force."""
+
+    side: str
+    direction: np.ndarray
+    """World, unit."""
+    force: float
+    """N, the most the hand pushes with."""
+
+    @classmethod
+    def checked(cls, side: str, direction, force: float) -> HandPush:
+        """Raises ValueError on a direction that is not a finite non-zero
+        vector or a force that is not finite and positive."""
+        d = np.asarray(direction, dtype=float).reshape(3)
+        n = float(np.linalg.norm(d))
+        if not (np.all(np.isfinite(d)) and n > 1e-9):
+            raise ValueError(f"the push direction {d.tolist()} is not a finite non-zero vector")
+        if not (np.isfinite(force) and force > 0.0):
+            raise ValueError(f"the push force must be finite and > 0 N, got {force}")
+        return cls(side, d / n, float(force))
+
+
+@dataclass(frozen=True, eq=False)
 class JointTrajectoryCommand:
     """A committed joint-space plan, not yet checked."""
 
@@ -25,6 +50,8 @@ class JointTrajectoryCommand:
     """Knot times [s from the start of execution], one per knot."""
     positions: np.ndarray
     """knots x joints, joints in ``joint_names``' order."""
+    push: HandPush | None = None
+    """Set when the plan pushes with a hand."""
 
 
 @dataclass(frozen=True, eq=False)

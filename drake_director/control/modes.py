@@ -36,13 +36,14 @@ from drake_director.control.commands import FootstepCommand, JointTrajectoryComm
 from drake_director.control.plans import (
     SHORT_OF_POSTURE,
     JointTrajectoryPlan,
+    PlanRefused,
     check_feet_stay,
     check_joint_trajectory,
     check_no_servo_joints,
 )
 from drake_director.control.walking import (Phase, WalkingPlan, check_steps, footsteps_from, plan_put_down, plan_walking,
                                            restart_swing)
-from drake_director.control.whole_body_qp import BalanceReferences, WholeBodyQp
+from drake_director.control.whole_body_qp import BalanceReferences, PushTarget, WholeBodyQp
 from drake_director.robot.joint_map import joints_between
 from drake_director.robot.planned_body import PlannedBody
 
@@ -104,6 +105,30 @@ def joint_plan_outcome(plan: JointTrajectoryPlan, elapsed: float, q_joints: np.n
         return Report(plan.plan_id, plan_status_t.FAILED, f"{SHORT_OF_POSTURE} (error {error:.3f} rad)",
                       plan_status_t.REASON_SHORT_OF_POSTURE)
     return None
+
+
+PUSH_HELD_BACK = "the push was held back"
+"""What a push that met more than its force limit reports (the door did not give)."""
+
+
+def _push_arm(model: ControlModel, command: JointTrajectoryCommand, plan: JointTrajectoryPlan) -> np.ndarray | None:
+    """The pushing arm's joints of a push plan (robot-file indices), None
+    for a plan that does not push; PlanRefused for a push the robot cannot make."""
+    push = command.push
+    if push is None:
+        return None
+    settings = model.settings.push
+    if push.side not in model.robot.hands:
+        raise PlanRefused(f"plan {command.plan_id}: a push with hand '{push.side}'; the robot's hands are "
+                          f"{', '.join(model.robot.hands)}")
+    if push.force > settings.max_force:
+        raise PlanRefused(f"plan {command.plan_id}: a push of {push.force:g} N; the robot pushes with at most "
+                          f"{settings.max_force:g} N")
+    index = model.qp.joints.index
+    arm = np.array([index[n] for n in model.robot.arm_joints(push.side) if n in index], dtype=int)
+    if not np.isin(arm, plan.joints).any():
+        raise PlanRefused(f"plan {command.plan_id}: a push with the {push.side} hand must move its arm")
+    return arm
 
 
 def inside_polygon(p: np.ndarray, points: np.ndarray, margin: float = 0.0) -> bool:
@@ -306,15 +331,23 @@ class TrackingPlan(Mode):
     """A joint-space plan: its joints follow the trajectory, held stiff with
     integral action. A plan that moves the legs carries the CoM and pelvis
     along the posture it plans (as in walking); one that leaves them out
-    holds the base where it is, and the CoM follows the posture."""
+    holds the base where it is, and the CoM follows the posture. A push
+    (the command's HandPush) holds its arm compliant along the push instead:
+    the hand follows the plan's hand path stiffly across it and softly
+    along it, pushing with at most the push's force (PushTarget)."""
 
     plan: JointTrajectoryPlan
     start_time: float
     driven: np.ndarray
-    """The plan's joints held stiff: all of them but the legs."""
+    """The plan's joints held stiff: all of them but the legs (and a pushing arm)."""
     integral: np.ndarray
     body: PlannedBody | None
     """Set when the plan moves the legs: the pelvis and CoM it implies."""
+    push: PushTarget | None = None
+    push_arm: np.ndarray | None = None
+    """The pushing arm's joints (robot-file indices)."""
+    q_base: np.ndarray | None = None
+    """The base's positions at the start: the plan's hand path is where the plan puts the hand from there."""
 
     @classmethod
     def start(cls, model: ControlModel, previous: Mode, command: JointTrajectoryCommand, t: float,
@@ -329,10 +362,13 @@ class TrackingPlan(Mode):
             soles, side = model.soles(), qp.sides[0]
             body = PlannedBody(qp.plant, qp.joints, model.robot, side, soles[side])
             check_feet_stay(plan, body, soles, q_joints)
+        push_arm = _push_arm(model, command, plan)
         refs = previous.refs
         if body is None:
             refs.pelvis_xy = qp.frame_pose(qp.base).translation()[:2].copy()
         driven = plan.joints[~np.isin(plan.joints, model.leg_joints)]
+        if push_arm is not None:
+            driven = driven[~np.isin(driven, push_arm)]
         integral = _stiffen(refs, settings, driven)
         # The weights hold for the whole plan (and after it, until the next).
         refs.posture_weight[:] = 1.0
@@ -340,7 +376,23 @@ class TrackingPlan(Mode):
         if body is not None:
             refs.posture_weight[model.leg_joints] = settings.walking_leg_posture_weight
         refs.torso_weight = 0.0 if model.back_joints & set(plan.joints.tolist()) else 1.0
-        return cls(refs, plan, t, driven, integral, body)
+        mode = cls(refs, plan, t, driven, integral, body)
+        if push_arm is not None:
+            refs.posture_weight[push_arm] = settings.push.arm_posture_weight
+            refs.posture_kp_scale[push_arm] = settings.push.arm_posture_kp_scale
+            frame = qp.plant.GetFrameByName(model.robot.hands[command.push.side].grasp_frame)
+            mode.push_arm, mode.q_base = push_arm, qp.plant.GetPositions(qp.context)[:7].copy()
+            q_ref, _ = mode._posture_at(0.0)
+            mode.push = refs.push = PushTarget(frame, command.push.direction, command.push.force,
+                                               qp.frame_point_at(q_ref, frame, mode.q_base))
+        return mode
+
+    def _posture_at(self, elapsed: float) -> tuple[np.ndarray, np.ndarray]:
+        """The whole posture (robot-file order) with the plan's joints at ``elapsed``."""
+        q_ref, v_ref = self.plan.reference(elapsed)
+        q = self.refs.q_posture.copy()
+        q[self.plan.joints] = q_ref
+        return q, v_ref
 
     @property
     def plan_id(self) -> int:
@@ -363,11 +415,37 @@ class TrackingPlan(Mode):
             refs.com = com
             refs.R_pelvis = X_WB.rotation()
         _integrate(model.settings, refs, self.integral, self.driven, refs.q_posture[self.driven], q_joints)
-        ended = joint_plan_outcome(plan, elapsed, q_joints)
+        if self.push is not None:
+            p_des = model.qp.frame_point_at(refs.q_posture, self.push.frame, self.q_base)
+            period = model.settings.control_period
+            self.push.v_des = (p_des - self.push.p_des) / period if elapsed < plan.duration else np.zeros(3)
+            self.push.p_des = p_des
+            ended = self._push_outcome(model, elapsed, q_joints)
+        else:
+            ended = joint_plan_outcome(plan, elapsed, q_joints)
         if ended is None:
             return None
         self._settle(model)
         return Transition(Standing(refs, self.driven, self.integral), ended)
+
+    def _push_outcome(self, model: ControlModel, elapsed: float, q_joints: np.ndarray) -> Report | None:
+        """A push ends when its time is up and its hand is within reach of
+        the plan's end along the push (the other joints at theirs): held
+        back longer than REACH_GRACE, it fails, saying by how much."""
+        if elapsed < self.plan.duration:
+            return None
+        others = ~np.isin(self.plan.joints, self.push_arm)
+        q_end, _ = self.plan.reference(elapsed)
+        error = float(np.max(np.abs(q_joints[self.plan.joints][others] - q_end[others]), initial=0.0))
+        reach = model.settings.push.reached
+        if self.push.lag < reach and error < REACHED:
+            return Report(self.plan.plan_id, plan_status_t.SUCCEEDED)
+        if elapsed > self.plan.duration + REACH_GRACE:
+            return Report(self.plan.plan_id, plan_status_t.FAILED,
+                          f"{PUSH_HELD_BACK}: the hand is {100 * self.push.lag:.0f} cm short of the push's end, "
+                          f"pushing with {self.push.expected:.0f} N of its {self.push.force:.0f} N limit",
+                          plan_status_t.REASON_SHORT_OF_POSTURE)
+        return None
 
     def stop(self, model: ControlModel, t: float, q_joints: np.ndarray) -> Standing:
         integral = _hold_still(self.refs, q_joints)
@@ -389,6 +467,12 @@ class TrackingPlan(Mode):
         plan that moved the back the torso stays where the plan put it, and
         after one that moved the legs the pelvis keeps its planned attitude."""
         refs, qp = self.refs, model.qp
+        if self.push is not None:
+            # The arm holds where the push left it (against what it pushed), at the balance posture's weight.
+            refs.push = None
+            refs.q_posture[self.push_arm] = model.qp.joint_positions()[self.push_arm]
+            refs.v_posture[self.push_arm] = 0.0
+            refs.posture_weight[self.push_arm] = 1.0
         if refs.pelvis_xy is not None:
             refs.pelvis_xy = None
             refs.com = qp.com()

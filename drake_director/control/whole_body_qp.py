@@ -72,6 +72,29 @@ class FootTarget:
 
 
 @dataclass
+class PushTarget:
+    """A hand pushing along a direction with a force limit
+    (BalanceReferences.push): its grasp frame's origin follows ``p_des``
+    stiffly across ``direction`` and softly along it; the push's resistance
+    is expected to grow with how far the hand lags behind ``p_des`` along
+    it, up to ``force`` (PushSettings.lag_at_limit), and the QP balances
+    against that expected force (it enters the dynamics as a known
+    external force on the hand), so a door's resistance does not tip the
+    robot and the arm pushes with no more than ``force``."""
+
+    frame: object
+    """The hand's grasp frame in the controller's model."""
+    direction: np.ndarray
+    force: float
+    p_des: np.ndarray
+    v_des: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    expected: float = 0.0
+    """The force [N] the last solve expected back (set by the QP)."""
+    lag: float = 0.0
+    """How far [m] the hand was behind p_des along the push at the last solve."""
+
+
+@dataclass
 class BalanceReferences:
     """What the QP tracks this tick; joints in robot-file order."""
 
@@ -107,6 +130,8 @@ class BalanceReferences:
     follows the planned posture (which the planner kept over the feet)
     instead of the CoM task. (A plan that moves the legs sets the CoM task's
     target from its posture instead.)"""
+    push: PushTarget | None = None
+    """A hand pushing (a push plan runs)."""
 
 
 @dataclass
@@ -246,6 +271,7 @@ class WholeBodyQp:
         """Each foot's pyramid in world, turned with the sole at its last stance tick."""
         self.n_in = len(actuators)
         self._zero3 = np.zeros(3)
+        self._spare_context = None
         self._solver_name = solver
         self._equality_first = equality_first
         self._layouts: dict[tuple[int, ...], _Layout] = {}
@@ -404,6 +430,48 @@ class WholeBodyQp:
         weight[rows.start:rows.start + 3] = gains.weight * TOE_PITCH_WEIGHT
         return row + 5
 
+    def _push_rows(self, push: PushTarget, v: np.ndarray, h: np.ndarray):
+        """The pushing hand's task rows (its Jacobian, the task's weight
+        matrix and target acceleration); adds the force expected back to the
+        bias ``h`` in place (a known external force on the hand: the torques
+        then push with it and the feet hold against it)."""
+        s = self.settings.push
+        Jh = self.plant.CalcJacobianTranslationalVelocity(self.context, _kV, push.frame, self._zero3,
+                                                          self.world, self.world)
+        d = push.direction
+        e = push.p_des - push.frame.CalcPoseInWorld(self.context).translation()
+        e_rate = push.v_des - Jh @ v
+        push.lag = float(e @ d)
+        push.expected = min(push.force, max(0.0, push.force * push.lag / s.lag_at_limit))
+        h += push.expected * (Jh.T @ d)  # the environment pushes back on the hand with -expected * d
+        along = np.outer(d, d)
+        across = np.eye(3) - along
+        # Along the push the hand is led by a spring that fades out as the
+        # expected force reaches its limit: held back, the hand pushes with
+        # the limit alone (measured: a spring that kept pulling added 20%).
+        lead = push.lag * max(0.0, 1.0 - push.lag / s.lag_at_limit) if push.lag > 0.0 else push.lag
+        a = (across @ (s.across.kp * e + s.across.kd * e_rate)
+             + d * (s.along.kp * lead + s.along.kd * float(e_rate @ d)))
+        return Jh, s.across.weight * across + s.along.weight * along, a
+
+    def joint_positions(self) -> np.ndarray:
+        """The joints' positions of this tick's state, robot-file order."""
+        return self.plant.GetPositions(self.context)[self.joint_rows + 1]
+
+    def frame_point_at(self, q_joints: np.ndarray, frame, q_base: np.ndarray | None = None) -> np.ndarray:
+        """Where ``frame``'s origin is with the joints at ``q_joints``
+        (robot-file order) and the base where it is now (or at ``q_base``,
+        the base's 7 positions): a plan's hand point, on a spare context so
+        the state of this tick is untouched."""
+        if self._spare_context is None:
+            self._spare_context = self.plant.CreateDefaultContext()
+        q = self.plant.GetPositions(self.context).copy()
+        if q_base is not None:
+            q[:7] = q_base
+        q[self.joint_rows + 1] = q_joints
+        self.plant.SetPositions(self._spare_context, q)
+        return frame.CalcPoseInWorld(self._spare_context).translation()
+
     def solve(self, refs: BalanceReferences) -> QpResult:
         plant, ctx, nv = self.plant, self.context, self.nv
         s = self.settings
@@ -413,6 +481,7 @@ class WholeBodyQp:
         # Gravity's generalized force is J_com' m g, and J_com = M[3:6] / m
         # (below): M's base-translation columns give it without another call.
         h = plant.CalcBiasTerm(ctx) - M[:, 3:6] @ self._gravity + self.damping * v
+        push_rows = self._push_rows(refs.push, v, h) if refs.push is not None else None
 
         # The stacked Jacobians, their J'v (from the change since the last
         # tick: as accurate as Drake's bias terms at this rate, at a fraction
@@ -512,6 +581,11 @@ class WholeBodyQp:
         Jw = J.T * weight
         np.matmul(Jw, J, out=H[:nv, :nv])
         np.matmul(Jw, -target, out=g[:nv])
+        if push_rows is not None:  # the pushing hand's position task
+            Jh, W, a_hand = push_rows
+            JhW = Jh.T @ W
+            H[:nv, :nv] += JhW @ Jh
+            g[:nv] -= JhW @ a_hand
 
         # The base's own tasks: its Jacobians select rows of v, so they land
         # on H's diagonal. Pelvis attitude on v[0:3]; while a plan holds the

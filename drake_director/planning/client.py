@@ -149,6 +149,16 @@ class PlannerClient:
         self._set_turn(msg, center, axis, angle)
         return self.request(msg)
 
+    def push(self, state: robot_state_t, side: str, direction, distance: float, force: float) -> Future:
+        """Hand ``side`` from where it is along ``direction`` (world) by
+        ``distance`` [m], pushing with at most ``force`` [N]."""
+        msg = self.request_from_state(state, "push")
+        msg.side = side
+        msg.push_direction = [float(x) for x in direction]
+        msg.push_distance = float(distance)
+        msg.push_force = float(force)
+        return self.request(msg)
+
     def posture(self, state: robot_state_t, name: str, refine: bool = False) -> Future:
         msg = self.request_from_state(state, "posture")
         msg.posture = name

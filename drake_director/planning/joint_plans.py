@@ -17,6 +17,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewiseQuaternionSlerp
 
+from drake_director.control.commands import HandPush
 from drake_director.robot.joint_map import joints_between
 from drake_director.comms.lcmtypes import joint_trajectory_t
 from drake_director.planning.constraints import HandGoal, IkRequest
@@ -36,6 +37,8 @@ class JointPlan:
     positions: np.ndarray
     """knots x joints"""
     reports: list[IkResult] = field(default_factory=list)
+    push: HandPush | None = None
+    """Set for a push: the controller holds that arm compliant along it."""
 
     @property
     def feasible(self) -> bool:
@@ -57,7 +60,7 @@ class JointPlan:
         if not moving.any():
             return self
         names = [n for n, m in zip(self.joint_names, moving) if m]
-        return JointPlan(names, self.times, self.positions[:, moving], self.reports)
+        return JointPlan(names, self.times, self.positions[:, moving], self.reports, self.push)
 
     def to_message(self, plan_id: int) -> joint_trajectory_t:
         msg = joint_trajectory_t()
@@ -67,6 +70,10 @@ class JointPlan:
         msg.num_knots = len(self.times)
         msg.times = [float(t) for t in self.times]
         msg.positions = [[float(x) for x in row] for row in self.positions]
+        if self.push is not None:
+            msg.push_side = self.push.side
+            msg.push_direction = [float(x) for x in self.push.direction]
+            msg.push_force = float(self.push.force)
         return msg
 
 
@@ -214,6 +221,35 @@ class JointPlanner:
         path = self._turn_path(np.array(q_now, dtype=float), side, poses, 1,
                                f"the {side} hand cannot turn {np.degrees(angle):.0f} degrees from here")
         return self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
+
+    def push(self, q_now: np.ndarray, side: str, direction, distance: float, force: float, *,
+             speed: float = 0.15, spacing: float = 0.03) -> JointPlan:
+        """The hand's grasp frame from where it is along ``direction``
+        (world) by ``distance`` [m] in a straight line at ``speed`` [m/s],
+        its orientation kept, the arm alone moving: a push with at most
+        ``force`` [N] (the controller holds the arm compliant along it)."""
+        try:
+            push = HandPush.checked(side, direction, force)
+        except ValueError as e:
+            raise PlanningFailed(str(e)) from None
+        if not (np.isfinite(distance) and 0.0 < distance <= 1.0):
+            raise PlanningFailed(f"a push goes 0 to 1 m, not {distance} m")
+        if not (np.isfinite(speed) and speed > 0.0):
+            raise PlanningFailed(f"a push's speed must be > 0 m/s, not {speed}")
+        q0 = np.array(q_now, dtype=float)
+        X0 = self.ik.frame_pose(q0, self.ik.robot.hands[side].grasp_frame)
+        knots = max(2, int(np.ceil(distance / spacing)))
+        poses = [X0, *(RigidTransform(X0.rotation(), X0.translation() + (k / knots) * distance * push.direction)
+                       for k in range(1, knots + 1))]
+        path = self._turn_path(q0, side, poses, 1, f"the {side} hand cannot push {100 * distance:.0f} cm along "
+                               f"{np.round(push.direction, 2).tolist()} from here")
+        plan = self._plan(q0, path.q[1:], path.reports[1:], 1.0, distance / knots / speed)
+        # Evenly timed: the hand moves at the push's speed (no joint faster than the plan's limit allows).
+        limit = self.velocity_limits(plan.joint_names) * 0.5
+        steps = np.max(np.abs(np.diff(plan.positions, axis=0)) / limit, axis=1)
+        plan.times = np.concatenate([[0.0], np.cumsum(np.maximum(distance / knots / speed, steps))])
+        plan.push = push
+        return plan
 
     def reach_for_turn(self, q_now: np.ndarray, side: str, X_grasp: RigidTransform, center, axis,
                        angle: float, *, standoff: float, knots: int = 5, speed_fraction: float = 0.2,

@@ -132,7 +132,7 @@ class PlannerService:
         start = time.perf_counter()
         try:
             q = self._q_from(msg)
-            if msg.kind in ("reach", "posture", "turn"):
+            if msg.kind in ("reach", "posture", "turn", "push"):
                 plan = self._joint_plan(msg, q)
                 if msg.refine and plan.feasible:
                     plan = self.planner.refine(plan)
@@ -153,7 +153,7 @@ class PlannerService:
                 response.feasible = True
                 response.summary = f"{len(steps)} footsteps" + (f", {remaining} more to the goal" if remaining else "")
             else:
-                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, ik, "
+                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, push, ik, "
                                  "footsteps")
             response.ok = True
         except (BadRequest, IkRequestError, PlanRefused, PlanningFailed) as e:
@@ -198,6 +198,8 @@ class PlannerService:
             return self.planner.posture(q, self.postures[msg.posture])
         if msg.side not in self.robot.hands:
             raise BadRequest(f"no hand '{msg.side}'; hands are {', '.join(self.robot.hands)}")
+        if msg.kind == "push":
+            return self.planner.push(q, msg.side, msg.push_direction, msg.push_distance, msg.push_force)
         if msg.kind == "turn" or msg.turn_angle != 0.0:
             center, axis = self._turn_axis(msg)
             if msg.kind == "turn":

@@ -20,11 +20,11 @@ class joint_trajectory_t(object):
     the robot's current posture is refused with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions", "push_side", "push_direction", "push_force"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double", "string", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"]]
+    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"], None, [3], None]
 
     def __init__(self):
         self.utime = 0
@@ -57,6 +57,12 @@ class joint_trajectory_t(object):
         """ LCM Type: double[num_knots] """
         self.positions = []
         """ LCM Type: double[num_knots][num_joints] """
+        self.push_side = ""
+        """ LCM Type: string """
+        self.push_direction = [ 0.0 for dim0 in range(3) ]
+        """ LCM Type: double[3] """
+        self.push_force = 0.0
+        """ LCM Type: double """
 
     def encode(self):
         buf = BytesIO()
@@ -75,6 +81,12 @@ class joint_trajectory_t(object):
         buf.write(struct.pack('>%dd' % self.num_knots, *self.times[:self.num_knots]))
         for i0 in range(self.num_knots):
             buf.write(struct.pack('>%dd' % self.num_joints, *self.positions[i0][:self.num_joints]))
+        __push_side_encoded = self.push_side.encode('utf-8')
+        buf.write(struct.pack('>I', len(__push_side_encoded)+1))
+        buf.write(__push_side_encoded)
+        buf.write(b"\0")
+        buf.write(struct.pack('>3d', *self.push_direction[:3]))
+        buf.write(struct.pack(">d", self.push_force))
 
     @staticmethod
     def decode(data: bytes):
@@ -99,12 +111,16 @@ class joint_trajectory_t(object):
         self.positions = []
         for i0 in range(self.num_knots):
             self.positions.append(struct.unpack('>%dd' % self.num_joints, buf.read(self.num_joints * 8)))
+        __push_side_len = struct.unpack('>I', buf.read(4))[0]
+        self.push_side = buf.read(__push_side_len)[:-1].decode('utf-8', 'replace')
+        self.push_direction = struct.unpack('>3d', buf.read(24))
+        self.push_force = struct.unpack(">d", buf.read(8))[0]
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if joint_trajectory_t in parents: return 0
-        tmphash = (0x206e5ff081eb65fb) & 0xffffffffffffffff
+        tmphash = (0x4eebb8298545519a) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
