@@ -1,30 +1,38 @@
-"""Open the door: fit it, walk to it, refit, press the handle, open it ajar, let go, stand.
+"""Through the door: fit it, walk to it, unlatch it, push it open, walk through.
 
-The paper's door task (section 5), its first half: from the robot standing
-a metre or two before a latched door, fit the door from one click, walk to
-the stance before its handle for the chosen hand, refit from there, reach
-for the handle in the arm posture from which its press is feasible, grasp
-it, press it down past the latch's unlatch angle (a turn about the handle's
-axis), and with it held down swing the door ajar (a turn of the hand about
-the hinge's line). If the door does not move, it is still latched: the
-queue pauses to say so. Every motion is planned, shown and approved.
-Pushing it wide with the second hand and the walk through the frame are
-still to come.
+The paper's door task (section 5): from the robot standing a metre or two
+before a latched door, fit the door from one click, walk to the stance
+before its handle for the chosen hand, refit from there and fit the frame
+around it (the opening's width, measured); reach for the handle in the arm
+posture from which its press is feasible, grasp it, press it down past the
+latch's unlatch angle (a turn about the handle's axis), and with it held
+down swing the door ajar (a turn of the hand about the hinge's line). If
+the door does not move, it is still latched: the queue pauses to say so.
+Let the handle up and go; the second hand pushes the door wide (its arm
+held compliant along the push, at most ``push_force``); with the arms in,
+fit how far the door stands open, and walk through on the path the planner
+chooses to keep the shoulders and arms ``clearance`` from the frame and
+the door. Every motion is planned, shown and approved; ``hand`` switches
+every one-handed step (the push is the other hand's), and the push can be
+skipped when the door is open already.
 """
 
 from typing import TYPE_CHECKING
 
 from drake_director.core.task_sequence import Macro, TaskSequence
-from drake_director.core.tasks import Param, TaskGroup
-from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanReach,
-                                  PlanTurn, StopRobot, UserPrompt, add_stage_params, approve_and_execute,
-                                  fit_walk_refit, let_go, planned_and_executed, stand)
+from drake_director.core.tasks import Other, Param, TaskGroup
+from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanPassage,
+                                  PlanPosture, PlanPush, PlanReach, PlanRetract, PlanTurn, StopRobot, UserPrompt,
+                                  add_stage_params, approve_and_execute, fit_walk_refit, let_go, planned_and_executed,
+                                  stand)
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
 
 CLICK_HINT = ("Click on the door in the camera view (on its face, away from the handle), then press 'Clicks to "
               "tasks' and accept.")
+SWING_HINT = ("Is the door fit on the open door (its leaf where the camera and the points show it)? Nudge it "
+              "about its hinge if not, then accept.")
 NOT_UNLATCHED = ("the door did not open: it is still latched (the handle short of its unlatch angle, or the "
                  "grasp slipped off it). Open the hand, run 'press the handle' again with a larger handle_turn, "
                  "then continue")
@@ -40,9 +48,15 @@ def _fit(name: str, sweep_after) -> list:
 
 
 def make_sequence() -> TaskSequence:
-    hand = Param("hand")
+    hand, other = Param("hand"), Other("hand")
     tasks = TaskGroup("door", [
         *fit_walk_refit("door", _fit),
+        TaskGroup("fit the frame", [
+            # From the same sweep, the door still shut: the wall's face and the opening around the door.
+            FitAffordance(name="fit the doorway", fitter="doorway", affordance="doorway", hints={"door": "door"}),
+            UserPrompt(name="approve the doorway",
+                       message="Is the doorway fit on the frame around the door? Nudge it if not, then accept."),
+        ]),
         TaskGroup("press the handle", [
             PlanReach(side=hand, affordance="door", frame="grasp", standoff=Param("standoff"),
                       turn_angle=Param("handle_turn"), axis_frame="handle_axis", plan="reach"),
@@ -75,6 +89,27 @@ def make_sequence() -> TaskSequence:
                                   short_ok=True),
             *let_go("The door is ajar. Open the gripper?"),
         ]),
+        TaskGroup("push it open", [
+            # The other hand's palm on the door's face, then a push along its approach (into the door)
+            # with the arm held compliant along it: the door swings on by itself once it is moving.
+            PlanReach(name="plan reach to the push", side=other, affordance="door", frame="push_approach",
+                      plan="reach to push"),
+            *approve_and_execute("reach to push"),
+            *planned_and_executed(PlanPush(side=other, affordance="door", frame="push_approach",
+                                           distance=Param("push_distance"), force=Param("push_force"),
+                                           speed=Param("push_speed"), plan="push")),
+            PlanRetract(name="plan the hand back", side=other, distance=Param("retreat"), plan="back off"),
+            *approve_and_execute("back off"),
+        ]),
+        TaskGroup("walk through", [
+            PlanPosture(name="plan the arms in", posture=Param("pass_posture"), plan="arms in"),
+            *approve_and_execute("arms in"),
+            FitAffordance(name="fit the door's swing", fitter="door_swing", affordance="door",
+                          hints={"door": "door", "doorway": "doorway"}, sweep_after=Param("sweep_wait")),
+            UserPrompt(name="approve the swing", message=SWING_HINT),
+            PlanPassage(doorway="doorway", door="door", clearance=Param("clearance"), plan="walk through"),
+            *approve_and_execute("walk through", timeout=240.0),
+        ]),
         stand(),
     ])
     sequence = TaskSequence("door", tasks, description=__doc__.splitlines()[0])
@@ -82,10 +117,19 @@ def make_sequence() -> TaskSequence:
     add_stage_params(params, hand_doc="the hand that presses the handle", what="handle")
     params.add("handle_turn", 60.0, minimum=10.0, maximum=68.0, step=5.0, decimals=0, unit="deg",
                doc="how far to press the handle down, to within 8 degrees (the latch lets go past 45)")
-    params.add("ajar", 20.0, minimum=5.0, maximum=40.0, step=5.0, decimals=0, unit="deg",
+    params.add("ajar", 12.0, minimum=5.0, maximum=40.0, step=5.0, decimals=0, unit="deg",
                doc="how far to swing the door open with the handle held down")
     params.add("handle_up", -45.0, minimum=-68.0, maximum=0.0, step=5.0, decimals=0, unit="deg",
                doc="the handle let up this far before the hand lets go (the rest its spring takes)")
+    params.add("push_distance", 0.36, minimum=0.1, maximum=0.6, step=0.02, decimals=2, unit="m",
+               doc="how far the other hand pushes, from PUSH_APPROACH off the door's face")
+    params.add("push_force", 40.0, minimum=5.0, maximum=150.0, step=5.0, decimals=0, unit="N",
+               doc="the most the push presses with (the arm gives along the push beyond it)")
+    params.add("push_speed", 0.45, minimum=0.05, maximum=0.8, step=0.05, decimals=2, unit="m/s",
+               doc="the push's hand speed: fast enough that the door swings on to its stop")
+    params.add("pass_posture", "arms_down", doc="the posture the robot walks through in (narrow turned sideways)")
+    params.add("clearance", 0.05, minimum=0.02, maximum=0.2, step=0.01, decimals=2, unit="m",
+               doc="the least distance the walk keeps between the robot and the frame and door")
     sequence.macros += [
         Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
         Macro("refit", [FitAffordance(fitter="door", affordance="door", ask=CLICK_HINT, autonomous=True)],

@@ -1,8 +1,10 @@
 """The door sequence end to end, headless (sim, planner and core in lock
 step, a scripted operator clicking on the door once per fit and approving
-the rest): fit, walk, refit, press the handle past the latch, swing the door
-ajar with it held, let the handle up, let go, stand. The door's and the
-handle's angles are read from the simulation."""
+the rest): fit, walk, refit and fit the frame, press the handle past the
+latch, swing the door ajar with it held, let the handle up and go, push the
+door wide with the other hand, fit how far it opened, walk through, stand.
+The door's and the handle's angles, the pelvis past the threshold and the
+robot's contacts are read from the simulation."""
 
 from __future__ import annotations
 
@@ -13,34 +15,49 @@ from drake_director.app.headless_run import HeadlessRun
 from drake_director.app.operator_script import load_operator_script
 from drake_director.config.scenario import load_scenario
 from drake_director.core.task_sequence import load_sequence
-from drake_director.experiments.door_support import DOOR_OPENED, HANDLE_PRESSED
+from drake_director.experiments.door_support import HANDLE_PRESSED, door_goals, door_run_support
+from drake_director.experiments.manipulation_truth import ManipulationWatch
 
 
 @pytest.mark.long
-def test_the_door_is_unlatched_and_swung_ajar_by_the_approving_operator(tmp_path):
+def test_the_approving_operator_unlatches_the_door_pushes_it_open_and_walks_through(tmp_path):
     script = load_operator_script(ROOT / "task_sequences" / "operators" / "door_approve.yaml")
-    run = HeadlessRun(load_scenario("door", trial=1), script, out_dir=tmp_path / "door")
+    watch = ManipulationWatch("door", door_goals())
+    run = HeadlessRun(load_scenario("door", trial=1), script, support=watch.support(door_run_support()),
+                      out_dir=tmp_path / "door")
     try:
-        result = run.run("door", sim_limit=200.0)
+        result = run.run("door", sim_limit=400.0)
+        outcome = watch.outcome(run, result.change)
     finally:
         run.close()
     assert result.state == "finished", result.message
-    assert result.change(DOOR_OPENED) > 12.0, result.measured  # ajar: past the latch's throw, and staying so
-    pressed = max(gauges["handle pressed"] for _, _, gauges in result.trace)
-    assert pressed > 45.0  # the handle went past the unlatch angle
-    assert result.change(HANDLE_PRESSED) < 5.0  # and is back up
+    # Latched through the walk, the refits and the press: the door first moved with the handle past 45 degrees.
+    first_move = next(t for t, _, g in result.trace if g["door opened"] > 1.5)
+    assert max(g["handle pressed"] for t, _, g in result.trace if t <= first_move) > 45.0
+    assert result.change(HANDLE_PRESSED) < 5.0  # and let back up
+    # Open past 70 degrees, the pelvis 1 m through, standing, nothing but hands and feet touching.
+    assert outcome.success, outcome.reasons
     assert result.actions["click"] == 2  # one click on the door for each fit
 
 
 def test_one_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
-    from drake_director.core.tasks import Param, Template
-    from drake_director.tasks import PlanFootsteps
+    from types import SimpleNamespace
+
+    from drake_director.core.tasks import Other, Param, Template
+    from drake_director.tasks import PlanFootsteps, PlanPush
 
     sequence = load_sequence("door")
     leaves = [task for _, task in sequence.tasks.leaves()]
     leaves += [task.planner for task in leaves if getattr(task, "planner", None) is not None]  # approved plans
     handed = [task for task in leaves if hasattr(task, "side")]
-    assert len(handed) >= 8 and all(task.side == Param("hand") for task in handed)
+    assert len(handed) >= 10 and all(task.side in (Param("hand"), Other("hand")) for task in handed)
+    (push,) = [task for task in leaves if isinstance(task, PlanPush)]
+    assert push.side == Other("hand")  # the push is the second hand's
     (walk,) = [task for task in leaves if isinstance(task, PlanFootsteps)]
     assert walk.frame == Template("stance_{hand}")
     assert sequence.params.property("hand").choices == ("left", "right")
+    ctx = SimpleNamespace(params=sequence.params)
+    for hand, other in (("left", "right"), ("right", "left")):
+        sequence.params.set("hand", hand)  # the one toggle
+        sides = {task.value(ctx, "side") for task in handed if task.side == Param("hand")}
+        assert sides == {hand} and push.value(ctx, "side") == other

@@ -2,7 +2,7 @@
 
     python tools/task_experiment.py TASK [TASK ...] [--trials 10] [--jobs 2]
 
-TASK is terrain, stairs, egress or valve (several may be given). Trial k runs the
+TASK is terrain, stairs, egress, valve or door (several may be given). Trial k runs the
 course's scenario of seed k (drake_director/experiments/courses.py) with the
 task's sequence headless and the approving operator
 (task_sequences/operators/TASK_approve.yaml; ``--operator nudge``: the one that
@@ -12,7 +12,8 @@ truth (experiments/course_truth.course_outcome): terrain, the pelvis past the
 field's far edge and both feet on the ground beyond it; stairs, both feet on
 the landing; egress, both feet on the ground clear of the vehicle; valve,
 the wheel turned by the operator file's turn_angle (360) within 5 degrees,
-even seeds with the left hand, odd with the right; in every case standing,
+even seeds with the left hand, odd with the right; door, the door open past
+70 degrees and the pelvis 1 m past its threshold; in every case standing,
 and nothing but the feet (and for the valve the hands) touching the world
 all run long.
 Prints per task the success rate, the median robot time and operator

@@ -302,6 +302,11 @@ def _lever_frames(pivot: np.ndarray, toward: float, length: float, grasp_at: flo
             "pregrasp": RigidTransform(R, on_arm + [pregrasp_distance, 0.0, 0.0])}
 
 
+PUSH_APPROACH = 0.06
+"""m: a push starts with the palm this far off the face (clear of it however
+the fit errs, and close: the arm's reach is what the push has)."""
+
+
 class DoorAffordance(Affordance):
     """A door with a lever handle. Body origin at the middle of the door's
     bottom edge on the handle side's face; x out of that face, y along the
@@ -314,7 +319,8 @@ class DoorAffordance(Affordance):
     robot stands facing the door, in front of the handle, and
     ``stance_left``/``stance_right`` with that hand's shoulder before it;
     ``hinge_axis`` the hinge's line, z so that a positive turn opens the
-    door; ``push`` where the second hand's palm pushes the door open."""
+    door; ``push`` where the second hand's palm pushes the door open,
+    ``push_approach`` where that push starts (PUSH_APPROACH before it)."""
 
     type_name = "door"
     default_color = (0.6, 0.45, 0.3)
@@ -363,7 +369,48 @@ class DoorAffordance(Affordance):
         # The second hand's push: palm on the face between the handle and the
         # door's middle, a little above the handle.
         push = RigidTransform(frames["grasp"].rotation(), [0.0, handle[1] / 2, self.dim("handle_height") + 0.15])
-        return {"handle": RigidTransform(handle), **frames, "stance": stance, "push": push}
+        # Where a push starts: the palm PUSH_APPROACH before it, along its approach (+y).
+        push_approach = RigidTransform(push.rotation(), push.translation() - PUSH_APPROACH * push.rotation().col(1))
+        return {"handle": RigidTransform(handle), **frames, "stance": stance, "push": push,
+                "push_approach": push_approach}
+
+
+class DoorwayAffordance(Affordance):
+    """The opening a door closes: the frame in its wall. Body origin at the
+    opening's bottom middle on the wall's face the robot sees, x out of that
+    face, y across the opening, z up: the closed door's axes (door_shut:
+    the door stands ``recess`` behind that face), so it stays where the door
+    was fitted shut while the door affordance swings.
+
+    Its geometry is what a walk through must keep clear of: the jambs
+    (``jamb`` of wall beside each side, ``depth`` thick) and the header.
+    Frames: ``beyond``, standing past the threshold facing on into the
+    room, ``beyond_distance`` from the face."""
+
+    type_name = "doorway"
+    default_color = (0.55, 0.55, 0.6)
+    dimensions = (
+        ("width", 0.9, _LENGTH), ("height", 2.0, _LENGTH), ("depth", 0.15, _LENGTH), ("jamb", 0.5, _LENGTH),
+        ("recess", 0.06, _OFFSET), ("door_offset", 0.0, _OFFSET), ("beyond_distance", 1.3, _LENGTH),
+    )
+
+    def door_shut(self) -> RigidTransform:
+        """Where the door affordance stands shut in this frame (world): ``recess``
+        behind the face, its middle ``door_offset`` along y from the opening's."""
+        return self.pose() @ RigidTransform([-self.dim("recess"), self.dim("door_offset"), 0.0])
+
+    def geometries(self) -> list[tuple[RigidTransform, Shape]]:
+        w, h, d, j = self.dim("width"), self.dim("height"), self.dim("depth"), self.dim("jamb")
+        top = h + 0.5
+        jambs = [(RigidTransform([-d / 2, sign * (w / 2 + j / 2), top / 2]), Box(d, j, top)) for sign in (1.0, -1.0)]
+        return [*jambs, (RigidTransform([-d / 2, 0.0, h + 0.25]), Box(d, w, 0.5))]
+
+    def shape(self) -> Shape:
+        return Box(self.dim("depth"), self.dim("width") + 2 * self.dim("jamb"), self.dim("height") + 0.5)
+
+    def derived_frames(self) -> dict[str, RigidTransform]:
+        return {"beyond": RigidTransform(RotationMatrix.MakeZRotation(math.pi),
+                                         [-self.dim("beyond_distance"), 0.0, 0.0])}
 
 
 class LeverAffordance(Affordance):
@@ -615,7 +662,7 @@ class MeshAffordance(Affordance):
 
 AFFORDANCE_TYPES: dict[str, type[Affordance]] = {
     cls.type_name: cls for cls in (BoxAffordance, SphereAffordance, CylinderAffordance, CapsuleAffordance,
-                                   RingAffordance, DoorAffordance, LeverAffordance, SocketAffordance,
+                                   RingAffordance, DoorAffordance, DoorwayAffordance, LeverAffordance, SocketAffordance,
                                    PlugAffordance, DrillAffordance, PlatformAffordance,
                                    ConvexHullAffordance, MeshAffordance)
 }
@@ -693,6 +740,6 @@ def apply_data(item: Item, data: dict[str, Any]) -> None:
 
 
 __all__ = ["AFFORDANCE_TYPES", "Affordance", "BoxAffordance", "CapsuleAffordance", "ConvexHullAffordance",
-           "CylinderAffordance", "DoorAffordance", "DrillAffordance", "LeverAffordance", "PlugAffordance", "SocketAffordance", "FrameItem", "MeshAffordance",
+           "CylinderAffordance", "DoorAffordance", "DoorwayAffordance", "DrillAffordance", "LeverAffordance", "PlugAffordance", "SocketAffordance", "FrameItem", "MeshAffordance",
            "PlatformAffordance", "RingAffordance", "SphereAffordance", "apply_data", "from_data",
            "make_affordance", "to_data"]

@@ -32,6 +32,9 @@ from drake_director.comms.lcmtypes import (footstep_plan_t, joint_trajectory_t, 
 from drake_director.config.robot_config import Channels
 from drake_director.core.robot_link import check_status
 
+FOOTSTEP_KINDS = ("footsteps", "passage")
+"""The planner request kinds answered with footsteps."""
+
 
 MAX_STATE_AGE = 1.0
 """Seconds past which the latest robot state is too old to commit a plan on."""
@@ -247,7 +250,7 @@ class PlanManager:
             raise kind(f"the planner could not plan {description or response.kind}: {response.error}")
         checks = [Check(n, float(v), float(t)) for n, v, t in
                   zip(response.check_name, response.check_violation, response.check_tolerance)]
-        is_steps = response.kind == "footsteps"
+        is_steps = response.kind in FOOTSTEP_KINDS
         plan = Plan(next(self._ids), "footsteps" if is_steps else "joint_trajectory", response.summary,
                     bool(response.feasible), checks, StartState.of(start) if start is not None else None,
                     trajectory=None if is_steps else response.trajectory,

@@ -53,6 +53,18 @@ class Template:
         return self.text
 
 
+@dataclass(frozen=True)
+class Other:
+    """The other choice of a two-choice parameter, resolved at run time:
+    ``Other("hand")`` is the second hand of a two-handed task (one hand on
+    the handle, the other pushing), so the one ``hand`` toggle switches both."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return "{not " + self.name + "}"
+
+
 _PLACEHOLDER = re.compile(r"\{(\w+)\}")
 
 
@@ -104,6 +116,14 @@ class Task:
             if ctx.params is None or value.name not in ctx.params:
                 raise TaskFailed(f"{self.name}: the sequence has no parameter '{value.name}'")
             return ctx.params.get(value.name)
+        if isinstance(value, Other):
+            if ctx.params is None or value.name not in ctx.params:
+                raise TaskFailed(f"{self.name}: the sequence has no parameter '{value.name}'")
+            choices = ctx.params.property(value.name).choices or ()
+            if len(choices) != 2:
+                raise TaskFailed(f"{self.name}: '{value.name}' has {len(choices)} choices; the other of "
+                                 "them is defined for two")
+            return choices[1] if ctx.params.get(value.name) == choices[0] else choices[0]
         if isinstance(value, Template):
             try:
                 return value.text.format_map(ctx.params.values() if ctx.params is not None else {})
@@ -120,7 +140,7 @@ class Task:
             if f.name in ("name",) or not f.init:
                 continue
             value = getattr(self, f.name)
-            if isinstance(value, (Param, Template)):
+            if isinstance(value, (Param, Template, Other)):
                 props.add(f.name, str(value), kind="str", read_only=True)
             elif isinstance(value, (bool, int, float, str)):
                 props.add(f.name, value, **f.metadata.get("property", {}))
@@ -228,5 +248,5 @@ async def _await(yielded: Any, ctx: "TaskContext") -> Any:
     raise TaskFailed(f"a task yielded {yielded!r}; yield None, seconds, a task or a future")
 
 
-__all__ = ["FunctionTask", "Param", "Task", "TaskFailed", "TaskGroup", "Template", "as_task", "choice", "execute",
+__all__ = ["FunctionTask", "Other", "Param", "Task", "TaskFailed", "TaskGroup", "Template", "as_task", "choice", "execute",
            "fill_in", "number"]

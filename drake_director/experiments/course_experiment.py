@@ -2,7 +2,7 @@
 and scored from the sim's ground truth: the task experiment's trial
 (tools/task_experiment.py). The locomotion courses (terrain, stairs,
 egress) are scored by course_support.CourseWatch; the manipulation tasks
-(the valve) by manipulation_truth.ManipulationWatch.
+(the valve, the door) by manipulation_truth.ManipulationWatch.
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from drake_director.config.scenario import load_scenario
 from drake_director.experiments.course_support import CourseWatch
 from drake_director.experiments.courses import COURSES, CourseName
 
-SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0}
+SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0, "door": 400.0}
 """Robot seconds a trial may take before it counts as not done."""
-MANIPULATION_TASKS = ("valve",)
+MANIPULATION_TASKS = ("valve", "door")
 TASKS = (*COURSES, *MANIPULATION_TASKS)
 VALVE_TOLERANCE_DEG = 5.0
 """A valve trial succeeds with the wheel turned within this of the operator's turn_angle (the issue: 360 ± 5)."""
@@ -75,18 +75,31 @@ def run_course_trial(task: CourseName, seed: int, *, script: OperatorScript | No
 
 
 def _valve_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun, "ManipulationWatch"]:
-    from drake_director.experiments.manipulation_truth import ManipulationWatch
+    from drake_director.experiments.manipulation_truth import Goal, ManipulationWatch
     from drake_director.experiments.valve_support import VALVE_TURN, valve_run_support
 
     # Both hands, as the valve experiment: even seeds the left, odd the right.
     script = dataclasses.replace(script, params={**script.params, "hand": "left" if seed % 2 == 0 else "right"})
-    watch = ManipulationWatch("valve", VALVE_TURN, float(script.params.get("turn_angle", 360.0)),
-                              VALVE_TOLERANCE_DEG)
-    support = valve_run_support()
-    support.gauges = watch.support().gauges
-    run = HeadlessRun(load_scenario("valve", trial=seed), script, support=support, out_dir=out_dir,
-                      log=out_dir is not None, hold_for_operator=False)
-    return run, watch
+    watch = ManipulationWatch("valve", [Goal(VALVE_TURN, float(script.params.get("turn_angle", 360.0)),
+                                             VALVE_TOLERANCE_DEG)])
+    return _watched_run("valve", seed, script, out_dir, valve_run_support(), watch), watch
+
+
+def _door_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun, "ManipulationWatch"]:
+    from drake_director.experiments.door_support import door_goals, door_run_support
+    from drake_director.experiments.manipulation_truth import ManipulationWatch
+
+    watch = ManipulationWatch("door", door_goals())
+    return _watched_run("door", seed, script, out_dir, door_run_support(), watch), watch
+
+
+def _watched_run(task: str, seed: int, script: OperatorScript, out_dir, support, watch) -> HeadlessRun:
+    """Trial ``seed`` of the task's scenario, its support's gauges and clicks with the watch's gauges."""
+    return HeadlessRun(load_scenario(task, trial=seed), script, support=watch.support(support), out_dir=out_dir,
+                       log=out_dir is not None, hold_for_operator=False)
+
+
+_TRIALS = {"valve": _valve_trial, "door": _door_trial}
 
 
 def run_task_trial(task: str, seed: int, *, script: OperatorScript | None = None,
@@ -98,10 +111,10 @@ def run_task_trial(task: str, seed: int, *, script: OperatorScript | None = None
     if task not in MANIPULATION_TASKS:
         raise ValueError(f"no task '{task}'; tasks are {', '.join(TASKS)}")
     script = script or load_operator_script(operator_file(task))
-    run, watch = _valve_trial(seed, script, out_dir)
+    run, watch = _TRIALS[task](seed, script, out_dir)
     try:
         result = run.run(task, sim_limit=SIM_LIMIT[task])
-        outcome = watch.outcome(run, result.change(watch.gauge))
+        outcome = watch.outcome(run, result.change)
     finally:
         run.close()
     events = [f"{e.time:7.2f} {e.path}: {e.message}" for e in result.events

@@ -1,9 +1,10 @@
 """What a headless run of the door task needs of the simulated world
 (app/headless_run.RunSupport): where the operator model clicks on the door
 (on its face, a little above the handle, as seen in the head camera) and the
-gauges a run is scored by (how far the door is open and its handle pressed,
-read from the plant's joints). The door sequence gives it
-(task_sequences/door.py: make_run_support).
+gauges a run is scored by: how far the door is open and its handle pressed
+(the plant's joints) and how far the pelvis is past the threshold (the
+touches are the task experiment's ManipulationWatch's). The door sequence
+gives it (task_sequences/door.py: make_run_support).
 """
 
 from __future__ import annotations
@@ -47,13 +48,36 @@ def handle_deg(run: HeadlessRun) -> float | None:
     return door_truth(run.system.sim.plant, run.plant_context()).handle_deg if _has_door(run) else None
 
 
+def pelvis_beyond(run: HeadlessRun) -> float | None:
+    """m: the pelvis past the door's threshold, into the room (negative: in front of it)."""
+    if not _has_door(run):
+        return None
+    plant, context = run.system.sim.plant, run.plant_context()
+    pelvis = plant.GetBodyByName(run.system.sim.robot.base_link).EvalPoseInWorld(context).translation()
+    return door_truth(plant, context).beyond_threshold(pelvis)
+
+
 DOOR_OPENED = Gauge("door opened", "deg", door_opened_deg)
 HANDLE_PRESSED = Gauge("handle pressed", "deg", handle_deg)
+PELVIS_BEYOND = Gauge("pelvis beyond the threshold", "m", pelvis_beyond)
+
+
+DOOR_OPENED_DEG = 70.0
+PELVIS_THROUGH = 1.0
+
+
+def door_goals() -> list:
+    """What a door run succeeds by (manipulation_truth.Goal): the door open
+    past DOOR_OPENED_DEG and the pelvis PELVIS_THROUGH m past its threshold, at the end."""
+    from drake_director.experiments.manipulation_truth import Goal
+
+    return [Goal(DOOR_OPENED, DOOR_OPENED_DEG, at_least=True, final=True),
+            Goal(PELVIS_BEYOND, PELVIS_THROUGH, at_least=True, final=True)]
 
 
 def door_run_support() -> RunSupport:
-    return RunSupport(click_targets={"door": click_on_door}, gauges=[DOOR_OPENED, HANDLE_PRESSED])
+    return RunSupport(click_targets={"door": click_on_door},
+                      gauges=[DOOR_OPENED, HANDLE_PRESSED, PELVIS_BEYOND])
 
 
-__all__ = ["CLICK_HEIGHTS", "DOOR_OPENED", "HANDLE_PRESSED", "click_on_door", "door_opened_deg", "door_run_support",
-           "handle_deg"]
+__all__ = ["CLICK_HEIGHTS", "DOOR_OPENED", "DOOR_OPENED_DEG", "PELVIS_THROUGH", "door_goals", "HANDLE_PRESSED", "PELVIS_BEYOND", "click_on_door", "door_opened_deg", "door_run_support", "handle_deg", "pelvis_beyond"]

@@ -1,12 +1,14 @@
-"""What a headless run of a manipulation task (the valve; the door, lever
-and plug to come) is scored by, from the sim's ground truth: the task's
-gauge (how far the valve turned), the robot standing at the end, and no
-body of the robot but its hands and feet touching the world (the wall, the
-frame, the valve) at any 0.1 s sample of the run.
+"""What a headless run of a manipulation task (the valve, the door; the
+lever and plug to come) is scored by, from the sim's ground truth: the
+task's goals on its gauges (how far the valve turned; how far the door
+opened and the pelvis went past its threshold), the robot standing at the
+end, and no body of the robot but its hands and feet touching the world
+(the wall, the frame, the valve) at any 0.1 s sample of the run.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +38,34 @@ def hand_bodies(plant: MultibodyPlant, robot: RobotConfig) -> set[str]:
 
 
 @dataclass(frozen=True)
+class Goal:
+    """What a gauge must show for a run to succeed: its change over the run
+    (or, ``final``, its value at the end) within ``tolerance`` of
+    ``target``, or (``at_least``) no less than it."""
+
+    gauge: Gauge
+    target: float
+    tolerance: float = 0.0
+    at_least: bool = False
+    final: bool = False
+
+    def value(self, run: HeadlessRun, change: Callable[[Gauge], float | None]) -> float | None:
+        return self.gauge.read(run) if self.final else change(self.gauge)
+
+    def unmet(self, value: float | None) -> str | None:
+        """Why ``value`` misses the goal (None: it meets it)."""
+        name, unit = self.gauge.name, self.gauge.unit
+        if value is None:
+            return f"this world has no {name}"
+        shown = f"{value:.2f}" if abs(self.target) < 10 else f"{value:+.1f}"
+        if self.at_least and value < self.target:
+            return f"{name} {shown} {unit}, short of {self.target:g}"
+        if not self.at_least and abs(value - self.target) > self.tolerance:
+            return f"{name} {shown} {unit}, not {self.target:+g} ± {self.tolerance:g}"
+        return None
+
+
+@dataclass(frozen=True)
 class TaskOutcome:
     task: str
     success: bool
@@ -47,11 +77,14 @@ class TaskOutcome:
 
 
 class ManipulationWatch:
-    """Watches one run of a manipulation task: ``gauge`` is its measure,
-    ``goal`` its target (the change over the run) within ``tolerance``."""
+    """Watches one run of a manipulation task: its ``goals`` (the first one's
+    gauge is the task's measure, ``gauge``)."""
 
-    def __init__(self, task: str, gauge: Gauge, goal: float, tolerance: float, *, at_least: bool = False):
-        self.task, self.gauge, self.goal, self.tolerance, self.at_least = task, gauge, goal, tolerance, at_least
+    def __init__(self, task: str, goals: Sequence[Goal]):
+        if not goals:
+            raise ValueError(f"the {task} task needs a goal to be scored by")
+        self.task, self.goals = task, tuple(goals)
+        self.gauge = self.goals[0].gauge
         self.touched: set[Contact] = set()
         self.touch_samples = 0
         self._allowed: set[str] | None = None
@@ -72,21 +105,21 @@ class ManipulationWatch:
             self.touch_samples += 1
         return float(self.touch_samples)
 
-    def support(self) -> RunSupport:
-        return RunSupport(gauges=[self.gauge, Gauge("touches", "samples", self.touches)])
+    def support(self, task_support: RunSupport | None = None) -> RunSupport:
+        """The run support that feeds this watch: the task's own (its clicks
+        and gauges), with the goals' gauges and the touches added."""
+        support = task_support or RunSupport()
+        gauges = [*support.gauges, *(goal.gauge for goal in self.goals), Gauge("touches", "samples", self.touches)]
+        support.gauges = list({g.name: g for g in gauges}.values())
+        return support
 
-    def outcome(self, run: HeadlessRun, change: float | None,
+    def outcome(self, run: HeadlessRun, change: Callable[[Gauge], float | None],
                 tolerances: GoalTolerances = GoalTolerances()) -> TaskOutcome:
-        """Whether the run met the goal: ``change`` (the gauge's, over the run)
-        at the goal, the robot standing, touching with its hands and feet only."""
-        reasons = []
-        unit = self.gauge.unit
-        if change is None:
-            reasons.append(f"this world has no {self.gauge.name}")
-        elif self.at_least and change < self.goal:
-            reasons.append(f"{self.gauge.name} {change:+.1f} {unit}, short of {self.goal:+.0f}")
-        elif not self.at_least and abs(change - self.goal) > self.tolerance:
-            reasons.append(f"{self.gauge.name} {change:+.1f} {unit}, not {self.goal:+.0f} ± {self.tolerance:g}")
+        """Whether the run met its goals (``change``: a gauge's change over
+        the run, RunResult.change), the robot standing, touching with its
+        hands and feet only; ``measured`` is the first goal's value."""
+        values = [goal.value(run, change) for goal in self.goals]
+        reasons = [why for goal, value in zip(self.goals, values) if (why := goal.unmet(value)) is not None]
         plant, context, robot = run.system.sim.plant, run.plant_context(), run.system.sim.robot
         pelvis = plant.GetBodyByName(robot.base_link).EvalPoseInWorld(context).translation()
         feet = float(np.mean([plant.GetFrameByName(f.sole_frame).CalcPoseInWorld(context).translation()[2]
@@ -99,7 +132,7 @@ class ManipulationWatch:
         if touching:
             reasons.append("touched the world with more than the hands and feet: "
                            + ", ".join(f"{c.robot_body} on {c.other}" for c in touching))
-        return TaskOutcome(self.task, not reasons, tuple(reasons), change, bool(standing), touching)
+        return TaskOutcome(self.task, not reasons, tuple(reasons), values[0], bool(standing), touching)
 
 
-__all__ = ["ManipulationWatch", "TaskOutcome", "hand_bodies"]
+__all__ = ["Goal", "ManipulationWatch", "TaskOutcome", "hand_bodies"]

@@ -10,6 +10,8 @@ with the fit's own message when it refuses. Hints:
 - ``valve``: ``clicks`` [[u, v], [u, v]] bracketing the valve on the camera image;
 - ``valve_auto``: nothing (it finds the valve in the camera's view itself);
 - ``door``, ``drill``: ``click`` [u, v] on it;
+- ``doorway``: ``door`` (the door's affordance, fitted shut; default "door");
+- ``door_swing``: ``door`` and ``doorway`` (their affordances; defaults by those names);
 - ``platform``: nothing (the robot's stance is read from its state), or
   ``stance`` (a RigidTransform);
 - ``support_surfaces``, ``objects``: ``region`` [[x, y, z], [x, y, z]] (optional)
@@ -22,6 +24,7 @@ on; default the latest) and ``newer_than`` (a sweep utime to wait past).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -108,6 +111,57 @@ def door(app, hints: dict[str, Any]) -> FitResult:
                      f"{fit.handle_height:.2f} m", {"fit": fit})
 
 
+def _affordance(app, hints, key: str, type_name: str):
+    from drake_director.core.object_model import ObjectModelError
+
+    name = hints.get(key, key)
+    try:
+        found = app.affordances.get(name)
+    except ObjectModelError:
+        raise FitError(f"no {type_name} '{name}' to fit from; fit the {type_name} first") from None
+    if found.type_name != type_name:
+        raise FitError(f"'{name}' is a {found.type_name}, not a {type_name}")
+    return found
+
+
+def doorway(app, hints: dict[str, Any]) -> FitResult:
+    """The frame around the door (hint ``door``: its affordance, fitted shut)."""
+    from drake_director.perception.fit_doorway import MIN_WALL_POINTS, fit_doorway
+
+    door = _affordance(app, hints, "door", "door")
+    fit = app.compute(fit_doorway, _cloud(app, hints), door.pose().GetAsMatrix4(), float(door.dim("width")))
+    from pydrake.math import RigidTransform
+
+    made = make_affordance("doorway", "doorway", RigidTransform(fit.X_WP), width=fit.width,
+                           height=float(door.dim("height")), recess=fit.recess, door_offset=fit.door_offset)
+    return FitResult(made, float(fit.wall_points), float(MIN_WALL_POINTS),
+                     f"opening {fit.width:.2f} m, the door {100 * fit.recess:.1f} cm behind the wall's face",
+                     {"fit": fit})
+
+
+def door_swing(app, hints: dict[str, Any]) -> FitResult:
+    """How far the door stands open (hints ``door``, ``doorway``: the door
+    and its frame, fitted shut): the door affordance turned about its hinge
+    to where its leaf is seen."""
+    from pydrake.common.eigen_geometry import AngleAxis
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from drake_director.perception.fit_doorway import MIN_LEAF_POINTS, fit_door_swing
+
+    door, frame = _affordance(app, hints, "door", "door"), _affordance(app, hints, "doorway", "doorway")
+    X_shut = frame.door_shut()
+    X_WH = X_shut @ door.derived_frames()["hinge_axis"]
+    fit = app.compute(fit_door_swing, _cloud(app, hints), X_WH.GetAsMatrix4(), float(door.dim("width")),
+                      float(door.dim("thickness")))
+    axis, centre = X_WH.rotation().col(2), X_WH.translation()
+    R = RotationMatrix(AngleAxis(fit.angle, axis))
+    X_open = RigidTransform(R @ X_shut.rotation(), centre + R.matrix() @ (X_shut.translation() - centre))
+    dims = {d[0]: door.dim(d[0]) for d in door.dimensions}
+    return FitResult(make_affordance("door", door.name, X_open, **dims), float(fit.leaf_points),
+                     float(MIN_LEAF_POINTS), f"open {math.degrees(fit.angle):.0f} deg ({fit.leaf_points} points on "
+                     "the leaf)", {"fit": fit})
+
+
 def drill(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_drill import MIN_ON_MODEL, fit_drill
 
@@ -144,7 +198,8 @@ CLICKED = ("valve", "door", "drill")
 """The fits that take the operator's clicks on the camera image as hints."""
 
 FIT_MODULES = tuple(f"drake_director.perception.{m}" for m in
-                    ("fit_valve", "fit_platform", "fit_door", "fit_drill", "fit_surfaces", "fit_objects"))
+                    ("fit_valve", "fit_platform", "fit_door", "fit_doorway", "fit_drill", "fit_surfaces",
+                     "fit_objects"))
 """The modules holding the fits' geometry: what a compute worker preloads."""
 
 
@@ -164,7 +219,8 @@ def _refusals_as_results(fitter):
     return run
 
 
-FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, drill, support_surfaces, objects)}
+FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, doorway, door_swing, drill,
+                                                          support_surfaces, objects)}
 
 
 __all__ = ["CLICKED", "FITTERS", "FIT_MODULES"]

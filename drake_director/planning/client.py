@@ -149,10 +149,12 @@ class PlannerClient:
         self._set_turn(msg, center, axis, angle)
         return self.request(msg)
 
-    def push(self, state: robot_state_t, side: str, direction, distance: float, force: float) -> Future:
+    def push(self, state: robot_state_t, side: str, direction, distance: float, force: float,
+             speed: float = 0.15) -> Future:
         """Hand ``side`` from where it is along ``direction`` (world) by
-        ``distance`` [m], pushing with at most ``force`` [N]."""
+        ``distance`` [m] at ``speed`` [m/s], pushing with at most ``force`` [N]."""
         msg = self.request_from_state(state, "push")
+        msg.push_speed = float(speed)
         msg.side = side
         msg.push_direction = [float(x) for x in direction]
         msg.push_distance = float(distance)
@@ -173,6 +175,24 @@ class PlannerClient:
 
     def footsteps(self, state: robot_state_t, goal_xy, goal_yaw: float) -> Future:
         msg = self.request_from_state(state, "footsteps")
+        msg.goal_position = [float(goal_xy[0]), float(goal_xy[1]), 0.0]
+        msg.goal_yaw = float(goal_yaw)
+        return self.request(msg)
+
+    def passage(self, state: robot_state_t, X_WP: RigidTransform, half_width: float, boxes, goal_xy,
+                goal_yaw: float, min_distance: float = 0.05) -> Future:
+        """Footsteps through the opening at X_WP (x out of the face the robot
+        is before, y across; ``half_width`` of it) to goal_xy facing goal_yaw,
+        the robot in its posture now keeping ``min_distance`` from ``boxes``
+        ((RigidTransform, size) pairs: the frame's jambs, the open door)."""
+        msg = self.request_from_state(state, "passage")
+        msg.num_frames = 1
+        msg.frame_pose = [[*map(float, X_WP.translation()), *map(float, X_WP.rotation().ToQuaternion().wxyz()),
+                           float(half_width)]]
+        msg.num_boxes = len(boxes)
+        msg.box_pose = [[*map(float, X.translation()), *map(float, X.rotation().ToQuaternion().wxyz())] for X, _ in boxes]
+        msg.box_size = [list(map(float, size)) for _, size in boxes]
+        msg.min_distance = float(min_distance)
         msg.goal_position = [float(goal_xy[0]), float(goal_xy[1]), 0.0]
         msg.goal_yaw = float(goal_yaw)
         return self.request(msg)

@@ -26,6 +26,8 @@ from drake_director.planning.ik import IkResult, IkSolver
 from drake_director.config.typed_yaml import ConfigError, load_yaml_file
 
 
+MIN_PUSH = 0.1
+"""m: a push the arm cannot carry this far (or all the way, if shorter) is out of reach."""
 HELD_STILL = 1e-3
 """A joint a plan moves less than this [rad] is one it leaves where it is."""
 
@@ -39,6 +41,8 @@ class JointPlan:
     reports: list[IkResult] = field(default_factory=list)
     push: HandPush | None = None
     """Set for a push: the controller holds that arm compliant along it."""
+    note: str = ""
+    """What the operator should know of the plan beyond its feasibility (a push cut short)."""
 
     @property
     def feasible(self) -> bool:
@@ -47,7 +51,8 @@ class JointPlan:
     def summary(self) -> str:
         bad = [k for k, r in enumerate(self.reports) if not r.feasible]
         if not bad:
-            return f"feasible: {len(self.times)} knots over {self.times[-1]:.1f} s"
+            note = f"; {self.note}" if self.note else ""
+            return f"feasible: {len(self.times)} knots over {self.times[-1]:.1f} s{note}"
         return f"infeasible at knot(s) {bad}: {self.reports[bad[0]].summary()}"
 
     def moving_only(self, still: float = HELD_STILL, keep=()) -> "JointPlan":
@@ -60,7 +65,7 @@ class JointPlan:
         if not moving.any():
             return self
         names = [n for n, m in zip(self.joint_names, moving) if m]
-        return JointPlan(names, self.times, self.positions[:, moving], self.reports, self.push)
+        return JointPlan(names, self.times, self.positions[:, moving], self.reports, self.push, self.note)
 
     def to_message(self, plan_id: int) -> joint_trajectory_t:
         msg = joint_trajectory_t()
@@ -223,11 +228,14 @@ class JointPlanner:
         return self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
 
     def push(self, q_now: np.ndarray, side: str, direction, distance: float, force: float, *,
-             speed: float = 0.15, spacing: float = 0.03) -> JointPlan:
+             speed: float = 0.15, spacing: float = 0.03, angle_tolerance: float = 0.25) -> JointPlan:
         """The hand's grasp frame from where it is along ``direction``
         (world) by ``distance`` [m] in a straight line at ``speed`` [m/s],
-        its orientation kept, the arm alone moving: a push with at most
-        ``force`` [N] (the controller holds the arm compliant along it)."""
+        its orientation kept to ``angle_tolerance`` (a palm pushes as well
+        turned a little; held exactly, the arm's reach is 5 cm shorter), the arm alone
+        moving: a push with at most ``force`` [N] (the controller holds
+        the arm compliant along it). Where the arm's reach ends first, the
+        push ends there (at least MIN_PUSH; its summary says so)."""
         try:
             push = HandPush.checked(side, direction, force)
         except ValueError as e:
@@ -241,14 +249,21 @@ class JointPlanner:
         knots = max(2, int(np.ceil(distance / spacing)))
         poses = [X0, *(RigidTransform(X0.rotation(), X0.translation() + (k / knots) * distance * push.direction)
                        for k in range(1, knots + 1))]
-        path = self._turn_path(q0, side, poses, 1, f"the {side} hand cannot push {100 * distance:.0f} cm along "
-                               f"{np.round(push.direction, 2).tolist()} from here")
-        plan = self._plan(q0, path.q[1:], path.reports[1:], 1.0, distance / knots / speed)
+        path = solve_hand_path(self.ik, q0, side, poses, self._arm_only(q0, side), position_tolerance=0.003,
+                               angle_tolerance=angle_tolerance, attempts=1)
+        reached = len(poses) - 1 if path.ok else len(path.q) - 2  # the knots the arm carried the hand to
+        if reached * distance / knots < min(MIN_PUSH, distance):
+            raise OutOfReach(f"the {side} hand cannot push {100 * distance:.0f} cm along "
+                             f"{np.round(push.direction, 2).tolist()} from here: {path.problem}. Stand closer, "
+                             "or push with the other hand")
+        plan = self._plan(q0, path.q[1:reached + 1], path.reports[1:reached + 1], 1.0, distance / knots / speed)
         # Evenly timed: the hand moves at the push's speed (no joint faster than the plan's limit allows).
         limit = self.velocity_limits(plan.joint_names) * 0.5
         steps = np.max(np.abs(np.diff(plan.positions, axis=0)) / limit, axis=1)
         plan.times = np.concatenate([[0.0], np.cumsum(np.maximum(distance / knots / speed, steps))])
         plan.push = push
+        if reached < knots:  # as far as the arm reaches
+            plan.note = f"pushes {100 * reached * distance / knots:.0f} of {100 * distance:.0f} cm: as far as the arm reaches"
         return plan
 
     def reach_for_turn(self, q_now: np.ndarray, side: str, X_grasp: RigidTransform, center, axis,

@@ -29,6 +29,7 @@ from drake_director.comms.lcmtypes import planner_request_t, planner_response_t
 from drake_director.planning.collision import BoxObstacle, CollisionReach
 from drake_director.planning.footstep_patterns import Surface, load_patterns, plan_pattern
 from drake_director.planning.footsteps import footstep_message, plan_footsteps
+from drake_director.planning.passage import Opening, PassageBlocked, PassagePlan, PassagePlanner, plan_passage
 from drake_director.planning.surface_footsteps import SupportTop, plan_on_surfaces, sole_points_in_sole_frames
 from drake_director.planning.constraints import IkRequestError, base_modes
 from drake_director.planning.ik import ConstraintCheck, IkSolver
@@ -140,6 +141,15 @@ class PlannerService:
                 response.feasible = plan.feasible
                 response.summary = plan.summary()
                 self._fill_checks(response, plan)
+            elif msg.kind == "passage":
+                passage = self._passage(msg, q)
+                response.footsteps = footstep_message(msg.request_id, passage.steps)
+                response.feasible = True
+                response.summary = passage.summary()
+                response.num_checks = 1
+                response.check_name = ["shoulder and arm clearance"]
+                response.check_violation = [max(0.0, float(msg.min_distance - passage.clearance))]
+                response.check_tolerance = [1e-3]
             elif msg.kind == "ik":
                 plan = self._ik_plan(msg, q)
                 response.trajectory = plan.to_message(msg.request_id)
@@ -154,9 +164,9 @@ class PlannerService:
                 response.summary = f"{len(steps)} footsteps" + (f", {remaining} more to the goal" if remaining else "")
             else:
                 raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, push, ik, "
-                                 "footsteps")
+                                 "footsteps, passage")
             response.ok = True
-        except (BadRequest, IkRequestError, PlanRefused, PlanningFailed) as e:
+        except (BadRequest, IkRequestError, PlanRefused, PlanningFailed, PassageBlocked) as e:
             response = self._response_to(msg)
             response.error = str(e)
             response.reason = (planner_response_t.REASON_OUT_OF_REACH if isinstance(e, OutOfReach)
@@ -199,7 +209,8 @@ class PlannerService:
         if msg.side not in self.robot.hands:
             raise BadRequest(f"no hand '{msg.side}'; hands are {', '.join(self.robot.hands)}")
         if msg.kind == "push":
-            return self.planner.push(q, msg.side, msg.push_direction, msg.push_distance, msg.push_force)
+            return self.planner.push(q, msg.side, msg.push_direction, msg.push_distance, msg.push_force,
+                                     speed=msg.push_speed or 0.15)
         if msg.kind == "turn" or msg.turn_angle != 0.0:
             center, axis = self._turn_axis(msg)
             if msg.kind == "turn":
@@ -244,7 +255,30 @@ class PlannerService:
                              "turn in parts, regrasping between them")
         return center, axis / np.linalg.norm(axis)
 
-    def _collision_reach(self, msg: planner_request_t, q: np.ndarray, X: RigidTransform) -> JointPlan:
+    def _passage(self, msg: planner_request_t, q: np.ndarray) -> PassagePlan:
+        """Footsteps through the opening of frame_pose[0] (x y z qw qx qy qz,
+        half width) to the goal, the robot in its posture now, min_distance
+        from the boxes."""
+        if not self.robot.stands_on_feet:
+            raise BadRequest(f"passage: {self.robot.name} does not walk")
+        if msg.num_frames != 1:
+            raise BadRequest(f"a passage crosses one opening: give its frame (frame_pose[0]), not {msg.num_frames}")
+        row = np.asarray(msg.frame_pose[0], dtype=float)
+        if not np.all(np.isfinite(row)) or np.linalg.norm(row[3:7]) < 1e-9 or not row[7] > 0.0:
+            raise BadRequest("the opening's frame must be finite, its quaternion non-zero and its half width > 0")
+        if not msg.min_distance > 0.0:
+            raise BadRequest("min_distance must be positive for a passage")
+        if not np.all(np.isfinite([*msg.goal_position[:2], msg.goal_yaw])):
+            raise BadRequest("the walking goal is not finite")
+        w, x, y, z = row[3:7] / np.linalg.norm(row[3:7])
+        opening = Opening(RigidTransform(Quaternion(w, x, y, z), row[:3]), float(row[7]))
+        planner = PassagePlanner(self.robot, self._boxes(msg))
+        return plan_passage(planner, q, opening, np.asarray(msg.goal_position[:2], dtype=float), float(msg.goal_yaw),
+                            self.robot.balance.steps, float(msg.min_distance))
+
+    @staticmethod
+    def _boxes(msg: planner_request_t) -> list[BoxObstacle]:
+        """The request's boxes, refusing malformed ones by number."""
         boxes = []
         for k in range(msg.num_boxes):
             pose, size = np.asarray(msg.box_pose[k], dtype=float), np.asarray(msg.box_size[k], dtype=float)
@@ -255,6 +289,10 @@ class PlannerService:
                                  "(1, 0, 0, 0 for none)")
             w, x, y, z = pose[3:] / np.linalg.norm(pose[3:])
             boxes.append(BoxObstacle(f"box_{k}", RigidTransform(Quaternion(w, x, y, z), pose[:3]), tuple(size)))
+        return boxes
+
+    def _collision_reach(self, msg: planner_request_t, q: np.ndarray, X: RigidTransform) -> JointPlan:
+        boxes = self._boxes(msg)
         if not msg.min_distance > 0.0:
             raise BadRequest("min_distance must be positive for a collision-aware reach")
         reach = CollisionReach(self.robot, boxes, min_distance=msg.min_distance)

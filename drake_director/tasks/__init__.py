@@ -11,7 +11,8 @@ Planning and fitting run off the task loop's thread, so nothing blocks.
 - perception: FitAffordance (and place_fit, which the UI uses too)
 - stages: fit_walk_refit, let_go, stand, add_stage_params (what the manipulation
   sequences share)
-- planning: PlanReach, PlanRetract, PlanLookAt, PlanPosture, PlanFootsteps
+- planning: PlanReach, PlanRetract, PlanPush (a hand pushing with a force limit), PlanLookAt, PlanPosture,
+  PlanFootsteps, PlanPassage (footsteps through a door's frame, the body clear of it)
 - turning: PlanTurn, FinishTurn (a wheel, handle or lever about its axis), FollowTurn (the
   affordance moved as the turn moved the object), TurnInGrasps
   (a turn longer than one grasp reaches: the regrasp cycle)
@@ -27,12 +28,13 @@ from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
 from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stand
-from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanReach, PlanRetract
+from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
 __all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "FollowTurn",
-           "Gripper", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract",
+           "Gripper", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
+           "PlanRetract",
            "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
            "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",
            "planned_and_executed", "stand"]

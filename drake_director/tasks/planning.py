@@ -94,6 +94,41 @@ class PlanRetract(Task):
 
 
 @dataclass(kw_only=True)
+class PlanPush(Task):
+    """Plans a push: the hand from where it is (on the object) in a
+    straight line along an axis of an affordance's frame (the push frame's
+    approach, into the door), at most ``force`` [N]: the controller holds
+    the arm compliant along it and balances against the force."""
+
+    plans_motion = True
+
+    side: str = choice("right", SIDES)
+    affordance: str = ""
+    frame: str = "push"
+    axis: str = choice("y", ("x", "y", "z", "-x", "-y", "-z"))
+    distance: float = number(0.3, minimum=0.01, maximum=1.0, unit="m")
+    force: float = number(40.0, minimum=1.0, maximum=150.0, unit="N")
+    speed: float = number(0.15, minimum=0.01, maximum=1.0, unit="m/s")
+    plan: str = "push"
+    timeout: float = number(60.0, minimum=0.1, unit="s")
+
+    def default_name(self) -> str:
+        return f"plan push on {self.affordance}"
+
+    async def run(self, ctx: TaskContext) -> None:
+        state = robot_state(ctx)
+        affordance, frame, axis = self.value(ctx, "affordance"), self.value(ctx, "frame"), self.value(ctx, "axis")
+        R = affordance_frame(ctx, affordance, frame).rotation().matrix()
+        direction = R[:, "xyz".index(axis[-1])] * (-1.0 if axis.startswith("-") else 1.0)
+        side, distance = self.value(ctx, "side"), float(self.value(ctx, "distance"))
+        force = float(self.value(ctx, "force"))
+        future = ctx.app.planner.push(state, side, direction, distance, force, float(self.value(ctx, "speed")))
+        await planned(ctx, self.value(ctx, "plan"), future, state,
+                       f"push {side} hand {100 * distance:.0f} cm along {affordance} {frame} {axis}, at most "
+                       f"{force:.0f} N", float(self.value(ctx, "timeout")))
+
+
+@dataclass(kw_only=True)
 class PlanLookAt(Task):
     """Plans the neck so that the head camera looks at an affordance (its
     centre on the image's middle row, as far as the neck's range allows)."""
@@ -205,6 +240,51 @@ class PlanFootsteps(Task):
         await planned(ctx, self.value(ctx, "plan"), future, state, f"walk to {what}", float(self.value(ctx, "timeout")))
 
 
+@dataclass(kw_only=True)
+class PlanPassage(Task):
+    """Plans footsteps through a doorway to its ``beyond`` frame with the
+    robot, in the posture it stands in now, at least ``clearance`` from
+    the doorway's jambs and header and from the door as fitted (open): the
+    planner chooses the body's turn and line through the opening and
+    checks the whole path (planning/passage.py)."""
+
+    plans_motion = True
+
+    doorway: str = "doorway"
+    door: str = "door"
+    clearance: float = number(0.05, minimum=0.01, maximum=0.3, unit="m")
+    plan: str = "walk through"
+    timeout: float = number(60.0, minimum=0.1, unit="s")
+
+    def default_name(self) -> str:
+        return f"plan the walk through {self.doorway}"
+
+    async def run(self, ctx: TaskContext) -> None:
+        state = robot_state(ctx)
+        doorway_name, door_name = self.value(ctx, "doorway"), self.value(ctx, "door")
+        with as_task_failure():
+            doorway, door = ctx.app.affordances.get(doorway_name), ctx.app.affordances.get(door_name)
+        if doorway.type_name != "doorway":
+            raise TaskFailed(f"'{doorway_name}' is a {doorway.type_name}, not a doorway: fit the door's frame first")
+        boxes = [(affordance.pose() @ X_BG, _box_size(shape)) for affordance in (doorway, door)
+                 for X_BG, shape in affordance.geometries()]
+        beyond = doorway.frame_pose("beyond")
+        x_axis = beyond.rotation().col(0)
+        future = ctx.app.planner.passage(state, doorway.pose(), float(doorway.dim("width")) / 2, boxes,
+                                         beyond.translation()[:2], math.atan2(x_axis[1], x_axis[0]),
+                                         float(self.value(ctx, "clearance")))
+        await planned(ctx, self.value(ctx, "plan"), future, state, f"walk through {doorway_name}",
+                       float(self.value(ctx, "timeout")))
+
+
+def _box_size(shape) -> tuple[float, float, float]:
+    from pydrake.geometry import Box
+
+    if not isinstance(shape, Box):
+        raise TaskFailed(f"a passage keeps clear of boxes; this affordance has a {type(shape).__name__}")
+    return (shape.width(), shape.depth(), shape.height())
+
+
 def support_surface(ctx: TaskContext, name: str, here: np.ndarray):
     """A box's top edge facing the robot, or a platform's edge, as a pattern surface."""
     from drake_director.planning.footstep_patterns import Surface, box_edge
@@ -220,4 +300,4 @@ def support_surface(ctx: TaskContext, name: str, here: np.ndarray):
     raise TaskFailed(f"'{name}' is a {affordance.type_name}; footstep patterns step on boxes and platforms")
 
 
-__all__ = ["PlanFootsteps", "PlanLookAt", "PlanPosture", "PlanReach", "PlanRetract"]
+__all__ = ["PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach", "PlanRetract"]

@@ -63,3 +63,23 @@ postures:
     r_arm_uwy: 0.4
     r_arm_mwx: 1.6
     r_arm_lwy: 0.3
+  arms_down:
+    # The arms hanging straight at the sides, rolled in: the robot 0.62 m
+    # from its backpack to its chest and 0.84 m across (its outline from
+    # above, planning/passage.py), so that turned sideways it passes a 0.9 m
+    # door frame with 10 cm or more to spare (arms_tucked's hands before
+    # the chest make it 0.77 m deep: 4 cm to spare beside a door open to 95
+    # degrees, measured 2026-12-22). The back straight too: with the torso
+    # turned (a reach for a door's handle leaves it at 0.65 rad) one
+    # hanging hand comes down on a thigh and the robot falls (measured).
+    back_bkz: 0.0
+    back_bky: 0.0
+    back_bkx: 0.0
+    l_arm_shz: 0.0
+    l_arm_shx: -1.5
+    l_arm_ely: 0.0
+    l_arm_elx: 0.0
+    r_arm_shz: 0.0
+    r_arm_shx: 1.5
+    r_arm_ely: 0.0
+    r_arm_elx: 0.0
