@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING
 
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Other, Param, TaskGroup
-from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanPassage,
-                                  PlanPosture, PlanPush, PlanReach, PlanRetract, PlanTurn, StopRobot, UserPrompt,
+from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanFootsteps,
+                                  PlanPassage, PlanPosture, PlanPush, PlanReach, PlanTurn, StopRobot, UserPrompt,
                                   add_stage_params, approve_and_execute, fit_walk_refit, let_go, planned_and_executed,
                                   stand)
 
@@ -92,16 +92,26 @@ def make_sequence() -> TaskSequence:
         TaskGroup("push it open", [
             # The other hand's palm on the door's face, then a push along its approach (into the door)
             # with the arm held compliant along it: the door swings on by itself once it is moving.
+            # The arm alone (the back held): leaning and turning the torso toward the push put the CoM at
+            # the heels and the robot fell back once the plan let go of the base (measured).
             PlanReach(name="plan reach to the push", side=other, affordance="door", frame="push_approach",
-                      plan="reach to push"),
+                      standoff=Param("standoff"), back="fixed", plan="reach to push"),
             *approve_and_execute("reach to push"),
             *planned_and_executed(PlanPush(side=other, affordance="door", frame="push_approach",
                                            distance=Param("push_distance"), force=Param("push_force"),
                                            speed=Param("push_speed"), plan="push")),
-            PlanRetract(name="plan the hand back", side=other, distance=Param("retreat"), plan="back off"),
+            # Back out of the doorway the way it went in, to where the push started (the fitted door is
+            # still the ajar one): an arm left reaching through the doorway caught the open door as it
+            # came down for the walk, and the robot fell (measured).
+            PlanReach(name="plan the hand back", side=other, affordance="door", frame="push_approach",
+                      back="fixed", plan="back off"),
             *approve_and_execute("back off"),
         ]),
         TaskGroup("walk through", [
+            # Back from the wall first: the arms coming down from the door swing the hands forward
+            # (the elbows straighten) and, 0.54 m from the wall, into it (measured).
+            PlanFootsteps(name="plan the step back", affordance="doorway", frame="before", plan="step back"),
+            *approve_and_execute("step back", timeout=120.0),
             PlanPosture(name="plan the arms in", posture=Param("pass_posture"), plan="arms in"),
             *approve_and_execute("arms in"),
             FitAffordance(name="fit the door's swing", fitter="door_swing", affordance="door",

@@ -53,8 +53,8 @@ def test_one_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stan
     assert len(handed) >= 10 and all(task.side in (Param("hand"), Other("hand")) for task in handed)
     (push,) = [task for task in leaves if isinstance(task, PlanPush)]
     assert push.side == Other("hand")  # the push is the second hand's
-    (walk,) = [task for task in leaves if isinstance(task, PlanFootsteps)]
-    assert walk.frame == Template("stance_{hand}")
+    walks = [task for task in leaves if isinstance(task, PlanFootsteps)]
+    assert [walk.frame for walk in walks] == [Template("stance_{hand}"), "before"]  # to the handle; back from the wall
     assert sequence.params.property("hand").choices == ("left", "right")
     ctx = SimpleNamespace(params=sequence.params)
     for hand, other in (("left", "right"), ("right", "left")):

@@ -77,7 +77,9 @@ def palm_on_the_door(run: InProcessSystem) -> RigidTransform:
     run.advance(0.5)
     plant = run.sim.plant
     X_WD = plant.GetFrameByName("door", plant.GetModelInstanceByName("door")).CalcPoseInWorld(run.plant_context())
-    X_push = X_WD @ make_affordance("door", "door", width=0.88).derived_frames()["push"]
+    push = make_affordance("door", "door", width=0.88).derived_frames()["push"]
+    # Before the left shoulder: 0.18 m from the door's middle toward its handle (its -y), at the push's height.
+    X_push = X_WD @ RigidTransform(push.rotation(), push.translation() + [0.0, -0.18, 0.0])
     X_pre = RigidTransform(X_push.rotation(), X_push.translation() - 0.06 * X_push.rotation().col(1))
     reach = plan(run, "reach", side="left", goal_position=list(X_pre.translation()),
                  goal_quaternion=list(X_pre.rotation().ToQuaternion().wxyz()), base_mode="fixed", back_mode="free")

@@ -175,3 +175,25 @@ def com_margin_of(ik, q) -> float:
     hull = ConvexHull(np.array(pts))
     c = ik.plant.CalcCenterOfMassPositionInWorld(ik.context, [ik.instance])[:2]
     return float(-np.max(hull.equations[:, :2] @ c + hull.equations[:, 2]))
+
+
+MIRRORED = {"shz": -1, "shx": -1, "ely": 1, "elx": -1, "uwy": 1, "mwx": -1, "lwy": 1}
+"""How each Atlas arm joint maps onto the other arm's under the robot's left-right mirror."""
+
+
+def test_the_same_push_with_the_other_hand_is_the_mirrored_plan():
+    from drake_director.config.robot_config import load_robot_config
+
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    planner = JointPlanner(IkSolver(robot), exclude={j for h in robot.hands.values() for j in h.gripper_joints})
+    q = planner.ik.plant.GetPositions(planner.ik.plant.CreateDefaultContext())
+    for joint, value in load_postures(POSTURES, robot.joint_names)["hands_ready"].items():  # a symmetric posture
+        q[planner.ik.q_index(joint)] = value
+    plans = {side: planner.push(q, side, [1.0, 0.0, 0.0], 0.15, 40.0) for side in ("left", "right")}
+    left, right = plans["left"], plans["right"]
+    assert left.push.side == "left" and right.push.side == "right"
+    np.testing.assert_allclose(left.times, right.times, atol=1e-6)
+    for joint, sign in MIRRORED.items():
+        l = left.positions[:, left.joint_names.index(f"l_arm_{joint}")]
+        r = right.positions[:, right.joint_names.index(f"r_arm_{joint}")]
+        np.testing.assert_allclose(l, sign * r, atol=0.02, err_msg=joint)

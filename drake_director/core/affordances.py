@@ -366,9 +366,11 @@ class DoorAffordance(Affordance):
         # positive turn about it opens the door (away from its front face).
         frames["hinge_axis"] = RigidTransform(RotationMatrix.MakeXRotation(math.pi if side > 0 else 0.0),
                                               [-self.dim("thickness"), side * self.dim("width") / 2, 0.0])
-        # The second hand's push: palm on the face between the handle and the
-        # door's middle, a little above the handle.
-        push = RigidTransform(frames["grasp"].rotation(), [0.0, handle[1] / 2, self.dim("handle_height") + 0.15])
+        # The second hand's push: palm on the face at the door's middle, a
+        # little above the handle: before the pushing hand's shoulder whichever
+        # hand holds the handle (the robot stands at the handle), and half the
+        # door's width from the hinge, where a short push swings it far.
+        push = RigidTransform(frames["grasp"].rotation(), [0.0, 0.0, self.dim("handle_height") + 0.15])
         # Where a push starts: the palm PUSH_APPROACH before it, along its approach (+y).
         push_approach = RigidTransform(push.rotation(), push.translation() - PUSH_APPROACH * push.rotation().col(1))
         return {"handle": RigidTransform(handle), **frames, "stance": stance, "push": push,
@@ -384,14 +386,17 @@ class DoorwayAffordance(Affordance):
 
     Its geometry is what a walk through must keep clear of: the jambs
     (``jamb`` of wall beside each side, ``depth`` thick) and the header.
-    Frames: ``beyond``, standing past the threshold facing on into the
-    room, ``beyond_distance`` from the face."""
+    Frames, standing on the opening's middle line facing through it:
+    ``before``, ``before_distance`` in front of the face (room for the arms
+    to come down clear of the wall), and ``beyond``, past the threshold,
+    ``beyond_distance`` from the face."""
 
     type_name = "doorway"
     default_color = (0.55, 0.55, 0.6)
     dimensions = (
         ("width", 0.9, _LENGTH), ("height", 2.0, _LENGTH), ("depth", 0.15, _LENGTH), ("jamb", 0.5, _LENGTH),
-        ("recess", 0.06, _OFFSET), ("door_offset", 0.0, _OFFSET), ("beyond_distance", 1.3, _LENGTH),
+        ("recess", 0.06, _OFFSET), ("door_offset", 0.0, _OFFSET), ("before_distance", 0.85, _LENGTH),
+        ("beyond_distance", 1.3, _LENGTH),
     )
 
     def door_shut(self) -> RigidTransform:
@@ -409,8 +414,9 @@ class DoorwayAffordance(Affordance):
         return Box(self.dim("depth"), self.dim("width") + 2 * self.dim("jamb"), self.dim("height") + 0.5)
 
     def derived_frames(self) -> dict[str, RigidTransform]:
-        return {"beyond": RigidTransform(RotationMatrix.MakeZRotation(math.pi),
-                                         [-self.dim("beyond_distance"), 0.0, 0.0])}
+        facing = RotationMatrix.MakeZRotation(math.pi)  # x through the opening, into the room
+        return {"before": RigidTransform(facing, [self.dim("before_distance"), 0.0, 0.0]),
+                "beyond": RigidTransform(facing, [-self.dim("beyond_distance"), 0.0, 0.0])}
 
 
 class LeverAffordance(Affordance):

@@ -22,10 +22,12 @@ from drake_director.robot.joint_map import joints_between
 from drake_director.comms.lcmtypes import joint_trajectory_t
 from drake_director.planning.constraints import HandGoal, IkRequest
 from drake_director.planning.hand_paths import arc_poses, solve_hand_path
-from drake_director.planning.ik import IkResult, IkSolver
+from drake_director.planning.ik import ConstraintCheck, IkResult, IkSolver
 from drake_director.config.typed_yaml import ConfigError, load_yaml_file
 
 
+MAX_KNOT_STEP = 1.0
+"""rad: the most any joint may move between a reach's knots (farther, the arm has jumped to another branch)."""
 MIN_PUSH = 0.1
 """m: a push the arm cannot carry this far (or all the way, if shorter) is out of reach."""
 HELD_STILL = 1e-3
@@ -80,6 +82,12 @@ class JointPlan:
             msg.push_direction = [float(x) for x in self.push.direction]
             msg.push_force = float(self.push.force)
         return msg
+
+
+def _largest_step(q_start: np.ndarray, knots: list[np.ndarray], joints) -> float:
+    """The largest move of any of ``joints`` (q indices) between consecutive knots (from q_start)."""
+    qs = np.array([q_start, *knots])[:, list(joints)]
+    return float(np.max(np.abs(np.diff(qs, axis=0)))) if len(qs) > 1 else 0.0
 
 
 def _time_knots(qs: np.ndarray, velocity_limit: np.ndarray, speed_fraction: float,
@@ -159,7 +167,40 @@ class JointPlanner:
                                          angle_tolerance)
         return self._plan(np.array(q_now, dtype=float), out, reports, speed_fraction, min_segment, base)
 
-    def _reach_knots(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance):
+    def _reach_knots(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance,
+                     curved_ok: bool = False):
+        """The knots of a straight reach. A knot the IK solved from a random
+        restart may sit on another branch of the arm (measured: a door
+        reach's wrist swinging 2.7 rad between knots, the arm flailing and
+        the robot knocked over): then every knot is solved again on from
+        the last alone. If the arm still jumps more than MAX_KNOT_STEP, a
+        ``curved_ok`` reach (to a pregrasp: the hand's path there need not be
+        straight) goes to the goal in joint space; any other says so as a
+        violated check."""
+        joints = self.ik.joint_q_indices
+        passes = [self._reach_pass(q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance)]
+        if _largest_step(q_now, passes[0][0], joints) > MAX_KNOT_STEP:
+            passes.append(self._reach_pass(q_now, side, X_goal, knots, base, back, position_tolerance,
+                                           angle_tolerance, restarts=0))
+        for out, reports in passes:
+            if all(r.feasible for r in reports) and _largest_step(q_now, out, joints) <= MAX_KNOT_STEP:
+                return out, reports
+        if curved_ok:
+            request = self.ik.request(np.array(q_now, dtype=float), base=base, back=back, hands={
+                side: HandGoal("pose", X_goal, position_tolerance, angle_tolerance)}, com_margin=self._com_margin(base))
+            result = self.ik.solve(request)
+            if result.feasible:
+                return [result.q], [result]
+        out, reports = passes[0]
+        step = _largest_step(q_now, out, joints)
+        if step > MAX_KNOT_STEP:
+            last = reports[-1]
+            reports[-1] = dataclasses.replace(last, feasible=False, checks=[
+                *last.checks, ConstraintCheck("joint step between knots", step, MAX_KNOT_STEP, "rad")])
+        return out, reports
+
+    def _reach_pass(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance,
+                    restarts: int | None = None):
         frame = self.ik.robot.hands[side].grasp_frame
         X0 = self.ik.frame_pose(q_now, frame)
         slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_goal.rotation()])
@@ -168,8 +209,11 @@ class JointPlanner:
         for s in np.linspace(0.0, 1.0, knots + 1)[1:]:
             p = (1 - s) * X0.translation() + s * X_goal.translation()
             X = RigidTransform(slerp.orientation(s), p)
-            result = self.ik.solve(self.ik.request(seed, base=base, back=back, hands={
-                side: HandGoal("pose", X, position_tolerance, angle_tolerance)}, com_margin=self._com_margin(base)))
+            request = self.ik.request(seed, base=base, back=back, hands={
+                side: HandGoal("pose", X, position_tolerance, angle_tolerance)}, com_margin=self._com_margin(base))
+            if restarts is not None:
+                request.restarts = restarts
+            result = self.ik.solve(request)
             out.append(result.q)
             reports.append(result)
             seed = result.q
@@ -186,11 +230,13 @@ class JointPlanner:
                            back="free", position_tolerance: float = 0.005, angle_tolerance: float = 0.02,
                            speed_fraction: float = 0.2, min_segment: float = 0.3) -> JointPlan:
         """To a pregrasp ``standoff`` back from X_grasp along the approach axis
-        (the grasp frame's +y, out of the palm), then straight in to X_grasp."""
+        (the grasp frame's +y, out of the palm), then straight in to X_grasp
+        (to the pregrasp in joint space if the arm cannot follow a line there
+        without jumping branches: _reach_knots)."""
         approach = X_grasp.rotation().col(1)
         X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() - standoff * approach)
         tolerances = (position_tolerance, angle_tolerance)
-        first, first_reports = self._reach_knots(q_now, side, X_pre, knots, base, back, *tolerances)
+        first, first_reports = self._reach_knots(q_now, side, X_pre, knots, base, back, *tolerances, curved_ok=True)
         second, second_reports = self._reach_knots(first[-1], side, X_grasp, approach_knots, base, back,
                                                    *tolerances)
         return self._plan(np.array(q_now, dtype=float), first + second, first_reports + second_reports,
