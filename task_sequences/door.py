@@ -103,9 +103,9 @@ def make_sequence() -> TaskSequence:
             # Back out of the doorway the way it went in, to where the push started (the fitted door is
             # still the ajar one): an arm left reaching through the doorway caught the open door as it
             # came down for the walk, and the robot fell (measured).
-            PlanReach(name="plan the hand back", side=other, affordance="door", frame="push_approach",
-                      back="fixed", plan="back off"),
-            *approve_and_execute("back off"),
+            # Planned again if the arm settled while the operator looked (it is compliant after a push).
+            *planned_and_executed(PlanReach(name="plan the hand back", side=other, affordance="door",
+                                            frame="push_approach", back="fixed", plan="back off")),
         ]),
         TaskGroup("walk through", [
             # Back from the wall first: the arms coming down from the door swing the hands forward

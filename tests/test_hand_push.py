@@ -113,6 +113,7 @@ def test_a_push_on_a_latched_door_presses_with_its_limit_and_reports_it_was_held
         run.close()
 
 
+@pytest.mark.long
 def test_a_push_on_a_door_free_to_swing_goes_through_and_opens_it():
     run = door_within_reach(latched=False)
     try:
