@@ -468,11 +468,15 @@ class TrackingPlan(Mode):
         after one that moved the legs the pelvis keeps its planned attitude."""
         refs, qp = self.refs, model.qp
         if self.push is not None:
-            # The arm holds where the push left it (against what it pushed), at the balance posture's weight.
+            # The arm holds where the push left it, as stiff as a plan's joints (left soft, it drifted
+            # and the next plan, made from where it was, started 0.06-0.12 rad away: measured).
+            settings = model.settings
             refs.push = None
             refs.q_posture[self.push_arm] = model.qp.joint_positions()[self.push_arm]
             refs.v_posture[self.push_arm] = 0.0
-            refs.posture_weight[self.push_arm] = 1.0
+            refs.posture_weight[self.push_arm] = settings.plan_posture_weight
+            refs.posture_kp_scale[self.push_arm] = max(1.0, settings.plan_posture_kp / settings.posture.kp)
+            self.driven = np.union1d(self.driven, self.push_arm)
         if refs.pelvis_xy is not None:
             refs.pelvis_xy = None
             refs.com = qp.com()
