@@ -97,6 +97,7 @@ def standing(run: InProcessSystem) -> bool:
     return run.base_height() > 0.8
 
 
+@pytest.mark.long
 def test_a_push_on_a_latched_door_presses_with_its_limit_and_reports_it_was_held_back():
     run = door_within_reach(latched=True)
     try:

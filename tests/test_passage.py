@@ -91,11 +91,13 @@ def test_the_robot_turns_sideways_and_keeps_5_cm_from_the_frame_and_the_open_doo
     assert (doorway.pose().inverse() @ end)[0] < -1.0  # the feet end over a metre past the wall's face
 
 
+@pytest.mark.long
 def test_a_door_open_only_70_degrees_leaves_no_way_through_and_the_planner_says_so():
     with pytest.raises(PassageBlocked, match="Open the door wider"):
         plan_through(70.0)
 
 
+@pytest.mark.long
 def test_with_the_hands_before_the_chest_the_robot_is_too_deep_to_keep_5_cm():
     with pytest.raises(PassageBlocked, match=r"the best, turned [+-]90 deg, comes within [0-4]\.\d cm"):
         plan_through(95.0, posture="arms_tucked")
