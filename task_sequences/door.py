@@ -33,9 +33,14 @@ CLICK_HINT = ("Click on the door in the camera view (on its face, away from the 
               "tasks' and accept.")
 SWING_HINT = ("Is the door fit on the open door (its leaf where the camera and the points show it)? Nudge it "
               "about its hinge if not, then accept.")
-NOT_UNLATCHED = ("the door did not open: it is still latched (the handle short of its unlatch angle, or the "
-                 "grasp slipped off it). Open the hand, run 'press the handle' again with a larger handle_turn, "
-                 "then continue")
+NOT_UNLATCHED = ("the door did not open: it is still latched (the handle short of its unlatch angle). Raise "
+                 "handle_turn (the latch lets go past 45 degrees) and continue: the press is planned again, to "
+                 "handle_turn from the handle's rest, and then the swing. If the grasp slipped off the handle "
+                 "instead, open the hand and run 'press the handle' from its start")
+
+
+PRESS = "plan the press, approved"
+"""The step a resume after a failed unlatch goes back to."""
 
 
 def _fit(name: str, sweep_after) -> list:
@@ -67,7 +72,8 @@ def make_sequence() -> TaskSequence:
             UserPrompt(name="confirm grasp", message="The hand is on the handle. Close the gripper?"),
             Gripper(side=hand, action="close", settle=1.0),
             PlanApproveCommit(planner=PlanTurn(name="plan the press", side=hand, affordance="door",
-                                               axis_frame="handle_axis", angle=Param("handle_turn"), plan="press")),
+                                               axis_frame="handle_axis", angle=Param("handle_turn"),
+                                               from_rest=True, plan="press")),
             # The handle's spring resists: the press is finished against what the hand measured,
             # to within 8 degrees (60 by default: well past the latch's 45 either way).
             FinishTurn(name="finish the press", side=hand, affordance="door", axis_frame="handle_axis",
@@ -75,10 +81,14 @@ def make_sequence() -> TaskSequence:
         ]),
         TaskGroup("open it ajar", [
             # The hand, the handle held down, carried about the hinge's line: the door swings with it.
+            # With at most swing_force along it: a door still latched holds the hand back instead of
+            # the robot being pushed over by its own stiff arm (measured: it fell).
             PlanApproveCommit(planner=PlanTurn(name="plan the swing", side=hand, affordance="door",
-                                               axis_frame="hinge_axis", angle=Param("ajar"), plan="swing")),
+                                               axis_frame="hinge_axis", angle=Param("ajar"),
+                                               force=Param("swing_force"), plan="swing")),
             FinishTurn(name="finish the swing", side=hand, affordance="door", axis_frame="hinge_axis",
-                       angle=Param("ajar"), plan="swing", tolerance=5.0, attempts=1, short=NOT_UNLATCHED),
+                       angle=Param("ajar"), plan="swing", tolerance=5.0, attempts=1, short=NOT_UNLATCHED,
+                       force=Param("swing_force"), retry_from=PRESS),
         ]),
         TaskGroup("let go", [
             # The fitted door swung as the hand measured; the handle let up about its axis where it now is
@@ -129,6 +139,8 @@ def make_sequence() -> TaskSequence:
                doc="how far to press the handle down, to within 8 degrees (the latch lets go past 45)")
     params.add("ajar", 12.0, minimum=5.0, maximum=40.0, step=5.0, decimals=0, unit="deg",
                doc="how far to swing the door open with the handle held down")
+    params.add("swing_force", 40.0, minimum=5.0, maximum=150.0, step=5.0, decimals=0, unit="N",
+               doc="the most the hand pushes with as it swings the door (a latched door holds it back)")
     params.add("handle_up", -45.0, minimum=-68.0, maximum=0.0, step=5.0, decimals=0, unit="deg",
                doc="the handle let up this far before the hand lets go (the rest its spring takes)")
     params.add("push_distance", 0.36, minimum=0.1, maximum=0.6, step=0.02, decimals=2, unit="m",

@@ -40,6 +40,43 @@ def test_the_approving_operator_unlatches_the_door_pushes_it_open_and_walks_thro
     assert result.actions["click"] == 2  # one click on the door for each fit
 
 
+@pytest.mark.long
+def test_a_press_short_of_the_latch_pauses_at_the_swing_and_continuing_presses_again_then_swings(tmp_path):
+    from drake_director.app.operator_script import OperatorRule
+    from drake_director.experiments.door_support import door_opened_deg
+
+    script = load_operator_script(ROOT / "task_sequences" / "operators" / "door_approve.yaml")
+    script.params["handle_turn"] = 35.0  # the operator presses short of the latch's 45 degrees
+    # Told the door is still latched, the operator raises handle_turn and continues.
+    script.pauses.append(OperatorRule(pattern="still latched", params={"handle_turn": 60.0}, resume=True))
+    watch = ManipulationWatch("door", door_goals())
+    run = HeadlessRun(load_scenario("door", trial=1), script, support=watch.support(door_run_support()),
+                      out_dir=tmp_path / "door")
+
+    class Ajar:  # the run stops once the door swings past 8 degrees (the rest is the test above's)
+        def is_set(self) -> bool:
+            return (door_opened_deg(run) or 0.0) > 8.0
+
+    try:
+        result = run.run("door", sim_limit=200.0, stop=Ajar())
+    finally:
+        run.close()
+    failed = [e for e in result.events if e.kind == "task_ended" and e.message.startswith("failed")]
+    assert len(failed) == 1 and "still latched" in failed[0].message, [e.message for e in failed]
+    assert failed[0].path.endswith("finish the swing")
+    assert result.actions["resume"] == 1
+    paused_at = failed[0].time
+    before = [g for t, _, g in result.trace if t <= paused_at]
+    after = [g for t, _, g in result.trace if t > paused_at]
+    # Short of the latch: the handle went down about 35 degrees, the door did not move.
+    assert 25.0 < max(g["handle pressed"] for g in before) < 45.0
+    assert max(g["door opened"] for g in before) < 1.5
+    # Continued: pressed again to 60 from the handle's rest (not 60 more), then the door swung open.
+    assert 50.0 < max(g["handle pressed"] for g in after) < 70.0
+    assert max(g["door opened"] for g in after) > 5.0  # (the run stops at 8, sampled every 0.1 s)
+    assert watch.outcome(run, result.change).standing
+
+
 def test_one_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
     from types import SimpleNamespace
 

@@ -219,6 +219,13 @@ class HeadlessRun:
         # As the camera view gives them: all the clicks, and the last alone for a one-click fit.
         return {"clicks": clicks, "click": clicks[-1], "camera": image}
 
+    @staticmethod
+    def _set_param(queue, key: str, value) -> None:
+        try:
+            queue.context.params.set(key, value)
+        except (PropertyError, KeyError) as error:
+            raise ValueError(f"operator file: parameter '{key}': {error}") from None
+
     def nudge(self, nudge: dict) -> None:
         """Moves an affordance by xyz (m, world) and rpy_deg, as the keyboard does."""
         try:
@@ -257,12 +264,8 @@ class HeadlessRun:
         if support is None:
             support = sequence_run_support(sequence, app.sequence_paths) if isinstance(sequence, str) else RunSupport()
         self._check_script(support, queue.name)
-        params = queue.context.params
         for key, value in self.script.params.items():
-            try:
-                params.set(key, value)
-            except (PropertyError, KeyError) as error:
-                raise ValueError(f"operator file: parameter '{key}': {error}") from None
+            self._set_param(queue, key, value)
         queue.connect(lambda event: self._on_event(queue, support, event))
         writer = None
         if self.out_dir is not None:
@@ -299,6 +302,9 @@ class HeadlessRun:
                     break
                 if rule.nudge:
                     self.nudge(rule.nudge)
+                    self._cost("nudge")
+                for key, value in rule.params.items():
+                    self._set_param(queue, key, value)
                     self._cost("nudge")
                 self._cost("resume")
                 if self.hold_for_operator:

@@ -17,6 +17,7 @@ time is simulated. The file::
     pauses:                         # when the queue stops on a failed task
       - match: "rejected: Is the door fit"
         nudge: {affordance: door, xyz: [0.0, 0.0, 0.005]}
+        params: {handle_turn: 65}   # set sequence parameters (a slider each) before continuing
         resume: true                # continue the queue (retries the failed task)
 """
 
@@ -51,6 +52,8 @@ class OperatorRule(Rule):
     """Click on either side of this object in the camera image first."""
     nudge: dict | None = None
     """Move an affordance: {affordance: NAME, xyz: [dx, dy, dz], rpy_deg: [...]}."""
+    params: dict[str, Any] = field(default_factory=dict)
+    """Set these sequence parameters (each a nudge of a slider in the panel)."""
     resume: bool = False
     """On a pause: continue the queue (it re-runs the failed task)."""
     place: str = ""
@@ -74,7 +77,7 @@ class OperatorScript:
         return match_rule(self.pauses, message)
 
 
-_RULE_KEYS = {"match", "answer", "times", "clicks", "nudge", "resume"}
+_RULE_KEYS = {"match", "answer", "times", "clicks", "nudge", "params", "resume"}
 
 
 def _rules(path, where: str, items) -> list[OperatorRule]:
@@ -105,8 +108,12 @@ def _rules(path, where: str, items) -> list[OperatorRule]:
             xyz = nudge.get("xyz", [0.0, 0.0, 0.0])
             if not (isinstance(xyz, list) and len(xyz) == 3 and all(isinstance(v, (int, float)) for v in xyz)):
                 raise ConfigError(path, f"{at}.nudge.xyz", f"expected three numbers (m), got {xyz!r}")
+        params = item.get("params") or {}
+        if not isinstance(params, dict):
+            raise ConfigError(path, f"{at}.params", f"expected a mapping of sequence parameters to values, got "
+                              f"{params!r}")
         out.append(OperatorRule(pattern=str(item["match"]), answer=item.get("answer", "accept"), times=times,
-                                clicks=str(item.get("clicks", "") or ""), nudge=nudge,
+                                clicks=str(item.get("clicks", "") or ""), nudge=nudge, params=dict(params),
                                 resume=bool(item.get("resume", False))))
     return out
 

@@ -26,18 +26,24 @@ class HandPush:
     """World, unit."""
     force: float
     """N, the most the hand pushes with."""
+    guard: float = 0.0
+    """m; > 0: a guarded move: the arm stays stiff on its plan, and the plan
+    stops once the hand lags this far behind its path along the direction."""
 
     @classmethod
-    def checked(cls, side: str, direction, force: float) -> HandPush:
+    def checked(cls, side: str, direction, force: float, guard: float = 0.0) -> HandPush:
         """Raises ValueError on a direction that is not a finite non-zero
-        vector or a force that is not finite and positive."""
+        vector, a force that is not finite and positive or a guard that is
+        not finite and >= 0."""
         d = np.asarray(direction, dtype=float).reshape(3)
         n = float(np.linalg.norm(d))
         if not (np.all(np.isfinite(d)) and n > 1e-9):
             raise ValueError(f"the push direction {d.tolist()} is not a finite non-zero vector")
         if not (np.isfinite(force) and force > 0.0):
             raise ValueError(f"the push force must be finite and > 0 N, got {force}")
-        return cls(side, d / n, float(force))
+        if not (np.isfinite(guard) and guard >= 0.0):
+            raise ValueError(f"the push guard must be finite and >= 0 m, got {guard}")
+        return cls(side, d / n, float(force), float(guard))
 
 
 @dataclass(frozen=True, eq=False)

@@ -367,9 +367,17 @@ class TrackingPlan(Mode):
         if body is None:
             refs.pelvis_xy = qp.frame_pose(qp.base).translation()[:2].copy()
         driven = plan.joints[~np.isin(plan.joints, model.leg_joints)]
-        if push_arm is not None:
+        guarded = command.push is not None and command.push.guard > 0.0
+        if push_arm is not None and not guarded:  # a compliant push: the arm's joints let the hand give
             driven = driven[~np.isin(driven, push_arm)]
         integral = _stiffen(refs, settings, driven)
+        if isinstance(previous, Standing) and previous.held is not None and len(previous.integral) == len(integral):
+            # The joints the last plan left holding a load (a handle pressed down against its spring) go on
+            # holding it: a fresh integral let the handle spring up 15 degrees as the next plan began (measured).
+            kept = np.intersect1d(previous.held, driven)
+            integral[kept] = previous.integral[kept]
+            if refs.posture_bias is not None and settings.plan_posture_ki > 0.0:
+                refs.posture_bias[kept] = settings.plan_posture_ki * integral[kept]
         # The weights hold for the whole plan (and after it, until the next).
         refs.posture_weight[:] = 1.0
         refs.posture_weight[driven] = settings.plan_posture_weight
@@ -378,13 +386,15 @@ class TrackingPlan(Mode):
         refs.torso_weight = 0.0 if model.back_joints & set(plan.joints.tolist()) else 1.0
         mode = cls(refs, plan, t, driven, integral, body)
         if push_arm is not None:
-            refs.posture_weight[push_arm] = settings.push.arm_posture_weight
-            refs.posture_kp_scale[push_arm] = settings.push.arm_posture_kp_scale
+            if not guarded:
+                refs.posture_weight[push_arm] = settings.push.arm_posture_weight
+                refs.posture_kp_scale[push_arm] = settings.push.arm_posture_kp_scale
             frame = qp.plant.GetFrameByName(model.robot.hands[command.push.side].grasp_frame)
             mode.push_arm, mode.q_base = push_arm, qp.plant.GetPositions(qp.context)[:7].copy()
             q_ref, _ = mode._posture_at(0.0)
             mode.push = refs.push = PushTarget(frame, command.push.direction, command.push.force,
-                                               qp.frame_point_at(q_ref, frame, mode.q_base))
+                                               qp.frame_point_at(q_ref, frame, mode.q_base),
+                                               guard=command.push.guard)
         return mode
 
     def _posture_at(self, elapsed: float) -> tuple[np.ndarray, np.ndarray]:
@@ -432,6 +442,11 @@ class TrackingPlan(Mode):
         """A push ends when its time is up and its hand is within reach of
         the plan's end along the push (the other joints at theirs): held
         back longer than REACH_GRACE, it fails, saying by how much."""
+        if self.push.guard > 0.0 and self.push.lag > self.push.guard:
+            return Report(self.plan.plan_id, plan_status_t.FAILED,
+                          f"{PUSH_HELD_BACK}: the hand is {100 * self.push.lag:.0f} cm behind its path, past the "
+                          f"{100 * self.push.guard:.0f} cm its guarded move allows (stopped there)",
+                          plan_status_t.REASON_SHORT_OF_POSTURE)
         if elapsed < self.plan.duration:
             return None
         others = ~np.isin(self.plan.joints, self.push_arm)

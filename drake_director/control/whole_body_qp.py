@@ -92,6 +92,8 @@ class PushTarget:
     """The force [N] the last solve expected back (set by the QP)."""
     lag: float = 0.0
     """How far [m] the hand was behind p_des along the push at the last solve."""
+    guard: float = 0.0
+    """m; > 0: a guarded move (HandPush.guard): the arm stiff on its plan, the plan stopped past this lag."""
 
 
 @dataclass

@@ -54,7 +54,10 @@ class TaskStore:
     affordance; ``hints``: the operator's hints (clicks) for an affordance's
     next fit, used once; ``turn_starts``: where a hand was about an
     affordance's axis when its turn was planned (unit vector);
-    ``turns_done``: how far an affordance's last finished turn went (rad,
+    ``turn_rests``: where the hand was about an affordance's axis (by
+    affordance and axis frame) when it first turned it since the gripper
+    last closed: the object's rest, which a turn ``from_rest`` is measured
+    from; ``turns_done``: how far an affordance's last finished turn went (rad,
     measured from the hand); ``turn_progress``: how far a turn made in
     several grasps has gone so far (rad), so that a resumed one goes on
     from there."""
@@ -63,6 +66,7 @@ class TaskStore:
     fits: dict[str, "FitResult"] = field(default_factory=dict)
     hints: dict[str, dict[str, Any]] = field(default_factory=dict)
     turn_starts: dict[str, "np.ndarray"] = field(default_factory=dict)
+    turn_rests: dict[tuple[str, str], "np.ndarray"] = field(default_factory=dict)
     turns_done: dict[str, float] = field(default_factory=dict)
     turn_progress: dict[str, float] = field(default_factory=dict)
 

@@ -2,7 +2,8 @@
 
 Only the head task is active. A failure (False, TaskFailed or any
 exception) pauses the queue with a message; continuing re-runs the failed
-task from its start, unless the operator selected another task first.
+task from its start (or the earlier task its failure names, ``retry_from``),
+unless the operator selected another task first.
 Pausing during a task interrupts it (it re-runs from its start too). Step
 runs one task; skip passes over the head; a breakpoint pauses before its
 task. Events go to listeners for the UI, and every run of a task leaves a
@@ -133,6 +134,7 @@ class TaskQueue:
         self._step_only = False
         self._skip_running = False
         self._pause_message: str | None = None  # a pause waiting for the running task to stop
+        self._retry_from: int | None = None  # where a failure asked continuing to start
         self._record: TaskRecord | None = None
 
     # -- observation -----------------------------------------------------------
@@ -361,6 +363,9 @@ class TaskQueue:
             if self.state != "running":  # a listener paused (or reset) the queue
                 return
             if outcome == "failed":
+                if self._retry_from is not None:
+                    self.head = self._retry_from
+                    self._emit("selected", self.head)
                 self._set_state("paused", message)
                 return
             if outcome == "interrupted":  # by pause: the head stays and re-runs
@@ -388,6 +393,7 @@ class TaskQueue:
         self._current = asyncio.current_task().get_loop().create_task(execute(entry.task, self.context))
         self._emit("task_started", index)
         outcome, message = "succeeded", ""
+        self._retry_from = None
         try:
             await self._current
         except asyncio.CancelledError:
@@ -399,6 +405,11 @@ class TaskQueue:
                 raise
         except TaskFailed as error:
             outcome, message = "failed", str(error) or f"{entry.path} failed"
+            if error.retry_from:
+                try:
+                    self._retry_from = self.index_of(error.retry_from)
+                except QueueError as bad:
+                    message += f" (and it names no task to go back to: {bad})"
         except Exception as error:  # a bug in a task pauses the queue; it never kills it
             lines = traceback.format_exception(error)
             outcome = "failed"

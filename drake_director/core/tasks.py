@@ -29,7 +29,14 @@ if TYPE_CHECKING:
 
 
 class TaskFailed(Exception):
-    """A task's failure; its message is shown to the operator in red."""
+    """A task's failure; its message is shown to the operator in red.
+    ``retry_from``: the task (its name or path) that continuing runs from,
+    when the cure is to do an earlier step again (the door's press, when the
+    swing found it still latched); empty, the failed task itself."""
+
+    def __init__(self, message: str = "", *, retry_from: str = ""):
+        super().__init__(message)
+        self.retry_from = retry_from
 
 
 @dataclass(frozen=True)

@@ -141,11 +141,13 @@ class PlannerClient:
         msg.turn_axis = [float(x) for x in axis]
         msg.turn_angle = float(angle)
 
-    def turn(self, state: robot_state_t, side: str, center, axis, angle: float) -> Future:
+    def turn(self, state: robot_state_t, side: str, center, axis, angle: float, force: float = 0.0) -> Future:
         """Hand ``side`` carried from where it is about the axis through
-        ``center`` along ``axis`` by ``angle`` (rad, right-hand rule)."""
+        ``center`` along ``axis`` by ``angle`` (rad, right-hand rule);
+        ``force`` > 0: pushing with at most that [N] along the turn's chord."""
         msg = self.request_from_state(state, "turn")
         msg.side = side
+        msg.push_force = float(force)
         self._set_turn(msg, center, axis, angle)
         return self.request(msg)
 

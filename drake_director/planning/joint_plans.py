@@ -32,6 +32,9 @@ MIN_PUSH = 0.1
 """m: a push the arm cannot carry this far (or all the way, if shorter) is out of reach."""
 HELD_STILL = 1e-3
 """A joint a plan moves less than this [rad] is one it leaves where it is."""
+TURN_GUARD = 0.02
+"""m: a turn with a force limit stops once the hand lags this far behind
+its path (a door swung freely lags under 5 mm)."""
 
 
 @dataclass
@@ -81,6 +84,7 @@ class JointPlan:
             msg.push_side = self.push.side
             msg.push_direction = [float(x) for x in self.push.direction]
             msg.push_force = float(self.push.force)
+            msg.push_guard = float(self.push.guard)
         return msg
 
 
@@ -261,17 +265,31 @@ class JointPlanner:
         return path
 
     def turn(self, q_now: np.ndarray, side: str, center, axis, angle: float, *, speed_fraction: float = 0.1,
-             min_segment: float = 0.8) -> JointPlan:
+             min_segment: float = 0.8, force: float = 0.0) -> JointPlan:
         """The hand's grasp frame carried from where it is about the axis
         through ``center`` along ``axis`` by ``angle`` (rad, right-hand rule),
-        the arm alone moving, every knot continuous with the one before."""
+        the arm alone moving, every knot continuous with the one before.
+        ``force`` > 0: a guarded turn (HandPush.guard, TURN_GUARD): the
+        arm as stiff as any plan's (it holds a handle down), the controller
+        balancing against up to ``force`` [N] along the turn's chord, and the
+        plan stopping once the hand is held back (a door swung open by its
+        handle, still latched: measured, the stiff arm pushed the robot over)."""
         if not np.isfinite(angle) or abs(angle) < 1e-6:
             raise PlanningFailed(f"a turn needs a non-zero finite angle, not {angle}")
+        if not (np.isfinite(force) and force >= 0.0):
+            raise PlanningFailed(f"a turn's force limit must be >= 0 N (0: none), not {force}")
         X0 = self.ik.frame_pose(q_now, self.ik.robot.hands[side].grasp_frame)
         poses = [X0, *arc_poses(X0, center, axis, angle, turn_knots(X0, center, axis, angle))]
         path = self._turn_path(np.array(q_now, dtype=float), side, poses, 1,
                                f"the {side} hand cannot turn {np.degrees(angle):.0f} degrees from here")
-        return self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
+        plan = self._plan(np.array(q_now, dtype=float), path.q[1:], path.reports[1:], speed_fraction, min_segment)
+        if force > 0.0:
+            chord = poses[-1].translation() - X0.translation()
+            try:
+                plan.push = HandPush.checked(side, chord, force, guard=TURN_GUARD)
+            except ValueError as e:
+                raise PlanningFailed(f"a turn with a force limit must move the hand: {e}") from None
+        return plan
 
     def push(self, q_now: np.ndarray, side: str, direction, distance: float, force: float, *,
              speed: float = 0.15, spacing: float = 0.03, angle_tolerance: float = 0.25) -> JointPlan:

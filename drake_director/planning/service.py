@@ -214,7 +214,7 @@ class PlannerService:
         if msg.kind == "turn" or msg.turn_angle != 0.0:
             center, axis = self._turn_axis(msg)
             if msg.kind == "turn":
-                return self.planner.turn(q, msg.side, center, axis, msg.turn_angle)
+                return self.planner.turn(q, msg.side, center, axis, msg.turn_angle, force=msg.push_force)
         goal = np.concatenate([msg.goal_position, msg.goal_quaternion])
         if not np.all(np.isfinite(goal)) or np.linalg.norm(msg.goal_quaternion) < 1e-9:
             raise BadRequest("the goal pose is not finite or its quaternion is zero")

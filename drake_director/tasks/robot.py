@@ -25,6 +25,7 @@ class Gripper(Task):
             ctx.app.robot_link.gripper(self.value(ctx, "side"), self.value(ctx, "action") == "close")
         except ValueError as error:
             raise TaskFailed(str(error)) from None
+        ctx.store.turn_rests.clear()  # a new hold (or none): what the hand turns next rests where it is
         await ctx.sleep(float(self.value(ctx, "settle")))
 
 

@@ -25,7 +25,13 @@ from drake_director.tasks.robot import Gripper
 class PlanTurn(Task):
     """Plans the grasping hand's turn about an affordance's axis (a wheel's, a crank's):
     ``angle`` in degrees, positive counter-clockwise as the robot sees it
-    (the right-hand rule about the axis, which points at the robot)."""
+    (the right-hand rule about the axis, which points at the robot).
+    With ``from_rest`` the angle is measured from the object's rest, where
+    the hand was when it first turned it since the gripper closed on it
+    (TaskStore.turn_rests): the turn goes to ``angle`` past the rest however
+    far the hand has gone already, so planning it again after a press that
+    fell short presses the rest of the way (and FinishTurn measures from the
+    rest too)."""
 
     plans_motion = True
 
@@ -34,6 +40,9 @@ class PlanTurn(Task):
     axis_frame: str = ""
     """The affordance's frame whose z is the axis (empty: its body's)."""
     angle: float = number(90.0, minimum=-360.0, maximum=360.0, unit="deg")
+    from_rest: bool = False
+    force: float = number(0.0, minimum=0.0, maximum=150.0, unit="N",
+                          doc="non-zero: the hand pushes with at most this along the turn (the arm gives beyond it)")
     plan: str = "turn"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -44,19 +53,41 @@ class PlanTurn(Task):
         state = robot_state(ctx)
         affordance, side, angle = self.value(ctx, "affordance"), self.value(ctx, "side"), float(self.value(ctx, "angle"))
         center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
-        ctx.store.turn_starts[affordance] = _hand_about(ctx, state, side, center, axis)
-        future = ctx.app.planner.turn(state, side, center, axis, math.radians(angle))
-        await planned(ctx, self.value(ctx, "plan"), future, state,
-                       f"turn {affordance} {angle:+.0f} deg with the {side} hand", float(self.value(ctx, "timeout")))
+        hand = _hand_about(ctx, state, side, center, axis)
+        turn, what = math.radians(angle), f"turn {affordance} {angle:+.0f} deg with the {side} hand"
+        if self.value(ctx, "from_rest"):
+            start = ctx.store.turn_rests.setdefault((affordance, self.value(ctx, "axis_frame")), hand)
+            turn -= _angle_between(start, hand, axis)
+            what = (f"turn {affordance} to {angle:+.0f} deg from its rest ({math.degrees(turn):+.0f} more) "
+                    f"with the {side} hand")
+        else:
+            start = hand
+        ctx.store.turn_starts[affordance] = start
+        force = float(self.value(ctx, "force"))
+        if force > 0.0:
+            what += f", at most {force:.0f} N"
+        future = ctx.app.planner.turn(state, side, center, axis, turn, force)
+        await planned(ctx, self.value(ctx, "plan"), future, state, what, float(self.value(ctx, "timeout")))
+
+
+def _about(p: np.ndarray, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """A point's unit direction from the axis, in the plane normal to it."""
+    p = p - center
+    p = p - (p @ axis) * axis
+    return p / max(float(np.linalg.norm(p)), 1e-9)
+
+
+def _angle_between(start: np.ndarray, now: np.ndarray, axis: np.ndarray) -> float:
+    """rad from ``start`` to ``now`` about ``axis`` (right-handed, within a half turn)."""
+    return math.atan2(float(np.cross(start, now) @ axis), float(start @ now))
 
 
 def _hand_about(ctx: TaskContext, state, side: str, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Where the grasp frame is about the axis: its unit direction from the
     axis, in the plane normal to it."""
     ik = ctx.app.kinematics
-    p = ik.frame_pose(ik.q_from_state(state), ctx.app.robot.hands[side].grasp_frame).translation() - center
-    p = p - (p @ axis) * axis
-    return p / max(float(np.linalg.norm(p)), 1e-9)
+    return _about(ik.frame_pose(ik.q_from_state(state), ctx.app.robot.hands[side].grasp_frame).translation(),
+                  center, axis)
 
 
 async def _turn_ended(ctx: TaskContext, plan: Plan, timeout: float) -> None:
@@ -89,6 +120,9 @@ class FinishTurn(Task):
     attempts: int = 3
     short: str = ""
     """What the operator is told when it stays short (empty: a grasp's check); what it turned is added."""
+    retry_from: str = ""
+    """The task continuing runs from when it stays short (empty: this one): TaskFailed.retry_from."""
+    force: float = number(0.0, minimum=0.0, maximum=150.0, unit="N", doc="the turn's force limit (PlanTurn's)")
     settle: float = number(0.5, minimum=0.0, unit="s", doc="wait before measuring")
     timeout: float = number(60.0, minimum=0.1, unit="s")
     autonomous: bool = True
@@ -111,7 +145,7 @@ class FinishTurn(Task):
             await ctx.sleep(float(self.value(ctx, "settle")))
             state = robot_state(ctx)
             now = _hand_about(ctx, state, side, center, axis)
-            done = math.atan2(float(np.cross(start, now) @ axis), float(start @ now))
+            done = _angle_between(start, now, axis)
             if abs(wanted) > math.pi:  # past half a turn the direction alone is ambiguous
                 done += 2 * math.pi * round((wanted - done) / (2 * math.pi))
             remainder = wanted - done
@@ -123,7 +157,7 @@ class FinishTurn(Task):
                 break
             ctx.log(f"turned {math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}: "
                     f"turning {math.degrees(remainder):+.1f} deg more")
-            future = ctx.app.planner.turn(state, side, center, axis, remainder)
+            future = ctx.app.planner.turn(state, side, center, axis, remainder, float(self.value(ctx, "force")))
             plan = await planned(ctx, "turn_rest", future, state, f"the rest of the {affordance} turn "
                                   f"({math.degrees(remainder):+.1f} deg)", float(self.value(ctx, "timeout")))
             with as_task_failure():
@@ -131,10 +165,11 @@ class FinishTurn(Task):
                 ctx.app.plans.commit(plan, by=f"task {self.name}")
             await _turn_ended(ctx, plan, timeout)
         turned = f"{math.degrees(done):+.1f} deg of {math.degrees(wanted):+.0f}"
+        retry = self.value(ctx, "retry_from")
         if self.value(ctx, "short"):
-            raise TaskFailed(f"{self.value(ctx, 'short')} (turned {turned})")
+            raise TaskFailed(f"{self.value(ctx, 'short')} (turned {turned})", retry_from=retry)
         raise TaskFailed(f"the {affordance} turned {turned} after {self.value(ctx, 'attempts')} corrections; check "
-                         "the grasp, then turn the rest with teleop or run the turn again")
+                         "the grasp, then turn the rest with teleop or run the turn again", retry_from=retry)
 
 
 @dataclass(kw_only=True)

@@ -20,11 +20,11 @@ class joint_trajectory_t(object):
     the robot's current posture is refused with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions", "push_side", "push_direction", "push_force"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions", "push_side", "push_direction", "push_force", "push_guard"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double", "string", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double", "string", "double", "double", "double"]
 
-    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"], None, [3], None]
+    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"], None, [3], None, None]
 
     def __init__(self):
         self.utime = 0
@@ -58,10 +58,21 @@ class joint_trajectory_t(object):
         self.positions = []
         """ LCM Type: double[num_knots][num_joints] """
         self.push_side = ""
-        """ LCM Type: string """
+        """
+        A push (push_side non-empty): that hand pushes along push_direction
+        (world) with at most push_force [N], its arm held compliant along it.
+        push_guard > 0 makes it a guarded move instead: the arm stays as stiff
+        as a plan's, and the plan stops, held back, once the hand lags
+        push_guard [m] behind its path along the direction (a door swung by its
+        handle that is still latched).
+        LCM Type: string
+        """
+
         self.push_direction = [ 0.0 for dim0 in range(3) ]
         """ LCM Type: double[3] """
         self.push_force = 0.0
+        """ LCM Type: double """
+        self.push_guard = 0.0
         """ LCM Type: double """
 
     def encode(self):
@@ -86,7 +97,7 @@ class joint_trajectory_t(object):
         buf.write(__push_side_encoded)
         buf.write(b"\0")
         buf.write(struct.pack('>3d', *self.push_direction[:3]))
-        buf.write(struct.pack(">d", self.push_force))
+        buf.write(struct.pack(">dd", self.push_force, self.push_guard))
 
     @staticmethod
     def decode(data: bytes):
@@ -114,13 +125,13 @@ class joint_trajectory_t(object):
         __push_side_len = struct.unpack('>I', buf.read(4))[0]
         self.push_side = buf.read(__push_side_len)[:-1].decode('utf-8', 'replace')
         self.push_direction = struct.unpack('>3d', buf.read(24))
-        self.push_force = struct.unpack(">d", buf.read(8))[0]
+        self.push_force, self.push_guard = struct.unpack(">dd", buf.read(16))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if joint_trajectory_t in parents: return 0
-        tmphash = (0x4eebb8298545519a) & 0xffffffffffffffff
+        tmphash = (0x397fc39ef54369d6) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

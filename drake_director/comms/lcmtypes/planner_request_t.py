@@ -22,7 +22,9 @@ class planner_request_t(object):
     per surface (its edge frame: x y z qw qx qy qz, then its height), in order.
     kind "turn": carry hand `side`'s grasp frame, from where it is now, about
     the axis through turn_center along turn_axis (world) by turn_angle (rad,
-    right-hand rule): a wheel or crank turn, solved knot by knot.
+    right-hand rule): a wheel or crank turn, solved knot by knot; with
+    push_force > 0 the plan pushes with at most that along the turn's chord
+    (a door swung by its handle: the arm gives where the latch holds).
     kind "push": carry hand `side`'s grasp frame from where it is along
     push_direction by push_distance, pushing with at most push_force.
     kind "ik": the teleop panel's whole-body goal, every body part in its mode
