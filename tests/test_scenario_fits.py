@@ -12,6 +12,7 @@ from drake_director.comms.lcmtypes import image_t, point_cloud_t
 from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.fit_door import fit_door
 from drake_director.perception.fit_drill import fit_drill
+from drake_director.perception.fit_lever import fit_lever
 from drake_director.perception.fit_platform import fit_platform
 from drake_director.perception.fit_surfaces import fit_support_surfaces
 from drake_director.planning.ik import IkSolver
@@ -54,6 +55,29 @@ def test_the_door_and_its_handle():
     assert np.linalg.norm(fit.handle - truth.frame_pose("handle").translation()) < 0.02
     assert fit.X_WD.rotation().col(0) @ truth.pose().rotation().col(0) > np.cos(np.radians(2))
     assert fit.width == pytest.approx(DOOR["width"], abs=0.03)
+
+
+def test_the_lever_from_a_click_near_its_pivot_and_not_from_its_middle():
+    from drake_director.core.fitting import FitError
+    from drake_director.experiments.surprise_scenarios import lever_truth
+
+    seen = Seen("surprise_lever")
+    truth = lever_truth(seen.plant, seen.context)
+    model = make_affordance("lever", "lever", truth.X_WP)
+    front = model.dim("arm_standoff") + model.dim("arm_width") / 2
+    fit = fit_lever(seen.points, seen.camera, seen.click(truth.X_WP @ np.array([front, 0.06, 0.0])))
+    assert np.linalg.norm(fit.X_WL.translation() - truth.X_WP.translation()) < 0.01
+    assert fit.X_WL.rotation().col(0) @ truth.X_WP.rotation().col(0) > np.cos(np.radians(2))
+    assert fit.points == model.dim("points") and abs(fit.pulled_deg) < 2.0
+    assert fit.arm_length == pytest.approx(model.dim("arm_length"), abs=0.015)
+    assert fit.pivot_height == pytest.approx(truth.X_WP.translation()[2], abs=0.01)  # above the floor at 0
+    # The grasp the sequence reaches for, where the fit puts it, is on the true arm.
+    fitted = make_affordance("lever", "lever", fit.X_WL, arm_length=fit.arm_length, arm_standoff=fit.arm_standoff)
+    grasp = fitted.frame_pose("grasp").translation()
+    assert np.linalg.norm(grasp - model.frame_pose("grasp").translation()) < 0.015
+    # A click at the arm's middle cannot say which end is the pivot: the fit asks for another.
+    with pytest.raises(FitError, match="near the end it turns about"):
+        fit_lever(seen.points, seen.camera, seen.click(truth.X_WP @ np.array([front, 0.15, 0.0])))
 
 
 def test_the_drill_on_the_table():

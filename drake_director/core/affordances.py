@@ -437,7 +437,7 @@ class LeverAffordance(Affordance):
         ("arm_length", 0.3, _LENGTH), ("arm_standoff", 0.06, _LENGTH), ("arm_width", 0.025, _LENGTH),
         ("points", "right", dict(choices=("left", "right"))),
         ("panel_size", (0.04, 0.6, 0.5), dict(kind="vector", **_LENGTH)),
-        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.6, _LENGTH),
+        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.7, _LENGTH),
         ("stance_offset", 0.2, _OFFSET), ("pivot_height", 1.1, _OFFSET),
     )
 

@@ -2,7 +2,7 @@
 and scored from the sim's ground truth: the task experiment's trial
 (tools/task_experiment.py). The locomotion courses (terrain, stairs,
 egress) are scored by course_support.CourseWatch; the manipulation tasks
-(the valve, the door) by manipulation_truth.ManipulationWatch.
+(the valve, the door, the surprise lever) by manipulation_truth.ManipulationWatch.
 """
 
 from __future__ import annotations
@@ -18,9 +18,10 @@ from drake_director.config.scenario import load_scenario
 from drake_director.experiments.course_support import CourseWatch
 from drake_director.experiments.courses import COURSES, CourseName
 
-SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0, "door": 400.0}
+SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0, "door": 400.0,
+             "surprise_lever": 200.0}
 """Robot seconds a trial may take before it counts as not done."""
-MANIPULATION_TASKS = ("valve", "door")
+MANIPULATION_TASKS = ("valve", "door", "surprise_lever")
 TASKS = (*COURSES, *MANIPULATION_TASKS)
 VALVE_TOLERANCE_DEG = 5.0
 """A valve trial succeeds with the wheel turned within this of the operator's turn_angle (the issue: 360 ± 5)."""
@@ -93,13 +94,21 @@ def _door_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun
     return _watched_run("door", seed, script, out_dir, door_run_support(), watch), watch
 
 
+def _lever_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun, "ManipulationWatch"]:
+    from drake_director.experiments.lever_support import lever_goals, lever_run_support
+    from drake_director.experiments.manipulation_truth import ManipulationWatch
+
+    watch = ManipulationWatch("surprise_lever", lever_goals())
+    return _watched_run("surprise_lever", seed, script, out_dir, lever_run_support(), watch), watch
+
+
 def _watched_run(task: str, seed: int, script: OperatorScript, out_dir, support, watch) -> HeadlessRun:
     """Trial ``seed`` of the task's scenario, its support's gauges and clicks with the watch's gauges."""
     return HeadlessRun(load_scenario(task, trial=seed), script, support=watch.support(support), out_dir=out_dir,
                        log=out_dir is not None, hold_for_operator=False)
 
 
-_TRIALS = {"valve": _valve_trial, "door": _door_trial}
+_TRIALS = {"valve": _valve_trial, "door": _door_trial, "surprise_lever": _lever_trial}
 
 
 def run_task_trial(task: str, seed: int, *, script: OperatorScript | None = None,

@@ -10,6 +10,7 @@ with the fit's own message when it refuses. Hints:
 - ``valve``: ``clicks`` [[u, v], [u, v]] bracketing the valve on the camera image;
 - ``valve_auto``: nothing (it finds the valve in the camera's view itself);
 - ``door``, ``drill``: ``click`` [u, v] on it;
+- ``lever``: ``click`` [u, v] on the lever near its pivot;
 - ``doorway``: ``door`` (the door's affordance, fitted shut; default "door");
 - ``door_swing``: ``door`` and ``doorway`` (their affordances; defaults by those names);
 - ``platform``: nothing (the robot's stance is read from its state), or
@@ -162,6 +163,17 @@ def door_swing(app, hints: dict[str, Any]) -> FitResult:
                      "the leaf)", {"fit": fit})
 
 
+def lever(app, hints: dict[str, Any]) -> FitResult:
+    from drake_director.perception.fit_lever import MIN_ARM_POINTS, fit_lever
+
+    fit = app.compute(fit_lever, _cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"))
+    affordance = make_affordance("lever", "lever", fit.X_WL, arm_length=fit.arm_length,
+                                 arm_standoff=fit.arm_standoff, points=fit.points, pivot_height=fit.pivot_height)
+    return FitResult(affordance, float(fit.arm_points), float(MIN_ARM_POINTS),
+                     f"{fit.arm_length:.2f} m arm pointing {fit.points}, {fit.pulled_deg:.0f} deg down, pivot "
+                     f"{fit.pivot_height:.2f} m up", {"fit": fit})
+
+
 def drill(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_drill import MIN_ON_MODEL, fit_drill
 
@@ -194,11 +206,11 @@ def objects(app, hints: dict[str, Any]) -> FitResult:
     return FitResult(made[0], float(len(hulls)), 1.0, f"{len(hulls)} object(s)", {"hulls": hulls}, others=made[1:])
 
 
-CLICKED = ("valve", "door", "drill")
+CLICKED = ("valve", "door", "lever", "drill")
 """The fits that take the operator's clicks on the camera image as hints."""
 
 FIT_MODULES = tuple(f"drake_director.perception.{m}" for m in
-                    ("fit_valve", "fit_platform", "fit_door", "fit_doorway", "fit_drill", "fit_surfaces",
+                    ("fit_valve", "fit_platform", "fit_door", "fit_doorway", "fit_lever", "fit_drill", "fit_surfaces",
                      "fit_objects"))
 """The modules holding the fits' geometry: what a compute worker preloads."""
 
@@ -219,8 +231,8 @@ def _refusals_as_results(fitter):
     return run
 
 
-FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, doorway, door_swing, drill,
-                                                          support_surfaces, objects)}
+FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, doorway, door_swing, lever,
+                                                          drill, support_surfaces, objects)}
 
 
 __all__ = ["CLICKED", "FITTERS", "FIT_MODULES"]

@@ -1,0 +1,55 @@
+"""The surprise lever sequence end to end, headless (sim, planner and core
+in lock step, a scripted operator clicking on the lever near its pivot once
+per fit and approving the rest): fit, walk, refit, reach for the pull,
+grasp, pull it down past 45 degrees against its spring, let it up, let go,
+stand. The lever's angle and the robot's contacts are read from the
+simulation."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import pytest
+
+from conftest import ROOT
+from drake_director.app.headless_run import HeadlessRun
+from drake_director.app.operator_script import load_operator_script
+from drake_director.config.scenario import load_scenario
+from drake_director.core.task_sequence import load_sequence
+from drake_director.core.tasks import Param
+from drake_director.experiments.lever_support import LEVER_NOW, LEVER_PULLED_DEG, lever_goals, lever_run_support
+from drake_director.experiments.manipulation_truth import ManipulationWatch
+
+
+@pytest.mark.slow
+def test_the_approving_operator_pulls_the_lever_down_past_45_degrees_and_lets_it_up(tmp_path):
+    script = load_operator_script(ROOT / "task_sequences" / "operators" / "surprise_lever_approve.yaml")
+    watch = ManipulationWatch("surprise_lever", lever_goals())
+    run = HeadlessRun(load_scenario("surprise_lever", trial=1), script, support=watch.support(lever_run_support()),
+                      out_dir=tmp_path / "lever")
+    try:
+        result = run.run("surprise_lever", sim_limit=200.0)
+        outcome = watch.outcome(run, result.change)
+    finally:
+        run.close()
+    assert result.state == "finished", result.message
+    pulled = [g["lever pulled"] for _, _, g in result.trace]
+    assert max(pulled) > LEVER_PULLED_DEG  # down past 45 degrees against the spring
+    assert result.change(LEVER_NOW) < 2.0  # and back up on its spring at the end
+    # Pulled, standing, nothing but the hands and feet touching the wall or the lever.
+    assert outcome.success, outcome.reasons
+    assert result.actions["click"] == 2  # one click on the lever for each fit
+
+
+def test_the_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
+    sequence = load_sequence("surprise_lever")
+    leaves = [task for _, task in sequence.tasks.leaves()]
+    leaves += [task.planner for task in leaves if getattr(task, "planner", None) is not None]  # approved plans
+    handed = [task for task in leaves if hasattr(task, "side")]
+    assert len(handed) >= 8 and all(task.side == Param("hand") for task in handed)
+    ctx = SimpleNamespace(params=sequence.params)
+    for hand in ("left", "right"):
+        sequence.params.set("hand", hand)  # the one toggle
+        assert {task.value(ctx, "side") for task in handed} == {hand}
+        walk = next(task for task in leaves if type(task).__name__ == "PlanFootsteps")
+        assert walk.value(ctx, "frame") == f"stance_{hand}"
