@@ -180,6 +180,8 @@ class HeadlessRun:
         self.actions = {k: 0 for k in OPERATOR_COSTS}
         self._due: list[tuple[float, int, str]] = []
         self.events: list[QueueEvent] = []
+        self.operator_error = ""
+        """Why the operator model could not answer a prompt (the run then ends)."""
 
     # --- the operator ------------------------------------------------------------
     def _cost(self, kind: str, count: int = 1) -> float:
@@ -194,6 +196,14 @@ class HeadlessRun:
         answer = answer_for(prompt, self.script.prompts, self.script.default)
         if answer is None:
             return  # nobody answers: the prompt stays open
+        try:
+            self._act(queue, support, prompt, answer)
+        except (ValueError, RuntimeError, KeyError) as error:
+            # The operator model cannot do what its rule says (the object out of the camera's view): the
+            # run ends saying so, rather than waiting on a prompt nobody will answer.
+            self.operator_error = f"the operator model could not answer '{prompt.message.splitlines()[0]}': {error}"
+
+    def _act(self, queue, support: RunSupport, prompt, answer) -> None:
         rule: OperatorRule | None = answer.rule
         delay = 0.0
         if rule is not None and rule.place:
@@ -294,7 +304,7 @@ class HeadlessRun:
                 task = queue.entries[queue.head].path if queue.head < len(queue.entries) else ""
                 trace.append((system.time - t0, task, {n: g.read(self) - start for n, (g, start) in gauges.items()}))
             self._answer_due(queue)
-            if queue.state == "finished":
+            if queue.state == "finished" or self.operator_error:
                 break
             if queue.state == "paused" and not self._due:
                 rule = match_rule(self.script.pauses, queue.message)
@@ -320,6 +330,11 @@ class HeadlessRun:
             if queue.running:  # the running task's record ends here, "interrupted"
                 queue.pause(note)
                 system.settle()
+        elif self.operator_error:
+            note = self.operator_error
+            if queue.running:  # the waiting task's record ends here, "interrupted"
+                queue.pause(note)
+                system.settle()
         elif queue.state == "running":
             note = f"out of time ({end - t0:.1f} s robot, {time.monotonic() - wall0:.0f} s wall)"
         else:
@@ -342,7 +357,7 @@ class HeadlessRun:
                 problems.append(self.log.problem)
             self.log = None
         modelled = sum(OPERATOR_COSTS[k] * n for k, n in self.actions.items())
-        return RunResult(queue.state, queue.message, end - t0, time.monotonic() - wall0, dict(self.actions),
+        return RunResult(queue.state, self.operator_error or queue.message, end - t0, time.monotonic() - wall0, dict(self.actions),
                          modelled, record, log, measured, list(self.events), trace, interrupted, problems)
 
     def _answer_due(self, queue) -> None:
