@@ -80,6 +80,31 @@ def test_the_lever_from_a_click_near_its_pivot_and_not_from_its_middle():
         fit_lever(seen.points, seen.camera, seen.click(truth.X_WP @ np.array([front, 0.15, 0.0])))
 
 
+def test_the_plug_in_its_socket_and_the_empty_socket_each_from_one_click():
+    from drake_director.perception.fit_plug import fit_socket
+
+    seen = Seen("surprise_plug")
+    plug, socket = make_affordance("plug", "plug"), make_affordance("socket", "socket")
+    sizes = dict(socket_length=socket.dim("depth") + socket.dim("wall"), socket_depth=socket.dim("depth"),
+                 socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_length=plug.dim("grip_size")[0],
+                 grip_height=plug.dim("grip_size")[2], prong_length=plug.dim("prong_length"))
+    X_plug, X_empty = seen.pose("plug", "plug"), seen.pose("socket", "socket_b")
+    # A click on the grip's back: the plug, seated, within 5 mm and 3 degrees (it tilts 2 in its bore's
+    # clearance, the fit takes the socket's axis).
+    on_plug = fit_socket(seen.points, seen.camera, seen.click(X_plug @ plug.frame_pose("tail").translation()),
+                         **sizes)
+    assert on_plug.X_WP is not None
+    assert np.linalg.norm(on_plug.X_WP.translation() - X_plug.translation()) < 0.005
+    assert on_plug.X_WP.rotation().col(0) @ X_plug.rotation().col(0) > np.cos(np.radians(3))
+    # A click on the empty socket's rim: its mouth within 5 mm (its chamfer takes 6), and no plug in it.
+    rim = X_empty @ np.array([0.0, 0.0, socket.dim("bore") / 2 + socket.dim("wall") / 2])
+    empty = fit_socket(seen.points, seen.camera, seen.click(rim), **sizes)
+    assert empty.X_WP is None
+    assert np.linalg.norm(empty.X_WS.translation() - X_empty.translation()) < 0.005
+    assert empty.X_WS.rotation().col(0) @ X_empty.rotation().col(0) > np.cos(np.radians(2))
+    assert empty.mouth_height == pytest.approx(X_empty.translation()[2], abs=0.01)
+
+
 def test_the_drill_on_the_table():
     seen = Seen("drill")
     truth = make_affordance("drill", "drill", seen.pose("drill", "drill"))

@@ -481,14 +481,16 @@ class SocketAffordance(Affordance):
 
     Frames: ``mouth`` (the origin); ``seated``, where a fully inserted plug's
     frame is (its tip at the bore's bottom, its x into the socket);
-    ``stance_left``/``stance_right``, where the robot stands to work it."""
+    ``pre_insert``, the plug's frame ``insert_standoff`` out of the mouth on
+    the bore's axis, where an insertion starts; ``stance_left``/
+    ``stance_right``, where the robot stands to work it."""
 
     type_name = "socket"
     default_color = (0.2, 0.2, 0.22)
     dimensions = (
         ("bore", 0.030, _LENGTH), ("depth", 0.05, _LENGTH), ("wall", 0.012, _LENGTH),
-        ("chamfer", 0.006, _LENGTH), ("stance_distance", 0.6, _LENGTH), ("stance_offset", 0.2, _OFFSET),
-        ("mouth_height", 1.1, _OFFSET),
+        ("chamfer", 0.006, _LENGTH), ("insert_standoff", 0.03, _LENGTH), ("stance_distance", 0.74, _LENGTH),
+        ("stance_offset", 0.2, _OFFSET), ("mouth_height", 1.1, _OFFSET),
     )
 
     def geometries(self) -> list[tuple[RigidTransform, Shape]]:
@@ -521,7 +523,8 @@ class SocketAffordance(Affordance):
     def derived_frames(self) -> dict[str, RigidTransform]:
         R_BS = RotationMatrix.MakeZRotation(math.pi)
         frames = {"mouth": RigidTransform(),
-                  "seated": RigidTransform(R_BS, [-self.dim("depth"), 0.0, 0.0])}
+                  "seated": RigidTransform(R_BS, [-self.dim("depth"), 0.0, 0.0]),
+                  "pre_insert": RigidTransform(R_BS, [self.dim("insert_standoff"), 0.0, 0.0])}
         for side, sign in (("left", -1.0), ("right", 1.0)):
             # seen by the robot facing the socket, its left is the body's -y
             frames[f"stance_{side}"] = RigidTransform(
@@ -535,14 +538,16 @@ class PlugAffordance(Affordance):
 
     Frames: ``grasp``/``pregrasp`` on the grip, approaching along x, the
     fingers closing across it from above and below; ``tail`` where the cable
-    leaves the grip's back."""
+    leaves the grip's back; ``stance_left``/``stance_right`` where the robot
+    stands on the floor (``height`` below the plug) to grasp it with that hand."""
 
     type_name = "plug"
     default_color = (0.95, 0.6, 0.1)
     dimensions = (
         ("prong", 0.028, _LENGTH), ("prong_length", 0.054, _LENGTH),
         ("grip_size", (0.07, 0.045, 0.04), dict(kind="vector", **_LENGTH)),
-        ("pregrasp_distance", 0.12, _LENGTH),
+        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.74, _LENGTH),
+        ("stance_offset", 0.2, _OFFSET), ("height", 1.1, _OFFSET),
     )
 
     def geometries(self) -> list[tuple[RigidTransform, Shape]]:
@@ -558,9 +563,15 @@ class PlugAffordance(Affordance):
         pl, (gx, _, _) = self.dim("prong_length"), self.dim("grip_size")
         R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
         grasp = np.array([-pl - gx / 2, 0.0, 0.0])
-        return {"grasp": RigidTransform(R, grasp),
-                "pregrasp": RigidTransform(R, grasp - [self.dim("pregrasp_distance"), 0.0, 0.0]),
-                "tail": RigidTransform([-pl - gx, 0.0, 0.0])}
+        frames = {"grasp": RigidTransform(R, grasp),
+                  "pregrasp": RigidTransform(R, grasp - [self.dim("pregrasp_distance"), 0.0, 0.0]),
+                  "tail": RigidTransform([-pl - gx, 0.0, 0.0])}
+        # Stance axes in the body: x toward the wall (the plug's x), z up; that hand's shoulder before the grip.
+        for side, sign in (("left", -1.0), ("right", 1.0)):
+            # the body's y is the robot's left (x into the wall, z up)
+            frames[f"stance_{side}"] = RigidTransform(
+                [-self.dim("stance_distance"), sign * self.dim("stance_offset"), -self.dim("height")])
+        return frames
 
 
 class DrillAffordance(Affordance):

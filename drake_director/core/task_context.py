@@ -19,6 +19,7 @@ from drake_director.core.tasks import Task, TaskFailed, execute
 
 if TYPE_CHECKING:
     import numpy as np
+    from pydrake.math import RigidTransform
 
     from drake_director.core.fitting import FitResult
     from drake_director.core.plan_lifecycle import Plan
@@ -60,7 +61,8 @@ class TaskStore:
     from; ``turns_done``: how far an affordance's last finished turn went (rad,
     measured from the hand); ``turn_progress``: how far a turn made in
     several grasps has gone so far (rad), so that a resumed one goes on
-    from there."""
+    from there; ``held``: the objects a hand holds, by affordance (the hand,
+    and the object's pose in its grasp frame)."""
 
     plans: dict[str, "Plan"] = field(default_factory=dict)
     fits: dict[str, "FitResult"] = field(default_factory=dict)
@@ -69,6 +71,7 @@ class TaskStore:
     turn_rests: dict[tuple[str, str], "np.ndarray"] = field(default_factory=dict)
     turns_done: dict[str, float] = field(default_factory=dict)
     turn_progress: dict[str, float] = field(default_factory=dict)
+    held: dict[str, tuple[str, "RigidTransform"]] = field(default_factory=dict)
 
     def plan(self, key: str) -> "Plan":
         """The plan under ``key``; a task failure the operator can act on if none."""

@@ -2,7 +2,7 @@
 and scored from the sim's ground truth: the task experiment's trial
 (tools/task_experiment.py). The locomotion courses (terrain, stairs,
 egress) are scored by course_support.CourseWatch; the manipulation tasks
-(the valve, the door, the surprise lever) by manipulation_truth.ManipulationWatch.
+(the valve, the door, the surprise lever and plug) by manipulation_truth.ManipulationWatch.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ from drake_director.experiments.course_support import CourseWatch
 from drake_director.experiments.courses import COURSES, CourseName
 
 SIM_LIMIT = {"terrain": 240.0, "stairs": 200.0, "egress": 120.0, "valve": 300.0, "door": 400.0,
-             "surprise_lever": 200.0}
+             "surprise_lever": 200.0, "surprise_plug": 300.0}
 """Robot seconds a trial may take before it counts as not done."""
-MANIPULATION_TASKS = ("valve", "door", "surprise_lever")
+MANIPULATION_TASKS = ("valve", "door", "surprise_lever", "surprise_plug")
 TASKS = (*COURSES, *MANIPULATION_TASKS)
 VALVE_TOLERANCE_DEG = 5.0
 """A valve trial succeeds with the wheel turned within this of the operator's turn_angle (the issue: 360 ± 5)."""
@@ -102,13 +102,22 @@ def _lever_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRu
     return _watched_run("surprise_lever", seed, script, out_dir, lever_run_support(), watch), watch
 
 
+def _plug_trial(seed: int, script: OperatorScript, out_dir) -> tuple[HeadlessRun, "ManipulationWatch"]:
+    from drake_director.experiments.manipulation_truth import ManipulationWatch
+    from drake_director.experiments.plug_support import plug_goals, plug_run_support
+
+    watch = ManipulationWatch("surprise_plug", plug_goals())
+    return _watched_run("surprise_plug", seed, script, out_dir, plug_run_support(), watch), watch
+
+
 def _watched_run(task: str, seed: int, script: OperatorScript, out_dir, support, watch) -> HeadlessRun:
     """Trial ``seed`` of the task's scenario, its support's gauges and clicks with the watch's gauges."""
     return HeadlessRun(load_scenario(task, trial=seed), script, support=watch.support(support), out_dir=out_dir,
                        log=out_dir is not None, hold_for_operator=False)
 
 
-_TRIALS = {"valve": _valve_trial, "door": _door_trial, "surprise_lever": _lever_trial}
+_TRIALS = {"valve": _valve_trial, "door": _door_trial, "surprise_lever": _lever_trial,
+           "surprise_plug": _plug_trial}
 
 
 def run_task_trial(task: str, seed: int, *, script: OperatorScript | None = None,

@@ -9,8 +9,8 @@ from scipy.spatial import cKDTree
 from drake_director.core.fitting import FitError
 from drake_director.perception.camera_model import CameraModel, bracket_box
 
-__all__ = ["BRACKETS", "FitError", "bracket_clicks", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region", "dominant_plane",
-           "plane_frame", "plane_noise", "seed_from_click", "to_o3d"]
+__all__ = ["BRACKETS", "FitError", "bracket_clicks", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region",
+           "dominant_plane", "floor_below", "plane_frame", "plane_noise", "seed_from_click", "to_o3d"]
 
 
 def to_o3d(points: np.ndarray) -> o3d.geometry.PointCloud:
@@ -150,3 +150,16 @@ def plane_frame(normal: np.ndarray, up: np.ndarray = np.array([0.0, 0.0, 1.0])) 
         x = np.array([1.0, 0.0, 0.0]) - z[0] * z
     x /= np.linalg.norm(x)
     return np.column_stack([x, np.cross(z, x), z])
+
+
+def floor_below(points: np.ndarray, where: np.ndarray, plane: np.ndarray, what: str) -> float:
+    """The floor's height in front of a wall (``plane``, its normal toward
+    the sensor) near ``where`` on it: the lowest level of the points there
+    (what a wall object's stance frames stand on)."""
+    ahead = points @ plane[:3] + plane[3]
+    horizontal = np.linalg.norm((points - where)[:, :2], axis=1)
+    low = points[(ahead > 0.1) & (horizontal < 2.0) & (points[:, 2] < where[2] - 0.4)]
+    if len(low) < 30:
+        raise FitError(f"no floor seen in front of {what} (its height is measured from it); "
+                       "take a new sweep with the head lowered")
+    return float(np.percentile(low[:, 2], 10))

@@ -25,6 +25,7 @@ from drake_director.perception.clouds import (
     check_cloud,
     clusters,
     dominant_plane,
+    floor_below,
     plane_noise,
     seed_from_click,
     to_o3d,
@@ -67,18 +68,6 @@ def _face_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     z = np.array([0.0, 0.0, 1.0]) - x[2] * x
     z /= np.linalg.norm(z)
     return x, np.cross(z, x), z
-
-
-def _floor_below(points: np.ndarray, pivot: np.ndarray, x: np.ndarray, plane: np.ndarray) -> float:
-    """The floor's height in front of the face near the pivot (the lowest
-    level of the points there)."""
-    ahead = points @ plane[:3] + plane[3]
-    horizontal = np.linalg.norm((points - pivot)[:, :2], axis=1)
-    low = points[(ahead > 0.1) & (horizontal < 2.0) & (points[:, 2] < pivot[2] - 0.4)]
-    if len(low) < 30:
-        raise FitError("no floor seen in front of the lever (its height is measured from it); "
-                       "take a new sweep with the head lowered")
-    return float(np.percentile(low[:, 2], 10))
 
 
 def fit_lever(points: np.ndarray, camera: CameraModel, click: tuple[float, float]) -> LeverFit:
@@ -141,7 +130,7 @@ def fit_lever(points: np.ndarray, camera: CameraModel, click: tuple[float, float
     pulled = math.degrees(math.atan2(-to_free[1], toward * to_free[0]))
     pivot = origin + pivot_uv[0] * y + pivot_uv[1] * z
     standoff = float(np.percentile(arm @ plane[:3] + plane[3], 90) - 0.5 * width)
-    height = float(pivot[2] - _floor_below(points, pivot, x, plane))
+    height = float(pivot[2] - floor_below(points, pivot, plane, "the lever"))
     X_WL = RigidTransform(RotationMatrix(np.column_stack([x, y, z])), pivot)
     return LeverFit(X_WL, float(length), standoff, "right" if toward > 0 else "left", float(pulled), height,
                     len(arm))

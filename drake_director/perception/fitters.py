@@ -11,6 +11,7 @@ with the fit's own message when it refuses. Hints:
 - ``valve_auto``: nothing (it finds the valve in the camera's view itself);
 - ``door``, ``drill``: ``click`` [u, v] on it;
 - ``lever``: ``click`` [u, v] on the lever near its pivot;
+- ``plug``: ``click`` [u, v] on the plug's grip, standing in a socket; ``socket``: on an empty socket;
 - ``doorway``: ``door`` (the door's affordance, fitted shut; default "door");
 - ``door_swing``: ``door`` and ``doorway`` (their affordances; defaults by those names);
 - ``platform``: nothing (the robot's stance is read from its state), or
@@ -174,6 +175,41 @@ def lever(app, hints: dict[str, Any]) -> FitResult:
                      f"{fit.pivot_height:.2f} m up", {"fit": fit})
 
 
+def _socket_fit(app, hints):
+    from drake_director.perception.fit_plug import fit_socket
+
+    plug, socket = make_affordance("plug", "plug"), make_affordance("socket", "socket")
+    return app.compute(fit_socket, _cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"),
+                       socket_length=socket.dim("depth") + socket.dim("wall"),
+                       socket_depth=socket.dim("depth"), socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_length=plug.dim("grip_size")[0],
+                       grip_height=plug.dim("grip_size")[2], prong_length=plug.dim("prong_length"))
+
+
+def plug(app, hints: dict[str, Any]) -> FitResult:
+    """The plug standing in a socket (a click on its grip)."""
+    from drake_director.perception.fit_plug import MIN_GRIP_POINTS
+
+    fit = _socket_fit(app, hints)
+    if fit.X_WP is None:
+        raise FitError("no plug stands in the socket at the click: click on the plug's grip")
+    height = fit.mouth_height + (fit.X_WP.translation()[2] - fit.X_WS.translation()[2])
+    return FitResult(make_affordance("plug", "plug", fit.X_WP, height=height), float(fit.grip_points),
+                     float(MIN_GRIP_POINTS), f"in a socket {fit.mouth_height:.2f} m up, its tip "
+                     f"{100 * (fit.X_WS.inverse() @ fit.X_WP).translation()[0]:+.1f} cm from the mouth", {"fit": fit})
+
+
+def socket(app, hints: dict[str, Any]) -> FitResult:
+    """An empty socket (a click on it)."""
+    from drake_director.perception.fit_plug import MIN_SOCKET_POINTS
+
+    fit = _socket_fit(app, hints)
+    if fit.X_WP is not None:
+        raise FitError("the socket at the click holds the plug: click on the empty socket")
+    return FitResult(make_affordance("socket", "socket", fit.X_WS, mouth_height=fit.mouth_height),
+                     float(fit.socket_points), float(MIN_SOCKET_POINTS),
+                     f"mouth {fit.mouth_height:.2f} m up ({fit.socket_points} points)", {"fit": fit})
+
+
 def drill(app, hints: dict[str, Any]) -> FitResult:
     from drake_director.perception.fit_drill import MIN_ON_MODEL, fit_drill
 
@@ -206,12 +242,12 @@ def objects(app, hints: dict[str, Any]) -> FitResult:
     return FitResult(made[0], float(len(hulls)), 1.0, f"{len(hulls)} object(s)", {"hulls": hulls}, others=made[1:])
 
 
-CLICKED = ("valve", "door", "lever", "drill")
+CLICKED = ("valve", "door", "lever", "plug", "socket", "drill")
 """The fits that take the operator's clicks on the camera image as hints."""
 
 FIT_MODULES = tuple(f"drake_director.perception.{m}" for m in
-                    ("fit_valve", "fit_platform", "fit_door", "fit_doorway", "fit_lever", "fit_drill", "fit_surfaces",
-                     "fit_objects"))
+                    ("fit_valve", "fit_platform", "fit_door", "fit_doorway", "fit_lever", "fit_plug", "fit_drill",
+                     "fit_surfaces", "fit_objects"))
 """The modules holding the fits' geometry: what a compute worker preloads."""
 
 
@@ -232,7 +268,7 @@ def _refusals_as_results(fitter):
 
 
 FITTERS = {f.__name__: _refusals_as_results(f) for f in (valve, valve_auto, platform, door, doorway, door_swing, lever,
-                                                          drill, support_surfaces, objects)}
+                                                          plug, socket, drill, support_surfaces, objects)}
 
 
 __all__ = ["CLICKED", "FITTERS", "FIT_MODULES"]

@@ -292,16 +292,19 @@ class JointPlanner:
         return plan
 
     def push(self, q_now: np.ndarray, side: str, direction, distance: float, force: float, *,
-             speed: float = 0.15, spacing: float = 0.03, angle_tolerance: float = 0.25) -> JointPlan:
+             speed: float = 0.15, spacing: float = 0.03, angle_tolerance: float = 0.25,
+             guard: float = 0.0) -> JointPlan:
         """The hand's grasp frame from where it is along ``direction``
         (world) by ``distance`` [m] in a straight line at ``speed`` [m/s],
         its orientation kept to ``angle_tolerance`` (a palm pushes as well
         turned a little; held exactly, the arm's reach is 5 cm shorter), the arm alone
         moving: a push with at most ``force`` [N] (the controller holds
         the arm compliant along it). Where the arm's reach ends first, the
-        push ends there (at least MIN_PUSH; its summary says so)."""
+        push ends there (at least MIN_PUSH; its summary says so). ``guard`` >
+        0: a guarded move instead (HandPush.guard: the arm stiff, holding the
+        hand's orientation, as an insertion with an object in hand needs)."""
         try:
-            push = HandPush.checked(side, direction, force)
+            push = HandPush.checked(side, direction, force, guard)
         except ValueError as e:
             raise PlanningFailed(str(e)) from None
         if not (np.isfinite(distance) and 0.0 < distance <= 1.0):

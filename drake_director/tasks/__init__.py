@@ -19,6 +19,8 @@ Planning and fitting run off the task loop's thread, so nothing blocks.
 - execution: ApprovePlan, CommitPlan, WaitForExecution, approve_and_execute, PlanApproveCommit
   (planned again and approved again when the robot moved while it was approved)
 - locomotion: CrossSurfaces (rounds of fit, plan a few steps, approve, walk)
+- holding: HoldInHand (the object's pose in the grasp), FollowHand (the affordance where the
+  hand carried it), CheckCarried (the held object at a frame: a plug seated)
 - robot: Gripper, StopRobot
 """
 
@@ -26,14 +28,15 @@ from drake_director.tasks.execution import (ApprovePlan, CommitPlan, PlanApprove
                                             approve_and_execute, planned_and_executed)
 from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
+from drake_director.tasks.holding import CheckCarried, FollowHand, HoldInHand
 from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stand
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
-__all__ = ["ApprovePlan", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance", "FollowTurn",
-           "Gripper", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
+__all__ = ["ApprovePlan", "CheckCarried", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance",
+           "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
            "PlanRetract",
            "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
            "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",

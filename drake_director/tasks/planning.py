@@ -36,6 +36,8 @@ class PlanReach(Task):
                                    "which the grasp and then this turn about the affordance's axis are feasible")
     axis_frame: str = ""
     """With turn_angle: the affordance's frame whose z is the turn's axis (empty: its body's)."""
+    holding: str = ""
+    """An affordance the hand holds (HoldInHand): the reach takes that object's frame to ``frame``, not the hand's."""
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -46,6 +48,13 @@ class PlanReach(Task):
         app, state = ctx.app, robot_state(ctx)
         affordance, frame = self.value(ctx, "affordance"), self.value(ctx, "frame")
         X = affordance_frame(ctx, affordance, frame)
+        if carried := self.value(ctx, "holding"):
+            from drake_director.tasks.holding import held
+
+            hand, X_HO = held(ctx, carried)
+            if hand != self.value(ctx, "side"):
+                raise TaskFailed(f"the {hand} hand holds {carried}, not the {self.value(ctx, 'side')}")
+            X = X @ X_HO.inverse()  # where the hand goes for the object to be at the frame
         boxes = None
         if self.value(ctx, "avoid_collisions"):
             target = app.affordances.get(affordance)
@@ -58,6 +67,8 @@ class PlanReach(Task):
                                    standoff=standoff, refine=bool(self.value(ctx, "refine")), turn=turn,
                                    back=self.value(ctx, "back"))
         where = f"{standoff:.2f} m before {affordance} {frame}" if turn else f"{affordance} {frame}"
+        if carried:
+            where = f"{where} with {carried} in hand"
         await planned(ctx, self.value(ctx, "plan"), future, state,
                        f"reach {self.value(ctx, 'side')} hand to {where}", float(self.value(ctx, "timeout")))
 
@@ -109,6 +120,8 @@ class PlanPush(Task):
     distance: float = number(0.3, minimum=0.01, maximum=1.0, unit="m")
     force: float = number(40.0, minimum=1.0, maximum=150.0, unit="N")
     speed: float = number(0.15, minimum=0.01, maximum=1.0, unit="m/s")
+    guard: float = number(0.0, minimum=0.0, maximum=0.2, unit="m",
+                          doc="non-zero: a guarded move (the arm stiff, the plan stopped once the hand lags this far)")
     plan: str = "push"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -122,7 +135,8 @@ class PlanPush(Task):
         direction = R[:, "xyz".index(axis[-1])] * (-1.0 if axis.startswith("-") else 1.0)
         side, distance = self.value(ctx, "side"), float(self.value(ctx, "distance"))
         force = float(self.value(ctx, "force"))
-        future = ctx.app.planner.push(state, side, direction, distance, force, float(self.value(ctx, "speed")))
+        future = ctx.app.planner.push(state, side, direction, distance, force, float(self.value(ctx, "speed")),
+                                      float(self.value(ctx, "guard")))
         await planned(ctx, self.value(ctx, "plan"), future, state,
                        f"push {side} hand {100 * distance:.0f} cm along {affordance} {frame} {axis}, at most "
                        f"{force:.0f} N", float(self.value(ctx, "timeout")))
@@ -196,12 +210,17 @@ class PlanFootsteps(Task):
     heading), or to goal_x, goal_y, goal_yaw when no affordance is named; or,
     with a ``pattern`` (the robot's footstep patterns: step_up, step_off...),
     the pattern's steps on support surfaces: ``affordance`` names one or more
-    box or platform affordances, comma-separated, in the order walked."""
+    box or platform affordances, comma-separated, in the order walked.
+    With ``midway`` (another affordance with a frame of the same name) the
+    goal is halfway between the two frames, facing as the first: a stance
+    from which one hand works both objects (a plug carried from one socket
+    to the next, without a walk while it is in hand)."""
 
     plans_motion = True
 
     affordance: str = ""
     frame: str = "stance"
+    midway: str = ""
     pattern: str = ""
     goal_x: float = 0.0
     goal_y: float = 0.0
@@ -233,6 +252,9 @@ class PlanFootsteps(Task):
             X = affordance_frame(ctx, affordance, frame)
             x_axis = X.rotation().col(0)
             goal, yaw, what = X.translation()[:2], math.atan2(x_axis[1], x_axis[0]), f"{affordance} {frame}"
+            if other := self.value(ctx, "midway"):
+                goal = 0.5 * (goal + affordance_frame(ctx, other, frame).translation()[:2])
+                what = f"between {affordance} and {other} {frame}"
         else:
             goal = (float(self.value(ctx, "goal_x")), float(self.value(ctx, "goal_y")))
             yaw, what = float(self.value(ctx, "goal_yaw")), f"({goal[0]:.2f}, {goal[1]:.2f})"

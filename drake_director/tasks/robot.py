@@ -26,6 +26,10 @@ class Gripper(Task):
         except ValueError as error:
             raise TaskFailed(str(error)) from None
         ctx.store.turn_rests.clear()  # a new hold (or none): what the hand turns next rests where it is
+        if self.value(ctx, "action") == "open":  # what the hand held it holds no more
+            side = self.value(ctx, "side")
+            for name in [name for name, (hand, _) in ctx.store.held.items() if hand == side]:
+                del ctx.store.held[name]
         await ctx.sleep(float(self.value(ctx, "settle")))
 
 
