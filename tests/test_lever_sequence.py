@@ -53,3 +53,18 @@ def test_the_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stan
         assert {task.value(ctx, "side") for task in handed} == {hand}
         walk = next(task for task in leaves if type(task).__name__ == "PlanFootsteps")
         assert walk.value(ctx, "frame") == f"stance_{hand}"
+
+
+def test_an_operator_model_that_cannot_click_ends_the_run_saying_why(tmp_path):
+    # Its rule clicks on the lever, but the valve scenario has none: the run ends at once with the
+    # reason, instead of waiting on a prompt nobody will answer.
+    script = load_operator_script(ROOT / "task_sequences" / "operators" / "surprise_lever_approve.yaml")
+    run = HeadlessRun(load_scenario("valve"), script, support=lever_run_support(), log=False)
+    try:
+        result = run.run("surprise_lever", sim_limit=60.0)
+    finally:
+        run.close()
+    assert result.state == "paused"
+    assert "the operator model could not answer 'Click on the lever" in result.message
+    assert "has none" in result.message  # the valve scenario has no lever
+    assert result.sim_time < 10.0 and result.actions["click"] == 0
