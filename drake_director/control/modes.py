@@ -371,9 +371,13 @@ class TrackingPlan(Mode):
         if push_arm is not None and not guarded:  # a compliant push: the arm's joints let the hand give
             driven = driven[~np.isin(driven, push_arm)]
         integral = _stiffen(refs, settings, driven)
-        if isinstance(previous, Standing) and previous.held is not None and len(previous.integral) == len(integral):
-            # The joints the last plan left holding a load (a handle pressed down against its spring) go on
-            # holding it: a fresh integral let the handle spring up 15 degrees as the next plan began (measured).
+        if guarded and isinstance(previous, Standing) and previous.held is not None \
+                and len(previous.integral) == len(integral):
+            # A guarded move goes on from a hand holding a loaded mechanism (a door's handle pressed down
+            # against its spring): the joints the last plan left holding it keep their integral action (a
+            # fresh one let the handle spring up 15 degrees as the swing began: measured). Other plans start
+            # afresh, as before (carried into every plan, one valve trial's wheel ended 6.6 degrees short of
+            # what its hand turned: measured, the cause not isolated).
             kept = np.intersect1d(previous.held, driven)
             integral[kept] = previous.integral[kept]
             if refs.posture_bias is not None and settings.plan_posture_ki > 0.0:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import open3d as o3d
 from scipy.spatial import cKDTree
@@ -10,7 +12,8 @@ from drake_director.core.fitting import FitError
 from drake_director.perception.camera_model import CameraModel, bracket_box
 
 __all__ = ["BRACKETS", "FitError", "bracket_clicks", "check_cloud", "clusters", "crop_to_image_box", "crop_to_region",
-           "dominant_plane", "floor_below", "plane_frame", "plane_noise", "seed_from_click", "to_o3d"]
+           "dominant_plane", "floor_below", "plane_frame", "plane_noise", "seed_from_click", "to_o3d", "WallAtClick",
+           "wall_at_click"]
 
 
 def to_o3d(points: np.ndarray) -> o3d.geometry.PointCloud:
@@ -163,3 +166,50 @@ def floor_below(points: np.ndarray, where: np.ndarray, plane: np.ndarray, what: 
         raise FitError(f"no floor seen in front of {what} (its height is measured from it); "
                        "take a new sweep with the head lowered")
     return float(np.percentile(low[:, 2], 10))
+
+
+@dataclass
+class WallAtClick:
+    """A wall face around a click (a wall object's fit starts here): the
+    click's point, the thinned points around it, the face's plane (its
+    normal toward the sensor), the sensor's scatter about it, and the face's
+    axes (x out of it, z up, y = z x x) with the click's foot on it."""
+
+    seed: np.ndarray
+    local: np.ndarray
+    plane: np.ndarray
+    noise: float
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    origin: np.ndarray
+
+    def offset(self, p: np.ndarray) -> np.ndarray:
+        """How far points stand in front of the face [m]."""
+        return p @ self.plane[:3] + self.plane[3]
+
+    def in_face(self, p: np.ndarray) -> np.ndarray:
+        """Points' (y, z) in the face, from the click's foot."""
+        return np.column_stack([(p - self.origin) @ self.y, (p - self.origin) @ self.z])
+
+
+def wall_at_click(points: np.ndarray, camera: CameraModel, click: tuple[float, float], *, voxel: float,
+                  search: float, distance: float, what: str) -> WallAtClick:
+    """The wall face at a click on ``what`` (an object on it), fitted on the
+    points within ``search`` of the click's, thinned to ``voxel``."""
+    seed = seed_from_click(points, camera, click)
+    near = points[np.linalg.norm(points - seed, axis=1) < search + 0.1]
+    near = np.asarray(to_o3d(near).voxel_down_sample(voxel).points)
+    local = near[np.linalg.norm(near - seed, axis=1) < search]
+    if len(local) < 50:
+        raise FitError("too few points around the click to find the wall's face; take a new sweep")
+    plane, on_plane = dominant_plane(local, distance)
+    if (camera.X_WC.translation() @ plane[:3] + plane[3]) < 0:
+        plane = -plane
+    if abs(plane[2]) > 0.2:
+        raise FitError(f"the clicked surface is not upright; click on {what}")
+    x = plane[:3] / np.linalg.norm(plane[:3])
+    z = np.array([0.0, 0.0, 1.0]) - x[2] * x
+    z /= np.linalg.norm(z)
+    origin = seed - (seed @ x + plane[3]) * x
+    return WallAtClick(seed, local, plane, plane_noise(local, plane, on_plane), x, np.cross(z, x), z, origin)

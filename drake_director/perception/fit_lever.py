@@ -24,11 +24,8 @@ from drake_director.perception.clouds import (
     FitError,
     check_cloud,
     clusters,
-    dominant_plane,
     floor_below,
-    plane_noise,
-    seed_from_click,
-    to_o3d,
+    wall_at_click,
 )
 
 VOXEL = 0.008
@@ -63,35 +60,15 @@ class LeverFit:
     arm_points: int
 
 
-def _face_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    x = normal / np.linalg.norm(normal)
-    z = np.array([0.0, 0.0, 1.0]) - x[2] * x
-    z /= np.linalg.norm(z)
-    return x, np.cross(z, x), z
-
-
 def fit_lever(points: np.ndarray, camera: CameraModel, click: tuple[float, float]) -> LeverFit:
     points = check_cloud(points)
-    seed = seed_from_click(points, camera, click)
-    near = points[np.linalg.norm(points - seed, axis=1) < 1.0]
-    near = np.asarray(to_o3d(near).voxel_down_sample(VOXEL).points)
-    local = near[np.linalg.norm(near - seed, axis=1) < SEARCH]
-    if len(local) < 50:
-        raise FitError("too few points around the click to find the wall's face; take a new sweep")
-    plane, on_plane = dominant_plane(local, 0.01)
-    if (camera.X_WC.translation() @ plane[:3] + plane[3]) < 0:
-        plane = -plane
-    if abs(plane[2]) > 0.2:
-        raise FitError("the clicked surface is not upright; click on the lever, near its pivot")
-    x, y, z = _face_axes(plane[:3])
-    noise = plane_noise(local, plane, on_plane)
-    offset = local @ plane[:3] + plane[3]
-    ahead = (offset > max(ARM_OFF_FACE[0], 4.0 * noise)) & (offset < ARM_OFF_FACE[1])
+    wall = wall_at_click(points, camera, click, voxel=VOXEL, search=SEARCH, distance=0.01,
+                         what="the lever, near its pivot")
+    local, plane, x, y, z, origin = wall.local, wall.plane, wall.x, wall.y, wall.z, wall.origin
+    offset = wall.offset(local)
+    ahead = (offset > max(ARM_OFF_FACE[0], 4.0 * wall.noise)) & (offset < ARM_OFF_FACE[1])
     groups = clusters(local[ahead], eps=0.03, min_points=8) if ahead.sum() >= 8 else []
-    origin = seed - (seed @ plane[:3] + plane[3]) * x
-
-    def in_face(p: np.ndarray) -> np.ndarray:
-        return np.column_stack([(p - origin) @ y, (p - origin) @ z])
+    in_face = wall.in_face
 
     candidates = [local[ahead][g] for g in groups]
     candidates = [c for c in candidates if np.min(np.linalg.norm(in_face(c), axis=1)) < 0.1]

@@ -25,11 +25,8 @@ from drake_director.perception.clouds import (
     FitError,
     check_cloud,
     clusters,
-    dominant_plane,
     floor_below,
-    plane_noise,
-    seed_from_click,
-    to_o3d,
+    wall_at_click,
 )
 
 VOXEL = 0.004
@@ -57,21 +54,6 @@ class SocketFit:
     grip_points: int
 
 
-def _face(points: np.ndarray, camera: CameraModel, click: tuple[float, float]):
-    seed = seed_from_click(points, camera, click)
-    near = points[np.linalg.norm(points - seed, axis=1) < 0.6]
-    near = np.asarray(to_o3d(near).voxel_down_sample(VOXEL).points)
-    local = near[np.linalg.norm(near - seed, axis=1) < SEARCH]
-    if len(local) < 50:
-        raise FitError("too few points around the click to find the wall's face; take a new sweep")
-    plane, on_plane = dominant_plane(local, 0.008)
-    if (camera.X_WC.translation() @ plane[:3] + plane[3]) < 0:
-        plane = -plane
-    if abs(plane[2]) > 0.2:
-        raise FitError("the clicked surface is not upright; click on the socket on the wall")
-    return seed, local, plane, plane_noise(local, plane, on_plane)
-
-
 def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, float], *, socket_length: float,
                socket_depth: float, socket_size: float, grip_length: float, grip_height: float, prong_length: float) -> SocketFit:
     """``socket_length``, ``socket_size``: how far a socket stands out of the
@@ -79,16 +61,13 @@ def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, floa
     ``grip_length``, ``grip_height``, ``prong_length``: the plug's (the plug
     affordance's), to place it from its grip's back and top."""
     points = check_cloud(points)
-    seed, local, plane, noise = _face(points, camera, click)
-    x = plane[:3] / np.linalg.norm(plane[:3])
-    z = np.array([0.0, 0.0, 1.0]) - x[2] * x
-    z /= np.linalg.norm(z)
-    y = np.cross(z, x)
-    origin = seed - (seed @ x + plane[3]) * x
-    offset = local @ x + plane[3]
-    ahead = (offset > max(OFF_FACE[0], 4.0 * noise)) & (offset < OFF_FACE[1])
+    wall = wall_at_click(points, camera, click, voxel=VOXEL, search=SEARCH, distance=0.008,
+                         what="the socket on the wall")
+    local, plane, x, y, z, origin = wall.local, wall.plane, wall.x, wall.y, wall.z, wall.origin
+    offset = wall.offset(local)
+    ahead = (offset > max(OFF_FACE[0], 4.0 * wall.noise)) & (offset < OFF_FACE[1])
     groups = clusters(local[ahead], eps=0.015, min_points=MIN_SOCKET_POINTS) if ahead.sum() else []
-    uv_of = lambda p: np.column_stack([(p - origin) @ y, (p - origin) @ z])  # noqa: E731
+    uv_of = wall.in_face
     found = [local[ahead][g] for g in groups]
     found = [f for f in found if np.min(np.linalg.norm(uv_of(f), axis=1)) < 0.04]
     if not found:
