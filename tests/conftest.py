@@ -77,3 +77,14 @@ def controller_processes_end_with_their_test():
         for obj in gc.get_objects():
             if isinstance(obj, module.ControllerProcess):
                 obj.close()
+
+
+LONG_TIMEOUT = 1500
+"""s: a `long` run (a whole door, a course) may take many minutes on a loaded machine; the suite's 300 s
+timeout (pyproject.toml) is for the default runs."""
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.get_closest_marker("long") is not None and item.get_closest_marker("timeout") is None:
+            item.add_marker(pytest.mark.timeout(LONG_TIMEOUT))

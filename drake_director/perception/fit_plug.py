@@ -38,6 +38,8 @@ GRIP_PAST_FRONT = 0.008
 """m: points this far past the socket's front (its length out of the wall) are the plug's grip."""
 OUT_MARGIN = 0.015
 """m: a grip's back seen this much past a seated plug's says the plug stands out of the bore."""
+TOP = 90
+"""The percentile of the points' heights taken as a top (the highest are the sensor's scatter above it)."""
 MIN_SOCKET_POINTS = 12
 MIN_GRIP_POINTS = 8
 
@@ -84,7 +86,8 @@ def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, floa
                        f"{socket_size:.3f} m socket; click on the socket, or place it by hand")
     # Across, both sides are seen; up and down, the top (the head looks down on it; its underside and
     # lower rim are in its own shadow): the middle is half the socket's size below the top.
-    mid = np.array([0.5 * (lo[0] + hi[0]), hi[1] - 0.5 * socket_size])
+    top = float(np.percentile(uv[:, 1], TOP))
+    mid = np.array([0.5 * (lo[0] + hi[0]), top - 0.5 * socket_size])
     front = float(np.percentile(socket @ x + plane[3], 90))
     mouth = origin + mid[0] * y + mid[1] * z + front * x
     X_WS = RigidTransform(RotationMatrix(np.column_stack([x, y, z])), mouth)
@@ -93,7 +96,7 @@ def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, floa
     if len(grip) >= MIN_GRIP_POINTS:
         g = uv_of(grip)
         g_lo, g_hi = np.percentile(g, 2, axis=0), np.percentile(g, 98, axis=0)
-        g_mid = np.array([0.5 * (g_lo[0] + g_hi[0]), g_hi[1] - 0.5 * grip_height])
+        g_mid = np.array([0.5 * (g_lo[0] + g_hi[0]), float(np.percentile(g[:, 1], TOP)) - 0.5 * grip_height])
         # The grip's back is seen thinly from above (its top is what shows): a plug whose back is
         # not seen past where a seated plug's is sits at the bore's bottom.
         back = float(np.max(grip @ x + plane[3]))
