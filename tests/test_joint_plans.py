@@ -197,3 +197,19 @@ def test_the_same_push_with_the_other_hand_is_the_mirrored_plan():
         l = left.positions[:, left.joint_names.index(f"l_arm_{joint}")]
         r = right.positions[:, right.joint_names.index(f"r_arm_{joint}")]
         np.testing.assert_allclose(l, sign * r, atol=0.02, err_msg=joint)
+
+
+def test_a_retract_backs_the_hand_out_straight_with_small_joint_steps_and_the_robot_gets_there(robot):
+    planner = planner_for(robot)
+    q = robot.sim.plant.GetPositions(robot.plant_context(), robot.sim.robot_instance)
+    X0 = planner.ik.frame_pose(q, "l_grasp")
+    back = RigidTransform(X0.rotation(), X0.translation() - 0.12 * X0.rotation().col(1))  # out of the palm
+    plan = planner.retract(q, "left", back)
+    assert plan.feasible, plan.summary()
+    start = np.array([q[planner.ik.q_index(name)] for name in plan.joint_names])
+    steps = np.abs(np.diff(np.vstack([start, plan.positions]), axis=0))
+    assert steps.max() <= 1.0  # no knot swings the arm to another branch (MAX_KNOT_STEP)
+    status = execute(robot, plan, 7)
+    assert status.status == plan_status_t.SUCCEEDED, status.reason
+    X = robot.sim.plant.GetFrameByName("l_grasp").CalcPoseInWorld(robot.plant_context())
+    assert np.linalg.norm(X.translation() - back.translation()) < 0.03

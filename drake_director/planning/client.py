@@ -109,6 +109,17 @@ class PlannerClient:
         msg.goal_quaternion = [1.0, 0.0, 0.0, 0.0]
         return msg
 
+    def retract(self, state: robot_state_t, side: str, X_WG: RigidTransform) -> Future:
+        """Hand ``side`` backed out to ``X_WG`` (base and back fixed), in a
+        straight line or, where that would swing the arm to another branch,
+        a short joint-space move (JointPlanner.retract)."""
+        msg = self.request_from_state(state, "retract")
+        msg.side = side
+        msg.goal_position = list(X_WG.translation())
+        msg.goal_quaternion = list(X_WG.rotation().ToQuaternion().wxyz())
+        msg.base_mode, msg.back_mode = "fixed", "fixed"
+        return self.request(msg)
+
     def reach(self, state: robot_state_t, side: str, X_WG: RigidTransform, base: str = "fixed",
               boxes=None, min_distance: float = 0.03, standoff: float = 0.0, refine: bool = False,
               turn: tuple | None = None, back: str = "free") -> Future:

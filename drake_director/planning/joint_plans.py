@@ -171,16 +171,26 @@ class JointPlanner:
                                          angle_tolerance)
         return self._plan(np.array(q_now, dtype=float), out, reports, speed_fraction, min_segment, base)
 
+    def retract(self, q_now: np.ndarray, side: str, X_goal: RigidTransform) -> JointPlan:
+        """The hand's grasp frame straight back to X_goal, base and back
+        fixed (an open hand backing out of a grasp). Where the straight line
+        would swing the arm to another branch, a short move in joint space
+        to the goal instead, if no joint moves more than MAX_KNOT_STEP on it
+        (measured: a valve trial's retract jumped 3.2 rad between knots)."""
+        out, reports = self._reach_knots(q_now, side, X_goal, 5, "fixed", "fixed", 0.005, 0.02, curved_ok=True,
+                                         curved_step=MAX_KNOT_STEP)
+        return self._plan(np.array(q_now, dtype=float), out, reports, 0.2, 0.3, "fixed")
+
     def _reach_knots(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance,
-                     curved_ok: bool = False):
+                     curved_ok: bool = False, curved_step: float = np.inf):
         """The knots of a straight reach. A knot the IK solved from a random
         restart may sit on another branch of the arm (measured: a door
         reach's wrist swinging 2.7 rad between knots, the arm flailing and
         the robot knocked over): then every knot is solved again on from
         the last alone. If the arm still jumps more than MAX_KNOT_STEP, a
         ``curved_ok`` reach (to a pregrasp: the hand's path there need not be
-        straight) goes to the goal in joint space; any other says so as a
-        violated check."""
+        straight) goes to the goal in joint space (no joint moving more than
+        ``curved_step`` on the way); any other says so as a violated check."""
         joints = self.ik.joint_q_indices
         passes = [self._reach_pass(q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance)]
         if _largest_step(q_now, passes[0][0], joints) > MAX_KNOT_STEP:
@@ -193,7 +203,7 @@ class JointPlanner:
             request = self.ik.request(np.array(q_now, dtype=float), base=base, back=back, hands={
                 side: HandGoal("pose", X_goal, position_tolerance, angle_tolerance)}, com_margin=self._com_margin(base))
             result = self.ik.solve(request)
-            if result.feasible:
+            if result.feasible and _largest_step(q_now, [result.q], joints) <= curved_step:
                 return [result.q], [result]
         out, reports = passes[0]
         step = _largest_step(q_now, out, joints)

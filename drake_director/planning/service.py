@@ -133,7 +133,7 @@ class PlannerService:
         start = time.perf_counter()
         try:
             q = self._q_from(msg)
-            if msg.kind in ("reach", "posture", "turn", "push"):
+            if msg.kind in ("reach", "retract", "posture", "turn", "push"):
                 plan = self._joint_plan(msg, q)
                 if msg.refine and plan.feasible:
                     plan = self.planner.refine(plan)
@@ -163,8 +163,8 @@ class PlannerService:
                 response.feasible = True
                 response.summary = f"{len(steps)} footsteps" + (f", {remaining} more to the goal" if remaining else "")
             else:
-                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, posture, turn, push, ik, "
-                                 "footsteps, passage")
+                raise BadRequest(f"unknown request kind '{msg.kind}'; kinds are reach, retract, posture, turn, push, "
+                                 "ik, footsteps, passage")
             response.ok = True
         except (BadRequest, IkRequestError, PlanRefused, PlanningFailed, PassageBlocked) as e:
             response = self._response_to(msg)
@@ -220,6 +220,8 @@ class PlannerService:
             raise BadRequest("the goal pose is not finite or its quaternion is zero")
         w, x, y, z = np.asarray(msg.goal_quaternion, dtype=float) / np.linalg.norm(msg.goal_quaternion)
         X = RigidTransform(Quaternion(w, x, y, z), np.asarray(msg.goal_position, dtype=float))
+        if msg.kind == "retract":
+            return self.planner.retract(q, msg.side, X)
         base = msg.base_mode or "fixed"
         if base not in base_modes(self.robot):
             why = "" if self.robot.floating_base else f" ({self.robot.name}'s base is fixed to the world)"

@@ -99,7 +99,7 @@ class PlanRetract(Task):
         X = ik.frame_pose(ik.q_from_state(state), app.robot.hands[side].grasp_frame)
         distance = float(self.value(ctx, "distance"))
         X_back = RigidTransform(X.rotation(), X.translation() - distance * X.rotation().col(1))
-        future = app.planner.reach(state, side, X_back, base="fixed", back="fixed")
+        future = app.planner.retract(state, side, X_back)
         await planned(ctx, self.value(ctx, "plan"), future, state, f"retract the {side} hand {distance:.2f} m",
                        float(self.value(ctx, "timeout")))
 

@@ -15,6 +15,9 @@ class planner_request_t(object):
     
     kind "reach": move hand `side`'s grasp frame to goal_position (world, m)
     with goal_quaternion (w, x, y, z), optionally via a pregrasp (standoff).
+    kind "retract": hand `side`'s grasp frame backed out to goal_position /
+    goal_quaternion, base and back fixed: in a straight line, or where that
+    would swing the arm to another branch a short joint-space move.
     kind "posture": go to the posture `posture` of the robot's posture library.
     kind "footsteps": walk so that the point between the soles ends at
     goal_position[0..1] facing goal_yaw (rad); or, with a `pattern` of the
