@@ -21,7 +21,7 @@ from drake_director.experiments.lever_support import LEVER_NOW, LEVER_PULLED_DEG
 from drake_director.experiments.manipulation_truth import ManipulationWatch
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_the_approving_operator_pulls_the_lever_down_past_45_degrees_and_lets_it_up(tmp_path):
     script = load_operator_script(ROOT / "task_sequences" / "operators" / "surprise_lever_approve.yaml")
     watch = ManipulationWatch("surprise_lever", lever_goals())

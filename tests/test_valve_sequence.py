@@ -131,9 +131,11 @@ def test_the_shipped_operator_files_load_and_set_real_parameters():
     assert files
     for path in files:
         script = load_operator_script(path)
-        # The sequence a file is for: its name's first word (door_approve: door), else reach_and_grasp's.
-        name = path.stem.split("_")[0]
-        name = name if (TASK_SEQUENCES_DIR / f"{name}.py").exists() else "reach_and_grasp"
+        # The sequence a file is for: the longest start of its name that is one (door_approve: door,
+        # surprise_lever_approve: surprise_lever), else reach_and_grasp's.
+        words = path.stem.split("_")
+        starts = ["_".join(words[:k]) for k in range(len(words), 0, -1)]
+        name = next((n for n in starts if (TASK_SEQUENCES_DIR / f"{n}.py").exists()), "reach_and_grasp")
         params = load_sequence(name).params
         for key, value in script.params.items():
             params.set(key, value)  # raises for a parameter the sequence lacks or a bad value
