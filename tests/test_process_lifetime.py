@@ -13,6 +13,7 @@ import threading
 import time
 
 import psutil
+import pytest
 
 from conftest import ROOT
 from drake_director.comms.lcm_handle import make_lcm
@@ -125,6 +126,7 @@ def test_the_demo_outlives_its_ui_and_everything_ends_when_the_demo_is_killed(lc
         demo.wait()
 
 
+@pytest.mark.long  # 31 s: the default suite is at its 15 minutes
 def test_a_ui_started_again_while_the_robot_walks_catches_up(lcm_sandbox):
     robot = load_robot_config(ROBOT)
     sim, _ = start("sim", "--scenario", "empty")

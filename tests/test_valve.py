@@ -40,6 +40,7 @@ def run_plan(run: InProcessSystem, plan_id: int, arm, targets, duration: float) 
     return run.wait_for_plan(plan_id, duration + 3.0)
 
 
+@pytest.mark.long  # 12 s: the valve sequence's full turn end to end stays in
 def test_grasps_the_valve_and_turns_it_ninety_degrees(near_valve):
     run = near_valve
     plant, context = run.sim.plant, run.plant_context()

@@ -163,6 +163,7 @@ def test_the_valve_sequence_brings_its_own_run_support_and_the_runner_checks_scr
         run.close()
 
 
+@pytest.mark.long  # 25 s: the default suite is at its 15 minutes
 def test_the_same_run_repeats_step_for_step():
     """Lock step: the planner answers between sim steps and the operator acts
     on the robot's clock, so two runs of one trial are the same run."""
