@@ -19,12 +19,12 @@ skipped when the door is open already.
 
 from typing import TYPE_CHECKING
 
-from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.task_sequence import TaskSequence
 from drake_director.core.tasks import Other, Param, TaskGroup
 from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanFootsteps,
-                                  PlanPassage, PlanPosture, PlanPush, PlanReach, PlanTurn, StopRobot, UserPrompt,
+                                  PlanPassage, PlanPosture, PlanPush, PlanReach, PlanTurn, UserPrompt,
                                   add_stage_params, approve_and_execute, fit_walk_refit, let_go, planned_and_executed,
-                                  stand)
+                                  stage_macros, stand)
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
@@ -153,10 +153,7 @@ def make_sequence() -> TaskSequence:
     params.add("clearance", 0.05, minimum=0.02, maximum=0.2, step=0.01, decimals=2, unit="m",
                doc="the least distance the walk keeps between the robot and the frame and door")
     sequence.macros += [
-        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
-        Macro("refit", [FitAffordance(fitter="door", affordance="door", ask=CLICK_HINT, autonomous=True)],
-              doc="fit the door again from the latest sweep"),
-        Macro("open hand", [Gripper(side=hand, action="open", autonomous=True)]),
+        *stage_macros(FitAffordance(fitter="door", affordance="door", ask=CLICK_HINT, autonomous=True), "door"),
     ]
     return sequence
 

@@ -16,11 +16,11 @@ switches every one-handed step.
 
 from typing import TYPE_CHECKING
 
-from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.task_sequence import TaskSequence
 from drake_director.core.tasks import Param, TaskGroup
 from drake_director.tasks import (FinishTurn, FitAffordance, Gripper, PlanApproveCommit, PlanReach, PlanTurn,
-                                  StopRobot, UserPrompt, add_stage_params, approve_and_execute, fit_walk_refit,
-                                  let_go, planned_and_executed, stand)
+                                  UserPrompt, add_stage_params, approve_and_execute, fit_walk_refit,
+                                  let_go, stage_macros, planned_and_executed, stand)
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
@@ -82,10 +82,7 @@ def make_sequence() -> TaskSequence:
     params.add("let_up", -50.0, minimum=-90.0, maximum=0.0, step=5.0, decimals=0, unit="deg",
                doc="the lever let back up this far before the hand lets go (the rest its spring takes)")
     sequence.macros += [
-        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
-        Macro("refit", [FitAffordance(fitter="lever", affordance="lever", ask=CLICK_HINT, autonomous=True)],
-              doc="fit the lever again from the latest sweep"),
-        Macro("open hand", [Gripper(side=hand, action="open", autonomous=True)]),
+        *stage_macros(FitAffordance(fitter="lever", affordance="lever", ask=CLICK_HINT, autonomous=True), "lever"),
     ]
     return sequence
 

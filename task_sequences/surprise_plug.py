@@ -20,11 +20,11 @@ approved; ``hand`` switches every one-handed step.
 
 from typing import TYPE_CHECKING
 
-from drake_director.core.task_sequence import Macro, TaskSequence
+from drake_director.core.task_sequence import TaskSequence
 from drake_director.core.tasks import Param, TaskGroup, Template
 from drake_director.tasks import (CheckCarried, CommitPlan, Delay, FitAffordance, FollowHand, Gripper, HoldInHand,
-                                  PlanFootsteps, PlanLookAt, PlanPush, PlanReach, StopRobot, UserPrompt,
-                                  WaitForExecution, add_stage_params, approve_and_execute, let_go,
+                                  PlanFootsteps, PlanLookAt, PlanPush, PlanReach, UserPrompt,
+                                  WaitForExecution, add_stage_params, approve_and_execute, let_go, stage_macros,
                                   planned_and_executed, stand)
 from drake_director.tasks.execution import PlanApproveCommit
 
@@ -139,11 +139,8 @@ def make_sequence() -> TaskSequence:
     params.add("insert_force", 40.0, minimum=5.0, maximum=150.0, step=5.0, decimals=0, unit="N",
                doc="the most the insertion pushes with")
     sequence.macros += [
-        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
-        Macro("refit socket", [FitAffordance(fitter="socket", affordance="socket", ask=SOCKET_HINT,
-                                             autonomous=True)],
-              doc="fit the empty socket again from the latest sweep"),
-        Macro("open hand", [Gripper(side=hand, action="open", autonomous=True)]),
+        *stage_macros(FitAffordance(fitter="socket", affordance="socket", ask=SOCKET_HINT, autonomous=True),
+                      "empty socket"),
     ]
     return sequence
 

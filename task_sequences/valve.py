@@ -11,8 +11,8 @@ about 150 degrees (the wrist's range), so the turn is made in grasps of
 
 from typing import TYPE_CHECKING
 
-from drake_director.tasks import (CommitPlan, FitAffordance, Gripper, PlanPosture, StopRobot, TurnInGrasps,
-                                  UserPrompt, WaitForExecution, add_stage_params, fit_walk_refit, let_go, stand)
+from drake_director.tasks import (CommitPlan, FitAffordance, PlanPosture, TurnInGrasps, UserPrompt, WaitForExecution,
+                                  add_stage_params, fit_walk_refit, let_go, stage_macros, stand)
 from drake_director.core.task_sequence import Macro, TaskSequence
 from drake_director.core.tasks import Param, TaskGroup
 
@@ -56,11 +56,8 @@ def make_sequence() -> TaskSequence:
     params.add("auto_fit", False, doc="fit the valve without clicks (it is found in the camera's view)")
     # A button press is the operator's decision, hence autonomous.
     sequence.macros += [
-        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
-        Macro("refit", [FitAffordance(fitter="valve", affordance="valve", automatic=Param("auto_fit"),
-                                      ask=CLICK_HINT, autonomous=True)],
-              doc="fit the valve again from the latest sweep"),
-        Macro("open hand", [Gripper(side=hand, action="open", autonomous=True)]),
+        *stage_macros(FitAffordance(fitter="valve", affordance="valve", automatic=Param("auto_fit"), ask=CLICK_HINT,
+                                    autonomous=True), "valve"),
         Macro("stand", [PlanPosture(posture=Param("stand_posture"), plan="macro"),
                         CommitPlan(plan="macro", autonomous=True), WaitForExecution(plan="macro")],
               doc="go to the stand posture"),

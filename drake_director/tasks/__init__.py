@@ -30,7 +30,7 @@ from drake_director.tasks.locomotion import CrossSurfaces
 from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserPrompt, WaitFor
 from drake_director.tasks.holding import CheckCarried, FollowHand, HoldInHand
 from drake_director.tasks.perception import FitAffordance, place_fit
-from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stand
+from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stage_macros, stand
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
@@ -40,4 +40,4 @@ __all__ = ["ApprovePlan", "CheckCarried", "CommitPlan", "CrossSurfaces", "Delay"
            "PlanRetract",
            "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
            "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",
-           "planned_and_executed", "stand"]
+           "planned_and_executed", "stage_macros", "stand"]

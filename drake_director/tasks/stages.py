@@ -8,11 +8,12 @@ from collections.abc import Callable
 from typing import Any
 
 from drake_director.core.properties import PropertySet
+from drake_director.core.task_sequence import Macro
 from drake_director.core.tasks import Param, Task, TaskGroup, Template
 from drake_director.tasks.execution import CommitPlan, WaitForExecution, approve_and_execute
 from drake_director.tasks.flow import UserPrompt
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPosture, PlanRetract
-from drake_director.tasks.robot import Gripper
+from drake_director.tasks.robot import Gripper, StopRobot
 
 
 def fit_walk_refit(affordance: str, fit: Callable[[str, Any], list]) -> list[TaskGroup]:
@@ -65,4 +66,16 @@ def add_stage_params(params: PropertySet, *, hand_doc: str, what: str) -> None:
     params.add("stand_posture", "hands_ready", doc="the posture to end in")
 
 
-__all__ = ["add_stage_params", "fit_walk_refit", "let_go", "stand"]
+def stage_macros(refit: Task, what: str) -> list[Macro]:
+    """The buttons every manipulation sequence has: stop (Esc), refit
+    ``what`` (``refit``, an autonomous fit: the operator's button press is
+    the decision), open the hand."""
+    return [
+        Macro("stop", [StopRobot()], shortcut="Esc", doc="halt the running plan"),
+        Macro(f"refit{'' if what in ('', refit.affordance) else ' ' + what}", [refit],
+              doc=f"fit the {what or refit.affordance} again from the latest sweep"),
+        Macro("open hand", [Gripper(side=Param("hand"), action="open", autonomous=True)]),
+    ]
+
+
+__all__ = ["add_stage_params", "fit_walk_refit", "let_go", "stage_macros", "stand"]
