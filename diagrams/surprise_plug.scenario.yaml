@@ -16,6 +16,9 @@ mechanisms:
   tethers:
     - {model: plug, body: plug, point: [-0.124, 0.0, 0.0], anchor: "wall::wall", anchor_point: [0.0, -0.15, 0.9],
        length: 0.6}
+  # The sockets' spring contacts: a seated plug stays in; one pushed to within 8 mm of the bottom clicks in.
+  detents:
+    - {model: plug, body: plug, sockets: ["socket_a::socket", "socket_b::socket"], depth: 0.05, force: 15.0}
 directives:
   - add_model:
       name: wall

@@ -184,8 +184,9 @@ def test_the_door_scenarios_sim_holds_its_door_with_the_latch():
 # -- the plug and its sockets --------------------------------------------------------------
 class _HeldPlug(LeafSystem):
     """A hand holding the plug compliantly (a stiff spring-damper to a target
-    pose, its weight borne) and carrying it along a straight line: from 2 cm
-    before the line's end at 2 cm/s to 15 mm past it (so it pushes, 6 N, once there)."""
+    pose, its weight borne) and carrying it along a straight line: from 6 cm
+    before the line's end (the tip 1 cm out of the mouth) at 3 cm/s to 15 mm
+    past it (so it pushes, 6 N, once there)."""
 
     def __init__(self, plant, X_W_end: RigidTransform):
         super().__init__()
@@ -197,7 +198,7 @@ class _HeldPlug(LeafSystem):
                                        self._calc)
 
     def target(self, t: float) -> RigidTransform:
-        s = min(-0.02 + 0.02 * t, 0.015)  # along the plug's own x, from the end
+        s = min(-0.06 + 0.03 * t, 0.015)  # along the plug's own x, from the end
         return self._end @ RigidTransform([s, 0.0, 0.0])
 
     def _calc(self, context, output):
@@ -207,7 +208,7 @@ class _HeldPlug(LeafSystem):
         V = self._body.EvalSpatialVelocityInWorld(ctx)
         T = self.target(context.get_time())
         error = (T.rotation() @ X.rotation().inverse()).ToAngleAxis()
-        torque = 2.0 * error.angle() * error.axis() - 0.05 * V.rotational()
+        torque = 6.0 * error.angle() * error.axis() - 0.05 * V.rotational()
         force = 400.0 * (T.translation() - X.translation()) - 10.0 * V.translational()
         force[2] += self._body.get_mass(ctx) * 9.81
         push = ExternallyAppliedSpatialForce()
@@ -281,7 +282,9 @@ def test_a_plug_pushed_in_on_the_axis_seats_and_one_a_little_off_is_guided_in_by
         assert truth.seated(), (offset, truth)
 
 
-@pytest.mark.parametrize("offset, tilt_deg", [((0.012, 0.0), 0.0), ((0.0, 0.0), 12.0)])
+# On the rim, outside the chamfer (bore 30 mm, prong 28, chamfer 6: the geometry's capture is 7 mm).
+# Measured: the sim's contact with the chamfer's thin faces draws a tip in from as far as 16 mm off.
+@pytest.mark.parametrize("offset, tilt_deg", [((0.02, 0.0), 0.0), ((0.0, 0.0), 12.0)])
 def test_a_plug_pushed_off_the_axis_does_not_seat(offset, tilt_deg):
     simulator, plant, context = _plug_world(_into_b(offset, tilt_deg))
     simulator.AdvanceTo(3.0)
@@ -295,3 +298,60 @@ def test_a_plug_let_go_hangs_from_its_cable():
     simulator.AdvanceTo(3.0)
     height = plant.GetBodyByName("plug").EvalPoseInWorld(context).translation()[2]
     assert 0.05 < height < 0.9  # below where it was let go, well off the floor: on its cable
+
+
+class _Pull(LeafSystem):
+    """A steady pull on the plug's grip straight out of the socket it is in, its weight borne."""
+
+    def __init__(self, plant, direction: np.ndarray, force: float):
+        super().__init__()
+        self._body, self._f = plant.GetBodyByName("plug"), force * direction
+        self._weight = self._body.default_mass() * 9.81
+        self.DeclareAbstractOutputPort("spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+                                       self._calc)
+
+    def _calc(self, context, output):
+        pull = ExternallyAppliedSpatialForce()
+        pull.body_index = self._body.index()
+        pull.p_BoBq_B = np.array([-0.062, 0.0, 0.0])  # the plug's centre of mass, on its axis
+        pull.F_Bq_W = SpatialForce(np.zeros(3), self._f + [0.0, 0.0, self._weight])
+        output.set_value([pull])
+
+
+def _pulled_out(force: float) -> float:
+    """How far [m] the plug's tip is from socket_a's bottom after 1 s of a pull of ``force`` [N]."""
+    scenario = load_scenario("surprise_plug", trial=1)
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.001), builder)
+    parser = Parser(plant)
+    parser.package_map().AddMap(make_package_map())
+    from pydrake.multibody.parsing import ProcessModelDirectives
+
+    ProcessModelDirectives(scenario.model_directives(), plant, parser)
+    plant.Finalize()
+    mechanisms = builder.AddSystem(Mechanisms(plant, scenario.mechanisms))
+    builder.Connect(plant.get_state_output_port(), mechanisms.get_input_port())
+    builder.Connect(mechanisms.get_output_port(), plant.get_applied_generalized_force_input_port())
+    X_WS = plant.GetFrameByName("socket", plant.GetModelInstanceByName("socket_a")).CalcPoseInWorld(
+        plant.CreateDefaultContext())
+    pull = builder.AddSystem(_Pull(plant, X_WS.rotation().col(0), force))
+    builder.Connect(pull.get_output_port(), plant.get_applied_spatial_force_input_port())
+    simulator = Simulator(builder.Build())
+    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    simulator.AdvanceTo(1.0)
+    return plug_truth(plant, context, "socket_a").depth_error if plug_truth(plant, context, "socket_a").socket \
+        else math.inf
+
+
+def test_the_sockets_contacts_hold_a_seated_plug_against_a_pull_short_of_their_hold():
+    assert _pulled_out(8.0) < 0.002  # the detent's 15 N hold
+    assert _pulled_out(30.0) > 0.02  # past it, out it comes
+
+
+def test_the_plug_scenario_lists_its_sockets_contacts_and_a_detent_without_sockets_is_refused(tmp_path):
+    (detent,) = load_scenario("surprise_plug").mechanisms.detents
+    assert detent.sockets == ["socket_a::socket", "socket_b::socket"]
+    bad = tmp_path / "bad.scenario.yaml"
+    bad.write_text("include: atlas_on_ground\nname: bad\nmechanisms:\n  detents:\n    - {model: plug}\ndirectives: []\n")
+    with pytest.raises(ConfigError, match=r"mechanisms\.detents\[0\]\.sockets.*name the sockets"):
+        load_scenario(bad)

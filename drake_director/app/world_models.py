@@ -17,9 +17,19 @@ from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_director.core.affordances import Affordance, make_affordance
 
-FRICTION = """        <drake:proximity_properties>
-          <drake:mu_static>1.0</drake:mu_static>
-          <drake:mu_dynamic>1.0</drake:mu_dynamic>
+GRIPPY = 1.0
+"""Friction of the world's surfaces (rubber feet and fingers on concrete,
+wood, metal handles: the contact a robot's hands and feet rely on)."""
+MOLDED_PLASTIC = 0.3
+"""A socket's molded bore and chamfer: plastic on the plug's plastic. At
+1.0 the plug stuck on the 45-degree chamfer (friction's angle is the
+chamfer's) and was held back pulling it out (40 N; measured)."""
+
+
+def _friction(mu: float) -> str:
+    return f"""        <drake:proximity_properties>
+          <drake:mu_static>{mu:.1f}</drake:mu_static>
+          <drake:mu_dynamic>{mu:.1f}</drake:mu_dynamic>
         </drake:proximity_properties>"""
 
 
@@ -41,7 +51,7 @@ def _pose(X: RigidTransform) -> str:
 
 
 def _shapes(name: str, parts: list[tuple[RigidTransform, object]], color: tuple[float, float, float],
-            collision: bool = True) -> str:
+            collision: bool = True, mu: float = GRIPPY) -> str:
     out = []
     rgba = " ".join(f"{c:.3g}" for c in color) + " 1"
     for k, (X, shape) in enumerate(parts):
@@ -54,7 +64,7 @@ def _shapes(name: str, parts: list[tuple[RigidTransform, object]], color: tuple[
             out.append(f"""      <collision name="{name}_{k}">
         <pose>{_pose(X)}</pose>
         <geometry>{_geometry(shape)}</geometry>
-{FRICTION}
+{_friction(mu)}
       </collision>""")
     return "\n".join(out)
 
@@ -70,9 +80,9 @@ def _inertial(mass: float, size: np.ndarray, X: RigidTransform = RigidTransform(
       </inertial>"""
 
 
-def _link(name: str, affordance: Affordance, mass: float, pose: str = "") -> str:
+def _link(name: str, affordance: Affordance, mass: float, pose: str = "", mu: float = GRIPPY) -> str:
     X_box, size = affordance.bounding_box()
-    body = _shapes(name, affordance.geometries(), affordance.properties.get("color"))
+    body = _shapes(name, affordance.geometries(), affordance.properties.get("color"), mu=mu)
     pose_line = f"\n      {pose}" if pose else ""
     return f"""    <link name="{name}">{pose_line}
 {_inertial(mass, size, X_box)}
@@ -110,7 +120,7 @@ def socket() -> WorldModel:
     a = make_affordance("socket", "socket")
     return WorldModel("socket", _model("socket", "A square socket standing out of a wall, its mouth chamfered (the "
                                        "socket affordance): frame \"socket\" at the middle of its mouth, x out of "
-                                       "it, z up; weld it to a wall's face.", _link("socket", a, 0.5)))
+                                       "it, z up; weld it to a wall's face.", _link("socket", a, 0.5, mu=MOLDED_PLASTIC)))
 
 
 def plug() -> WorldModel:

@@ -73,10 +73,47 @@ class Tether:
 
 
 @dataclass
+class Detent:
+    """A socket's spring contacts on a plug's prong: within ``reach`` of the
+    bore's bottom and ``capture`` of its axis, they pull the plug's tip to
+    the bottom with at most ``force``. A seated plug stays seated (pulling
+    it out takes more than ``force``); one pushed within reach clicks in."""
+
+    model: str = "plug"
+    body: str = "plug"
+    tip: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """The prong's tip in the body's frame [m]."""
+    sockets: list[str] = field(default_factory=list)
+    """The sockets' mouth frames (``model::frame``, welded; x out of the mouth along the bore's axis)."""
+    depth: float = 0.05
+    """The bore's depth from its mouth [m]."""
+    reach: float = 0.008
+    capture: float = 0.004
+    """How far [m] off the bore's axis the tip may be for the contacts to hold it."""
+    stiffness: float = 10000.0
+    """[N/m] toward the bottom, up to ``force`` (reached 1.5 mm short of it)."""
+    force: float = 15.0
+    """The contacts' hold [N] (a mains plug's: 10 to 40)."""
+    damping: float = 20.0
+    """[N s/m] along the bore."""
+
+    def validate(self) -> None:
+        if not self.sockets:
+            raise field_problem("sockets", "name the sockets' mouth frames (model::frame)")
+        if len(self.tip) != 3:
+            raise field_problem("tip", f"expected [x, y, z], got {self.tip}")
+        if min(self.depth, self.reach, self.capture, self.stiffness, self.force) <= 0.0 or self.damping < 0.0:
+            raise field_problem("reach", "depth, reach, capture, stiffness and force must be > 0, damping >= 0")
+
+
+@dataclass
 class MechanismSettings:
     latches: list[Latch] = field(default_factory=list)
     tethers: list[Tether] = field(default_factory=list)
+    detents: list[Detent] = field(default_factory=list)
 
     def __bool__(self) -> bool:
-        return bool(self.latches or self.tethers)
-__all__ = ["Latch", "MechanismSettings", "Tether"]
+        return bool(self.latches or self.tethers or self.detents)
+
+
+__all__ = ["Detent", "Latch", "MechanismSettings", "Tether"]

@@ -78,6 +78,10 @@ def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, floa
     off = box @ x + plane[3]
     # The grip starts at the mouth (no gap between them): what stands past the socket's length is the grip.
     socket, grip = box[off <= socket_length + GRIP_PAST_FRONT], box[off > socket_length + GRIP_PAST_FRONT]
+    if len(socket) < MIN_SOCKET_POINTS:
+        raise FitError(f"what stands off the wall at the click stands {100 * float(np.min(off)):.0f} cm or more "
+                       f"out of it, past a socket's {100 * socket_length:.0f} cm: no socket is seen behind it; "
+                       "click on a socket (or the plug in one), or place it by hand")
     uv = uv_of(socket)
     lo, hi = np.percentile(uv, 2, axis=0), np.percentile(uv, 98, axis=0)
     size = hi - lo

@@ -16,6 +16,12 @@ input.
 A tether is a cable from a body to a fixed point: slack within its length,
 a stiff spring beyond it, so a plug let go hangs from its cable instead of
 falling to the floor (``mechanisms: tethers:``).
+
+A detent is a socket's spring contacts: they hold a seated plug in and
+draw one pushed to within a few millimetres of the bottom the rest of the
+way (``mechanisms: detents:``). Without them a plug seated in a bore of
+low friction crept out under its grip's weight (0.2 mm/s: the contact
+model's regularized friction; measured).
 """
 
 from __future__ import annotations
@@ -28,7 +34,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_director.config.mechanism_settings import Latch, MechanismSettings, Tether
+from drake_director.config.mechanism_settings import Detent, Latch, MechanismSettings, Tether
 
 
 @dataclass(frozen=True)
@@ -67,6 +73,26 @@ def tether_force(tether: Tether, p_WP: np.ndarray, v_WP: np.ndarray, p_WA: np.nd
     return (tether.stiffness * (distance - tether.length) + tether.damping * max(stretch_rate, 0.0)) * u
 
 
+def detent_force(detent: Detent, p_SP: np.ndarray, v_SP: np.ndarray) -> float:
+    """The contacts' pull on the tip P along the bore, into it [N], from the
+    tip's position and velocity in the mouth's frame S (x out of the mouth):
+    none beyond their reach of the bottom or off the axis."""
+    short = float(p_SP[0]) + detent.depth  # how far the tip is short of the bottom
+    if not -0.002 <= short <= detent.reach or math.hypot(p_SP[1], p_SP[2]) > detent.capture:
+        return 0.0
+    outward = float(v_SP[0])
+    return max(0.0, min(detent.force, detent.stiffness * max(short, 0.0)) + detent.damping * outward)
+
+
+@dataclass(frozen=True)
+class _Held:
+    detent: Detent
+    frame: object
+    """The plug's body frame."""
+    X_WS: list
+    """The sockets' mouth frames in the world."""
+
+
 @dataclass(frozen=True)
 class _Tied:
     tether: Tether
@@ -78,7 +104,8 @@ class _Tied:
 class Mechanisms(LeafSystem):
     """Input ``state`` (the plant's), output ``generalized_force`` (the
     plant's applied generalized force): every latch's bolt on its hinge,
-    every taut cable's pull on its body."""
+    every taut cable's pull on its body, every socket's contacts on a plug
+    near its bottom."""
 
     def __init__(self, plant: MultibodyPlant, settings: MechanismSettings):
         super().__init__()
@@ -99,32 +126,56 @@ class Mechanisms(LeafSystem):
         self._context = plant.CreateDefaultContext()  # the plant evaluated at the input state, for the cables
         self._tied = []
         for tether in settings.tethers:
-            if not plant.HasModelInstanceNamed(tether.model):
-                raise ValueError(f"a tether names model '{tether.model}', which the scenario does not add")
-            instance = plant.GetModelInstanceByName(tether.model)
-            if not plant.HasBodyNamed(tether.body, instance):
-                raise ValueError(f"the tether's body '{tether.body}' is no body of model '{tether.model}'")
-            model, _, name = tether.anchor.rpartition("::")
-            if not (model and plant.HasModelInstanceNamed(model)
-                    and plant.HasFrameNamed(name, plant.GetModelInstanceByName(model))):
-                raise ValueError(f"the tether's anchor '{tether.anchor}' is no frame of the scenario "
-                                 "(model::frame)")
-            anchor = plant.GetFrameByName(name, plant.GetModelInstanceByName(model))
+            body = self._body(plant, tether.model, tether.body, "tether")
+            anchor = self._fixed_frame(plant, tether.anchor, "tether's anchor")
             p_WA = anchor.CalcPoseInWorld(self._context) @ np.asarray(tether.anchor_point, dtype=float)
-            self._tied.append(_Tied(tether, plant.GetBodyByName(tether.body, instance).body_frame(), p_WA))
+            self._tied.append(_Tied(tether, body.body_frame(), p_WA))
+        self._held = []
+        for detent in settings.detents:
+            body = self._body(plant, detent.model, detent.body, "detent")
+            mouths = [self._fixed_frame(plant, name, "detent's socket").CalcPoseInWorld(self._context)
+                      for name in detent.sockets]
+            self._held.append(_Held(detent, body.body_frame(), mouths))
         self._nq, self._nv = plant.num_positions(), plant.num_velocities()
         self.DeclareVectorInputPort("state", self._nq + self._nv)
         self.DeclareVectorOutputPort("generalized_force", self._nv, self._calc)
+
+    @staticmethod
+    def _body(plant: MultibodyPlant, model: str, body: str, what: str):
+        if not plant.HasModelInstanceNamed(model):
+            raise ValueError(f"a {what} names model '{model}', which the scenario does not add")
+        instance = plant.GetModelInstanceByName(model)
+        if not plant.HasBodyNamed(body, instance):
+            raise ValueError(f"the {what}'s body '{body}' is no body of model '{model}'")
+        return plant.GetBodyByName(body, instance)
+
+    @staticmethod
+    def _fixed_frame(plant: MultibodyPlant, name: str, what: str):
+        model, _, frame = name.rpartition("::")
+        if not (model and plant.HasModelInstanceNamed(model)
+                and plant.HasFrameNamed(frame, plant.GetModelInstanceByName(model))):
+            raise ValueError(f"the {what} '{name}' is no frame of the scenario (model::frame)")
+        return plant.GetFrameByName(frame, plant.GetModelInstanceByName(model))
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         x = self.get_input_port(0).Eval(context)
         tau = np.zeros(self._nv)
         for b in self._bound:
             tau[b.hinge_v] += latch_torque(b.latch, x[b.hinge_q], x[self._nq + b.hinge_v], x[b.handle_q])
-        if self._tied:
+        if self._tied or self._held:
             plant, ctx = self._plant, self._context
             plant.SetPositionsAndVelocities(ctx, x)
             world = plant.world_frame()
+            for h in self._held:
+                p_BP = np.asarray(h.detent.tip, dtype=float)
+                p_WP = h.frame.CalcPoseInWorld(ctx) @ p_BP
+                J = plant.CalcJacobianTranslationalVelocity(ctx, JacobianWrtVariable.kV, h.frame, p_BP, world, world)
+                v_WP = J @ x[self._nq:]
+                for X_WS in h.X_WS:
+                    R_SW = X_WS.rotation().inverse()
+                    pull = detent_force(h.detent, X_WS.inverse() @ p_WP, R_SW @ v_WP)
+                    if pull > 0.0:
+                        tau -= pull * (J.T @ X_WS.rotation().col(0))
             for t in self._tied:
                 p_BP = np.asarray(t.tether.point, dtype=float)
                 p_WP = t.frame.CalcPoseInWorld(ctx) @ p_BP
@@ -135,4 +186,4 @@ class Mechanisms(LeafSystem):
         output.SetFromVector(tau)
 
 
-__all__ = ["Latch", "Mechanisms", "Tether", "latch_torque", "latched", "tether_force"]
+__all__ = ["Detent", "Latch", "Mechanisms", "Tether", "detent_force", "latch_torque", "latched", "tether_force"]
