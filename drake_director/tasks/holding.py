@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.math import RigidTransform
 
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import Task, TaskFailed, choice, number
@@ -20,6 +21,23 @@ def hand_pose(ctx: TaskContext, side: str):
     """The hand's grasp frame in the world, from the robot's joints now."""
     ik = ctx.app.kinematics
     return ik.frame_pose(ik.q_from_state(robot_state(ctx)), ctx.app.robot.hands[side].grasp_frame)
+
+
+def fingers_middle(ctx: TaskContext, side: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """For a hand of two fingers: the middle between them and the way they
+    close (world, unit), from the joints now (each finger's body frame lies
+    on its inner face, as the robot files give them); None for another hand."""
+    joints = ctx.app.robot.hands[side].gripper_joints
+    if len(joints) != 2:
+        return None
+    ik = ctx.app.kinematics
+    q = ik.q_from_state(robot_state(ctx))
+    p1, p2 = (ik.frame_pose(q, ik.plant.GetJointByName(name).child_body().body_frame().name()).translation()
+              for name in joints)
+    gap = p1 - p2
+    if np.linalg.norm(gap) < 1e-6:
+        return None  # closed on nothing
+    return 0.5 * (p1 + p2), gap / np.linalg.norm(gap)
 
 
 def held(ctx: TaskContext, affordance: str):
@@ -46,7 +64,18 @@ class HoldInHand(Task):
     async def run(self, ctx: TaskContext) -> None:
         side, affordance = self.value(ctx, "side"), self.value(ctx, "affordance")
         with as_task_failure():
-            X_WO = ctx.app.affordances.get(affordance).pose()
+            held_object = ctx.app.affordances.get(affordance)
+            X_WO = held_object.pose()
+        closed = fingers_middle(ctx, side)
+        if closed is not None and "grasp" in held_object.frames():
+            # Two fingers closed on it centre it between them: along the way they close its grasp frame is
+            # where the fingers' middle is (measured by the fingers' joints), not where the fit put it (the
+            # plug's fit was 3 mm off up and down, and the plug moved 3.5 mm in the hand as it came out of
+            # its socket, measured).
+            middle, closing = closed
+            shift = float((middle - held_object.frame_pose("grasp").translation()) @ closing)
+            X_WO = RigidTransform(shift * closing) @ X_WO
+            ctx.log(f"{affordance} centred between the fingers: moved {1000 * shift:+.1f} mm along their closing")
         X_WH = hand_pose(ctx, side)
         X_HO = X_WH.inverse() @ X_WO
         ctx.store.held[affordance] = (side, X_HO)
@@ -108,4 +137,4 @@ class CheckCarried(Task):
         ctx.log(f"{affordance} at {where}")
 
 
-__all__ = ["CheckCarried", "FollowHand", "HoldInHand", "hand_pose", "held"]
+__all__ = ["CheckCarried", "FollowHand", "HoldInHand", "fingers_middle", "hand_pose", "held"]
