@@ -225,10 +225,12 @@ def _place_plug(plant, context, X_WP: RigidTransform) -> None:
     plant.SetFreeBodyPose(context, plant.GetBodyByName("plug"), X_WF.inverse() @ X_WP)
 
 
-def _plug_world(hold: Callable[[object, object], RigidTransform] | None = None):
+def _plug_world(hold: Callable[[object, object], RigidTransform] | None = None,
+                pull: Callable[[object, object], LeafSystem] | None = None):
     """The surprise_plug scenario's world without the robot: the wall, the
     sockets, the plug and its cable; ``hold(plant, context)`` gives the end of
-    the line a hand carries the plug along (None: nobody holds it)."""
+    the line a hand carries the plug along, ``pull(plant, context)`` makes
+    another system of forces on it (None: nobody holds it)."""
     from pydrake.multibody.parsing import ProcessModelDirectives
 
     scenario = load_scenario("surprise_plug", trial=1)
@@ -247,6 +249,9 @@ def _plug_world(hold: Callable[[object, object], RigidTransform] | None = None):
         hand = builder.AddSystem(_HeldPlug(plant, hold(plant, plant.CreateDefaultContext())))
         builder.Connect(plant.get_state_output_port(), hand.get_input_port())
         builder.Connect(hand.get_output_port(), plant.get_applied_spatial_force_input_port())
+    elif pull is not None:
+        puller = builder.AddSystem(pull(plant, plant.CreateDefaultContext()))
+        builder.Connect(puller.get_output_port(), plant.get_applied_spatial_force_input_port())
     adder = builder.AddSystem(Adder(len(sources), plant.num_velocities()))
     for k, port in enumerate(sources):
         builder.Connect(port, adder.get_input_port(k))
@@ -320,27 +325,14 @@ class _Pull(LeafSystem):
 
 def _pulled_out(force: float) -> float:
     """How far [m] the plug's tip is from socket_a's bottom after 1 s of a pull of ``force`` [N]."""
-    scenario = load_scenario("surprise_plug", trial=1)
-    builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.001), builder)
-    parser = Parser(plant)
-    parser.package_map().AddMap(make_package_map())
-    from pydrake.multibody.parsing import ProcessModelDirectives
+    def pull(plant, context):
+        X_WS = plant.GetFrameByName("socket", plant.GetModelInstanceByName("socket_a")).CalcPoseInWorld(context)
+        return _Pull(plant, X_WS.rotation().col(0), force)
 
-    ProcessModelDirectives(scenario.model_directives(), plant, parser)
-    plant.Finalize()
-    mechanisms = builder.AddSystem(Mechanisms(plant, scenario.mechanisms))
-    builder.Connect(plant.get_state_output_port(), mechanisms.get_input_port())
-    builder.Connect(mechanisms.get_output_port(), plant.get_applied_generalized_force_input_port())
-    X_WS = plant.GetFrameByName("socket", plant.GetModelInstanceByName("socket_a")).CalcPoseInWorld(
-        plant.CreateDefaultContext())
-    pull = builder.AddSystem(_Pull(plant, X_WS.rotation().col(0), force))
-    builder.Connect(pull.get_output_port(), plant.get_applied_spatial_force_input_port())
-    simulator = Simulator(builder.Build())
-    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    simulator, plant, context = _plug_world(pull=pull)
     simulator.AdvanceTo(1.0)
-    return plug_truth(plant, context, "socket_a").depth_error if plug_truth(plant, context, "socket_a").socket \
-        else math.inf
+    truth = plug_truth(plant, context, "socket_a")
+    return truth.depth_error if truth.socket else math.inf
 
 
 def test_the_sockets_contacts_hold_a_seated_plug_against_a_pull_short_of_their_hold():
