@@ -17,6 +17,7 @@ from drake_director.config.scenario import load_scenario
 from drake_director.core.task_sequence import load_sequence
 from drake_director.experiments.door_support import HANDLE_PRESSED, door_goals, door_run_support
 from drake_director.experiments.manipulation_truth import ManipulationWatch
+from sequence_helpers import handed_steps, plain_and_planned_steps, read_with
 
 
 @pytest.mark.long
@@ -78,23 +79,18 @@ def test_a_press_short_of_the_latch_pauses_at_the_swing_and_continuing_presses_a
 
 
 def test_one_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
-    from types import SimpleNamespace
-
     from drake_director.core.tasks import Other, Param, Template
     from drake_director.tasks import PlanFootsteps, PlanPush
 
     sequence = load_sequence("door")
-    leaves = [task for _, task in sequence.tasks.leaves()]
-    leaves += [task.planner for task in leaves if getattr(task, "planner", None) is not None]  # approved plans
-    handed = [task for task in leaves if hasattr(task, "side")]
+    leaves = plain_and_planned_steps(sequence)
+    handed = handed_steps(sequence)
     assert len(handed) >= 10 and all(task.side in (Param("hand"), Other("hand")) for task in handed)
     (push,) = [task for task in leaves if isinstance(task, PlanPush)]
     assert push.side == Other("hand")  # the push is the second hand's
     walks = [task for task in leaves if isinstance(task, PlanFootsteps)]
     assert [walk.frame for walk in walks] == [Template("stance_{hand}"), "before"]  # to the handle; back from the wall
     assert sequence.params.property("hand").choices == ("left", "right")
-    ctx = SimpleNamespace(params=sequence.params)
     for hand, other in (("left", "right"), ("right", "left")):
-        sequence.params.set("hand", hand)  # the one toggle
-        sides = {task.value(ctx, "side") for task in handed if task.side == Param("hand")}
-        assert sides == {hand} and push.value(ctx, "side") == other
+        sides = {read_with(sequence, hand, task, "side") for task in handed if task.side == Param("hand")}
+        assert sides == {hand} and read_with(sequence, hand, push, "side") == other

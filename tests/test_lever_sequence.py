@@ -7,8 +7,6 @@ simulation."""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import pytest
 
 from conftest import ROOT
@@ -17,6 +15,7 @@ from drake_director.app.operator_script import load_operator_script
 from drake_director.config.scenario import load_scenario
 from drake_director.core.task_sequence import load_sequence
 from drake_director.core.tasks import Param
+from sequence_helpers import handed_steps, plain_and_planned_steps, read_with
 from drake_director.experiments.lever_support import LEVER_NOW, LEVER_PULLED_DEG, lever_goals, lever_run_support
 from drake_director.experiments.manipulation_truth import ManipulationWatch
 
@@ -43,16 +42,12 @@ def test_the_approving_operator_pulls_the_lever_down_past_45_degrees_and_lets_it
 
 def test_the_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
     sequence = load_sequence("surprise_lever")
-    leaves = [task for _, task in sequence.tasks.leaves()]
-    leaves += [task.planner for task in leaves if getattr(task, "planner", None) is not None]  # approved plans
-    handed = [task for task in leaves if hasattr(task, "side")]
+    handed = handed_steps(sequence)
     assert len(handed) >= 8 and all(task.side == Param("hand") for task in handed)
-    ctx = SimpleNamespace(params=sequence.params)
+    walk = next(task for task in plain_and_planned_steps(sequence) if type(task).__name__ == "PlanFootsteps")
     for hand in ("left", "right"):
-        sequence.params.set("hand", hand)  # the one toggle
-        assert {task.value(ctx, "side") for task in handed} == {hand}
-        walk = next(task for task in leaves if type(task).__name__ == "PlanFootsteps")
-        assert walk.value(ctx, "frame") == f"stance_{hand}"
+        assert {read_with(sequence, hand, task, "side") for task in handed} == {hand}
+        assert read_with(sequence, hand, walk, "frame") == f"stance_{hand}"
 
 
 def test_an_operator_model_that_cannot_click_ends_the_run_saying_why(tmp_path):

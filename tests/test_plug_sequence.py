@@ -5,22 +5,17 @@ stances, and a failed insertion names the step continuing goes back to."""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 from drake_director.core.task_sequence import load_sequence
 from drake_director.core.tasks import Param
+from sequence_helpers import handed_steps, read_with
 
 
 def test_the_hand_parameter_picks_the_hand_of_every_one_handed_step():
     sequence = load_sequence("surprise_plug")
-    leaves = [task for _, task in sequence.tasks.leaves()]
-    leaves += [task.planner for task in leaves if getattr(task, "planner", None) is not None]  # approved plans
-    handed = [task for task in leaves if hasattr(task, "side")]
+    handed = handed_steps(sequence)
     assert len(handed) >= 8 and all(task.side == Param("hand") for task in handed)
-    ctx = SimpleNamespace(params=sequence.params)
     for hand in ("left", "right"):
-        sequence.params.set("hand", hand)
-        assert {task.value(ctx, "side") for task in handed} == {hand}
+        assert {read_with(sequence, hand, task, "side") for task in handed} == {hand}
 
 
 def test_the_plug_is_never_carried_on_a_walk_and_a_failed_insertion_goes_back_to_the_socket():
