@@ -192,6 +192,20 @@ class WallAtClick:
         """Points' (y, z) in the face, from the click's foot."""
         return np.column_stack([(p - self.origin) @ self.y, (p - self.origin) @ self.z])
 
+    def object_at_click(self, off_face: tuple[float, float], *, eps: float, min_points: int, near: float,
+                        nothing: str) -> np.ndarray:
+        """The largest group of points standing ``off_face`` (m, in front of
+        the face, past 4 times the sensor's scatter) that comes within
+        ``near`` of the click's foot: the object clicked on. FitError
+        ``nothing`` when none does."""
+        offset = self.offset(self.local)
+        ahead = self.local[(offset > max(off_face[0], 4.0 * self.noise)) & (offset < off_face[1])]
+        groups = clusters(ahead, eps=eps, min_points=min_points) if len(ahead) >= min_points else []
+        found = [ahead[g] for g in groups if np.min(np.linalg.norm(self.in_face(ahead[g]), axis=1)) < near]
+        if not found:
+            raise FitError(nothing)
+        return max(found, key=len)
+
 
 def wall_at_click(points: np.ndarray, camera: CameraModel, click: tuple[float, float], *, voxel: float,
                   search: float, distance: float, what: str) -> WallAtClick:

@@ -23,7 +23,6 @@ from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.clouds import (
     FitError,
     check_cloud,
-    clusters,
     floor_below,
     wall_at_click,
 )
@@ -64,17 +63,11 @@ def fit_lever(points: np.ndarray, camera: CameraModel, click: tuple[float, float
     points = check_cloud(points)
     wall = wall_at_click(points, camera, click, voxel=VOXEL, search=SEARCH, distance=0.01,
                          what="the lever, near its pivot")
-    local, plane, x, y, z, origin = wall.local, wall.plane, wall.x, wall.y, wall.z, wall.origin
-    offset = wall.offset(local)
-    ahead = (offset > max(ARM_OFF_FACE[0], 4.0 * wall.noise)) & (offset < ARM_OFF_FACE[1])
-    groups = clusters(local[ahead], eps=0.03, min_points=8) if ahead.sum() >= 8 else []
+    plane, x, y, z, origin = wall.plane, wall.x, wall.y, wall.z, wall.origin
     in_face = wall.in_face
-
-    candidates = [local[ahead][g] for g in groups]
-    candidates = [c for c in candidates if np.min(np.linalg.norm(in_face(c), axis=1)) < 0.1]
-    if not candidates:
-        raise FitError("nothing stands off the wall near the click: click on the lever itself, near its pivot")
-    arm = max(candidates, key=len)
+    arm = wall.object_at_click(ARM_OFF_FACE, eps=0.03, min_points=8, near=0.1,
+                               nothing="nothing stands off the wall near the click: click on the lever itself, "
+                                       "near its pivot")
     if len(arm) < MIN_ARM_POINTS:
         raise FitError(f"only {len(arm)} points on the lever (at least {MIN_ARM_POINTS}); "
                        "look at it from nearer, or place it by hand")

@@ -24,7 +24,6 @@ from drake_director.perception.camera_model import CameraModel
 from drake_director.perception.clouds import (
     FitError,
     check_cloud,
-    clusters,
     floor_below,
     wall_at_click,
 )
@@ -65,16 +64,11 @@ def fit_socket(points: np.ndarray, camera: CameraModel, click: tuple[float, floa
     points = check_cloud(points)
     wall = wall_at_click(points, camera, click, voxel=VOXEL, search=SEARCH, distance=0.008,
                          what="the socket on the wall")
-    local, plane, x, y, z, origin = wall.local, wall.plane, wall.x, wall.y, wall.z, wall.origin
-    offset = wall.offset(local)
-    ahead = (offset > max(OFF_FACE[0], 4.0 * wall.noise)) & (offset < OFF_FACE[1])
-    groups = clusters(local[ahead], eps=0.015, min_points=MIN_SOCKET_POINTS) if ahead.sum() else []
+    plane, x, y, z, origin = wall.plane, wall.x, wall.y, wall.z, wall.origin
     uv_of = wall.in_face
-    found = [local[ahead][g] for g in groups]
-    found = [f for f in found if np.min(np.linalg.norm(uv_of(f), axis=1)) < 0.04]
-    if not found:
-        raise FitError("nothing stands off the wall at the click: click on the socket (or the plug in it)")
-    box = max(found, key=len)
+    box = wall.object_at_click(OFF_FACE, eps=0.015, min_points=MIN_SOCKET_POINTS, near=0.04,
+                               nothing="nothing stands off the wall at the click: click on the socket (or the plug "
+                                       "in it)")
     off = box @ x + plane[3]
     # The grip starts at the mouth (no gap between them): what stands past the socket's length is the grip.
     socket, grip = box[off <= socket_length + GRIP_PAST_FRONT], box[off > socket_length + GRIP_PAST_FRONT]
