@@ -37,7 +37,7 @@ TRIALS = [20, pytest.param(40, marks=pytest.mark.long)]
 
 
 @pytest.mark.parametrize("trials", TRIALS)
-@pytest.mark.parametrize("name", ["platform", "door", "drill", "surfaces", "objects"])
+@pytest.mark.parametrize("name", ["platform", "door", "drill", "socket", "surfaces", "objects"])
 def test_the_fit_is_within_tolerance_in_95_percent_of_random_scenes(name, trials):
     results = run_trials(name, trials)
     good = sum(r.ok for r in results)

@@ -86,8 +86,8 @@ def test_the_plug_in_its_socket_and_the_empty_socket_each_from_one_click():
     seen = Seen("surprise_plug")
     plug, socket = make_affordance("plug", "plug"), make_affordance("socket", "socket")
     sizes = dict(socket_length=socket.dim("depth") + socket.dim("wall"), socket_depth=socket.dim("depth"),
-                 socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_length=plug.dim("grip_size")[0],
-                 grip_height=plug.dim("grip_size")[2], prong_length=plug.dim("prong_length"))
+                 socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_size=plug.dim("grip_size"),
+                 prong_length=plug.dim("prong_length"))
     X_plug, X_empty = seen.pose("plug", "plug"), seen.pose("socket", "socket_b")
     # A click on the grip's back: the plug, seated, within 5 mm and 3 degrees (it tilts 2 in its bore's
     # clearance, the fit takes the socket's axis).

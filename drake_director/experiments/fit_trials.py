@@ -14,6 +14,9 @@ Tolerances, and why:
 - support surfaces: every block or step found once, nothing else; the top's
   height within 1 cm (a foot's step height), its centre within 3 cm and
   heading within 5 degrees (a 26 cm foot on a 20-60 cm top);
+- socket: its mouth within 3 mm across and up, 5 mm along its axis, 2
+  degrees (a plug 7 mm off the axis meets the rim, not the chamfer; the
+  grasp and the arm take the rest);
 - object hulls: one hull per object, each hull inside its object's box
   grown by 3 cm (planning keeps clear of the hull).
 """
@@ -103,6 +106,26 @@ def door_trial(rng: np.random.Generator, trial: int) -> Trial:
     return Trial(ok, ms, sweep_ms, {"error_mm": 1e3 * handle, "angle_deg": angle})
 
 
+def socket_trial(rng: np.random.Generator, trial: int) -> Trial:
+    from drake_director.core.affordances import make_affordance
+    from drake_director.perception.fit_plug import fit_socket
+    from drake_director.perception.scene_kit import random_socket_scene
+
+    scene = random_socket_scene(rng)
+    socket, plug = scene.objects[0], make_affordance("plug", "plug")
+    points, sweep_ms = _timed(scene.sweep, _noise(rng, trial))
+    rim = socket.pose() @ np.array([0.0, 0.0, socket.dim("bore") / 2 + socket.dim("wall") / 2])
+    sizes = dict(socket_length=socket.dim("depth") + socket.dim("wall"), socket_depth=socket.dim("depth"),
+                 socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_size=plug.dim("grip_size"),
+                 prong_length=plug.dim("prong_length"))
+    fit, ms = _timed(lambda *a: fit_socket(*a, **sizes), points, scene.camera, scene.click_on(rim, rng))
+    along, across, up = socket.pose().rotation().inverse() @ (fit.X_WS.translation() - socket.pose().translation())
+    angle = math.degrees(math.acos(min(1.0, fit.X_WS.rotation().col(0) @ socket.pose().rotation().col(0))))
+    ok = abs(across) <= 0.003 and abs(up) <= 0.003 and abs(along) <= 0.005 and angle <= 2.0 and fit.X_WP is None
+    return Trial(bool(ok), ms, sweep_ms, {"grip_points": float(fit.grip_points), "across_mm": 1e3 * across, "up_mm": 1e3 * up, "along_mm": 1e3 * along,
+                                          "angle_deg": angle})
+
+
 def drill_trial(rng: np.random.Generator, trial: int) -> Trial:
     from drake_director.perception.fit_drill import fit_drill
     from drake_director.perception.scene_kit import random_drill_scene
@@ -161,7 +184,7 @@ def objects_trial(rng: np.random.Generator, trial: int) -> Trial:
 
 
 TRIALS: dict[str, Callable[[np.random.Generator, int], Trial]] = {
-    "valve": valve_trial, "platform": platform_trial, "door": door_trial, "drill": drill_trial,
+    "valve": valve_trial, "platform": platform_trial, "door": door_trial, "drill": drill_trial, "socket": socket_trial,
     "surfaces": surfaces_trial, "objects": objects_trial,
 }
 

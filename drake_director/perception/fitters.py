@@ -181,8 +181,8 @@ def _socket_fit(app, hints):
     plug, socket = make_affordance("plug", "plug"), make_affordance("socket", "socket")
     return app.compute(fit_socket, _cloud(app, hints), _camera(app, hints), _pair(hints.get("click"), "click"),
                        socket_length=socket.dim("depth") + socket.dim("wall"),
-                       socket_depth=socket.dim("depth"), socket_size=socket.dim("bore") + 2 * socket.dim("wall"), grip_length=plug.dim("grip_size")[0],
-                       grip_height=plug.dim("grip_size")[2], prong_length=plug.dim("prong_length"))
+                       socket_depth=socket.dim("depth"), socket_size=socket.dim("bore") + 2 * socket.dim("wall"),
+                       grip_size=plug.dim("grip_size"), prong_length=plug.dim("prong_length"))
 
 
 def plug(app, hints: dict[str, Any]) -> FitResult:

@@ -223,6 +223,24 @@ def random_door_scene(rng: np.random.Generator) -> SensedScene:
     return SensedScene([door, *wall_parts], X_WS, camera)
 
 
+def random_socket_scene(rng: np.random.Generator) -> SensedScene:
+    """An empty socket on a wall, seen from 0.55 to 1.6 m away and up to 50
+    degrees to one side (from afar, as the robot comes, and from the stance
+    beside it where the plug is put in); objects[0] is the socket."""
+    from drake_director.core.affordances import make_affordance
+
+    distance, side = rng.uniform(0.55, 1.6), math.radians(rng.uniform(-50.0, 50.0))
+    yaw, height = math.radians(rng.uniform(-10.0, 10.0)), rng.uniform(0.95, 1.25)
+    R = RotationMatrix(RollPitchYaw(0.0, 0.0, math.pi + yaw))  # the wall's x out of its face, toward the robot
+    mouth = np.array([distance * math.cos(side), distance * math.sin(side), height])
+    socket = make_affordance("socket", "socket", RigidTransform(R, mouth))
+    standoff = socket.dim("depth") + socket.dim("wall")
+    X_WWall = socket.pose() @ RigidTransform([-standoff, 0.0, -height])  # the face, at the floor
+    wall = make_affordance("box", "wall", X_WWall @ RigidTransform([-0.05, 0.0, 1.25]), size=(0.1, 3.0, 2.5))
+    X_WS, camera = head_looking_at(np.array([0.0, 0.0, HEAD_HEIGHT]), mouth)
+    return SensedScene([socket, wall], X_WS, camera)
+
+
 CELL = 0.4
 """Side [m] of a terrain cell's top (two cinder blocks side by side)."""
 CELL_HEIGHT = 0.15
