@@ -88,10 +88,11 @@ def make_sequence() -> TaskSequence:
             HoldInHand(side=hand, affordance="plug"),
         ]),
         TaskGroup("pull it out", [
-            # Straight out along the prong, the arm compliant along the pull.
+            # Straight out along the prong, the arm compliant along the pull, the hand's orientation held
+            # (left free, the wrist let the plug come out turned 29 degrees: measured).
             *planned_and_executed(PlanPush(name="plan the pull", side=hand, affordance="plug", frame="grasp",
                                            axis="-y", distance=Param("pull_distance"), force=Param("pull_force"),
-                                           speed=0.1, plan="pull")),
+                                           speed=0.1, hold_orientation=True, plan="pull")),
             FollowHand(affordance="plug"),
         ]),
         TaskGroup("refit the socket", [
@@ -108,12 +109,13 @@ def make_sequence() -> TaskSequence:
             # then takes it onto the plan's end: the insertion starts from where the hand is (measured: 1.7 cm
             # low, the plug met the socket's face).
             Delay(name="let the arm settle on the axis", seconds=Param("settle_time")),
-            # In to the bottom and a little past, a guarded move: the arm stiff, holding the plug's
-            # orientation (left compliant, the wrist turned freely and the plug's tip swung 4.6 cm off the axis:
-            # measured), stopped if the plug is held back 1.5 cm (on the socket's face).
+            # In to the bottom and a little past, with at most insert_force: the arm compliant across the
+            # axis, so that the chamfer guides a plug a few millimetres off it in (a stiff arm held it on the
+            # rim: measured), and the hand's orientation held (left free, the wrist turned and the plug's tip
+            # swung 4.6 cm off the axis: measured).
             PlanApproveCommit(planner=PlanPush(name="plan the insertion", side=hand, affordance="socket",
                                                frame="mouth", axis="-x", distance=Param("insert_distance"),
-                                               force=Param("insert_force"), speed=0.05, guard=0.015,
+                                               force=Param("insert_force"), speed=0.05, hold_orientation=True,
                                                plan="insert")),
             WaitForExecution(plan="insert", short_ok=True),
             FollowHand(affordance="plug"),

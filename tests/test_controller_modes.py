@@ -180,3 +180,25 @@ def test_a_stop_in_mid_swing_lands_the_foot_and_joint_plans_wait_for_it():
     run.advance(0.1)
     assert isinstance(controller.mode, TrackingPlan)
     assert_plan_status(run, 32, plan_status_t.EXECUTING)
+
+
+def test_a_push_holds_the_hands_orientation_only_when_its_message_asks(bench):
+    from drake_director.comms.lcmtypes import joint_trajectory_t
+    from drake_director.control.command_decoding import joint_trajectory_command
+
+    for plan_id, hold, guard in ((11, True, 0.0), (12, False, 0.0), (13, True, 0.02)):
+        msg = joint_trajectory_t()
+        msg.plan_id, msg.num_joints, msg.joint_name = plan_id, len(ARM), list(ARM)
+        msg.num_knots, msg.times = 2, [0.0, 0.5]
+        msg.positions = [list(bench.q_arm), list(bench.q_arm + [0.0, 0.0, 0.05, 0.0])]
+        msg.push_side, msg.push_direction, msg.push_force = "left", [1.0, 0.0, 0.0], 40.0
+        msg.push_guard, msg.push_hold_orientation = guard, hold
+        bench.controller.receive(joint_trajectory_command(joint_trajectory_t.decode(msg.encode())))
+        bench.tick()
+        mode = bench.mode
+        assert isinstance(mode, TrackingPlan) and mode.plan_id == plan_id
+        # Held (a compliant push that asks): the plan's hand orientation is the QP's reference; a push
+        # that does not ask leaves the wrist free, and a guarded one's arm is stiff on its plan anyway.
+        assert (mode.push.R_des is not None) == (hold and guard == 0.0), (plan_id, hold, guard)
+        bench.controller.receive(StopCommand("operator"))
+        bench.tick(0.2)

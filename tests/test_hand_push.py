@@ -141,3 +141,30 @@ def test_the_same_hand_path_as_a_stiff_joint_plan_presses_many_times_harder():
         assert max(forces) > 4 * LIMIT, forces
     finally:
         run.close()
+
+
+def _palm_turn_deg(run: InProcessSystem, hold: bool) -> float:
+    """How far [deg] the left palm turns pushing on the latched door, its orientation held or free."""
+    X_push = palm_on_the_door(run)
+    grasp = run.sim.plant.GetFrameByName("l_grasp")
+    R0 = grasp.CalcPoseInWorld(run.plant_context()).rotation()
+    push = plan(run, "push", side="left", push_direction=list(X_push.rotation().col(1)), push_distance=0.16,
+                push_force=LIMIT, push_hold_orientation=hold)
+    assert push.push_hold_orientation == hold
+    execute(run, push, 2)
+    R1 = grasp.CalcPoseInWorld(run.plant_context()).rotation()
+    return float(np.degrees((R0.inverse() @ R1).ToAngleAxis().angle()))
+
+
+@pytest.mark.long
+def test_a_push_that_holds_the_hands_orientation_keeps_the_palm_square_where_a_free_one_turns():
+    turned = {}
+    for hold in (False, True):
+        run = door_within_reach(latched=True)
+        try:
+            turned[hold] = _palm_turn_deg(run, hold)
+            assert standing(run)
+        finally:
+            run.close()
+    # Measured: free 1.5 degrees, held 0.2 (an object in hand pulled or pushed in along a line needs the latter).
+    assert turned[True] < 0.5 and turned[False] > 2 * turned[True], turned

@@ -196,6 +196,11 @@ class PushSettings:
     """The hand's position across the push follows the plan's hand path."""
     along: TaskGains = field(default_factory=lambda: TaskGains(kp=25.0, kd=10.0, weight=50.0))
     """Along the push, softly: the hand may lag behind its path."""
+    orientation: TaskGains = field(default_factory=lambda: TaskGains(kp=200.0, kd=28.0, weight=20.0))
+    """A push that holds the hand's orientation (HandPush.hold_orientation)
+    follows the plan's with these: with the arm's posture soft nothing else
+    holds it, and a plug pulled out of its socket came out turned 29
+    degrees in a wrist that gave (measured)."""
     lag_at_limit: float = 0.05
     """How far [m] behind its planned point along the push the hand lags
     when it pushes with the force limit: the force the controller expects

@@ -34,8 +34,8 @@ def decoded(what: str, data: bytes, decode: Callable[[bytes], _M]) -> _M:
 
 def joint_trajectory_command(msg: joint_trajectory_t) -> JointTrajectoryCommand:
     positions = np.asarray(msg.positions, dtype=float).reshape(msg.num_knots, msg.num_joints)
-    push = HandPush.checked(msg.push_side, msg.push_direction, msg.push_force,
-                                   msg.push_guard) if msg.push_side else None
+    push = HandPush.checked(msg.push_side, msg.push_direction, msg.push_force, msg.push_guard,
+                            msg.push_hold_orientation) if msg.push_side else None
     return JointTrajectoryCommand(int(msg.plan_id), tuple(msg.joint_name), np.asarray(msg.times, dtype=float),
                                   positions, push)
 

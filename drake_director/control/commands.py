@@ -29,9 +29,14 @@ class HandPush:
     guard: float = 0.0
     """m; > 0: a guarded move: the arm stays stiff on its plan, and the plan
     stops once the hand lags this far behind its path along the direction."""
+    hold_orientation: bool = False
+    """A compliant push that holds the hand's orientation to the plan's (an
+    object in hand pulled or pushed in along a line: a plug); else the
+    wrist is free (a palm on a door turns with it)."""
 
     @classmethod
-    def checked(cls, side: str, direction, force: float, guard: float = 0.0) -> HandPush:
+    def checked(cls, side: str, direction, force: float, guard: float = 0.0,
+                hold_orientation: bool = False) -> HandPush:
         """Raises ValueError on a direction that is not a finite non-zero
         vector, a force that is not finite and positive or a guard that is
         not finite and >= 0."""
@@ -43,7 +48,7 @@ class HandPush:
             raise ValueError(f"the push force must be finite and > 0 N, got {force}")
         if not (np.isfinite(guard) and guard >= 0.0):
             raise ValueError(f"the push guard must be finite and >= 0 m, got {guard}")
-        return cls(side, d / n, float(force), float(guard))
+        return cls(side, d / n, float(force), float(guard), bool(hold_orientation))
 
 
 @dataclass(frozen=True, eq=False)

@@ -396,9 +396,12 @@ class TrackingPlan(Mode):
             frame = qp.plant.GetFrameByName(model.robot.hands[command.push.side].grasp_frame)
             mode.push_arm, mode.q_base = push_arm, qp.plant.GetPositions(qp.context)[:7].copy()
             q_ref, _ = mode._posture_at(0.0)
+            X_des = qp.frame_pose_at(q_ref, frame, mode.q_base)
+            # A compliant push may hold the hand's orientation to the plan's (a guarded one's arm is stiff anyway).
             mode.push = refs.push = PushTarget(frame, command.push.direction, command.push.force,
-                                               qp.frame_point_at(q_ref, frame, mode.q_base),
-                                               guard=command.push.guard)
+                                               X_des.translation(), guard=command.push.guard,
+                                               R_des=X_des.rotation().matrix()
+                                               if command.push.hold_orientation and not guarded else None)
         return mode
 
     def _posture_at(self, elapsed: float) -> tuple[np.ndarray, np.ndarray]:
@@ -430,7 +433,10 @@ class TrackingPlan(Mode):
             refs.R_pelvis = X_WB.rotation()
         _integrate(model.settings, refs, self.integral, self.driven, refs.q_posture[self.driven], q_joints)
         if self.push is not None:
-            p_des = model.qp.frame_point_at(refs.q_posture, self.push.frame, self.q_base)
+            X_des = model.qp.frame_pose_at(refs.q_posture, self.push.frame, self.q_base)
+            p_des = X_des.translation()
+            if self.push.R_des is not None:
+                self.push.R_des = X_des.rotation().matrix()
             period = model.settings.control_period
             self.push.v_des = (p_des - self.push.p_des) / period if elapsed < plan.duration else np.zeros(3)
             self.push.p_des = p_des

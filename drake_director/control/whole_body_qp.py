@@ -94,6 +94,9 @@ class PushTarget:
     """How far [m] the hand was behind p_des along the push at the last solve."""
     guard: float = 0.0
     """m; > 0: a guarded move (HandPush.guard): the arm stiff on its plan, the plan stopped past this lag."""
+    R_des: np.ndarray | None = None
+    """The plan's hand orientation now (3x3, world), held (PushSettings.orientation) for a push that
+    asks (HandPush.hold_orientation); None: free."""
 
 
 @dataclass
@@ -454,17 +457,26 @@ class WholeBodyQp:
         lead = push.lag * max(0.0, 1.0 - push.lag / s.lag_at_limit) if push.lag > 0.0 else push.lag
         a = (across @ (s.across.kp * e + s.across.kd * e_rate)
              + d * (s.along.kp * lead + s.along.kd * float(e_rate @ d)))
-        return Jh, s.across.weight * across + s.along.weight * along, a
+        W = s.across.weight * across + s.along.weight * along
+        if push.R_des is None:
+            return Jh, W, a
+        Jr = self.plant.CalcJacobianSpatialVelocity(self.context, _kV, push.frame, self._zero3, self.world,
+                                                    self.world)[:3]
+        g = s.orientation
+        R = push.frame.CalcPoseInWorld(self.context).rotation().matrix()
+        a_rot = g.kp * _rotation_error(push.R_des, R) - g.kd * (Jr @ v)
+        return np.vstack([Jh, Jr]), np.block([[W, np.zeros((3, 3))], [np.zeros((3, 3)), g.weight * np.eye(3)]]), \
+            np.concatenate([a, a_rot])
 
     def joint_positions(self) -> np.ndarray:
         """The joints' positions of this tick's state, robot-file order."""
         return self.plant.GetPositions(self.context)[self.joint_rows + 1]
 
-    def frame_point_at(self, q_joints: np.ndarray, frame, q_base: np.ndarray | None = None) -> np.ndarray:
-        """Where ``frame``'s origin is with the joints at ``q_joints``
-        (robot-file order) and the base where it is now (or at ``q_base``,
-        the base's 7 positions): a plan's hand point, on a spare context so
-        the state of this tick is untouched."""
+    def frame_pose_at(self, q_joints: np.ndarray, frame, q_base: np.ndarray | None = None) -> RigidTransform:
+        """Where ``frame`` is with the joints at ``q_joints`` (robot-file
+        order) and the base where it is now (or at ``q_base``, the base's 7
+        positions): a plan's hand pose, on a spare context so the state of
+        this tick is untouched."""
         if self._spare_context is None:
             self._spare_context = self.plant.CreateDefaultContext()
         q = self.plant.GetPositions(self.context).copy()
@@ -472,7 +484,7 @@ class WholeBodyQp:
             q[:7] = q_base
         q[self.joint_rows + 1] = q_joints
         self.plant.SetPositions(self._spare_context, q)
-        return frame.CalcPoseInWorld(self._spare_context).translation()
+        return frame.CalcPoseInWorld(self._spare_context)
 
     def solve(self, refs: BalanceReferences) -> QpResult:
         plant, ctx, nv = self.plant, self.context, self.nv

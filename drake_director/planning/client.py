@@ -163,12 +163,14 @@ class PlannerClient:
         return self.request(msg)
 
     def push(self, state: robot_state_t, side: str, direction, distance: float, force: float,
-             speed: float = 0.15, guard: float = 0.0) -> Future:
+             speed: float = 0.15, guard: float = 0.0, hold_orientation: bool = False) -> Future:
         """Hand ``side`` from where it is along ``direction`` (world) by
         ``distance`` [m] at ``speed`` [m/s], pushing with at most ``force`` [N]
-        (``guard`` > 0: a guarded move, HandPush.guard)."""
+        (``guard`` > 0: a guarded move, HandPush.guard; ``hold_orientation``:
+        HandPush.hold_orientation)."""
         msg = self.request_from_state(state, "push")
         msg.push_guard = float(guard)
+        msg.push_hold_orientation = bool(hold_orientation)
         msg.push_speed = float(speed)
         msg.side = side
         msg.push_direction = [float(x) for x in direction]

@@ -35,6 +35,8 @@ HELD_STILL = 1e-3
 TURN_GUARD = 0.02
 """m: a turn with a force limit stops once the hand lags this far behind
 its path (a door swung freely lags under 5 mm)."""
+HELD_ANGLE = 0.03
+"""rad: how far a push that holds the hand's orientation may turn it along its path."""
 
 
 @dataclass
@@ -85,6 +87,7 @@ class JointPlan:
             msg.push_direction = [float(x) for x in self.push.direction]
             msg.push_force = float(self.push.force)
             msg.push_guard = float(self.push.guard)
+            msg.push_hold_orientation = bool(self.push.hold_orientation)
         return msg
 
 
@@ -303,7 +306,7 @@ class JointPlanner:
 
     def push(self, q_now: np.ndarray, side: str, direction, distance: float, force: float, *,
              speed: float = 0.15, spacing: float = 0.03, angle_tolerance: float = 0.25,
-             guard: float = 0.0) -> JointPlan:
+             guard: float = 0.0, hold_orientation: bool = False) -> JointPlan:
         """The hand's grasp frame from where it is along ``direction``
         (world) by ``distance`` [m] in a straight line at ``speed`` [m/s],
         its orientation kept to ``angle_tolerance`` (a palm pushes as well
@@ -312,9 +315,14 @@ class JointPlanner:
         the arm compliant along it). Where the arm's reach ends first, the
         push ends there (at least MIN_PUSH; its summary says so). ``guard`` >
         0: a guarded move instead (HandPush.guard: the arm stiff, holding the
-        hand's orientation, as an insertion with an object in hand needs)."""
+        hand's orientation, as an insertion with an object in hand needs).
+        ``hold_orientation``: the hand's orientation kept exactly on the path
+        (to HELD_ANGLE) and held by the controller (HandPush.hold_orientation:
+        an object in hand pulled or pushed in along a line)."""
+        if hold_orientation:
+            angle_tolerance = min(angle_tolerance, HELD_ANGLE)
         try:
-            push = HandPush.checked(side, direction, force, guard)
+            push = HandPush.checked(side, direction, force, guard, hold_orientation)
         except ValueError as e:
             raise PlanningFailed(str(e)) from None
         if not (np.isfinite(distance) and 0.0 < distance <= 1.0):

@@ -210,7 +210,8 @@ class PlannerService:
             raise BadRequest(f"no hand '{msg.side}'; hands are {', '.join(self.robot.hands)}")
         if msg.kind == "push":
             return self.planner.push(q, msg.side, msg.push_direction, msg.push_distance, msg.push_force,
-                                     speed=msg.push_speed or 0.15, guard=msg.push_guard)
+                                     speed=msg.push_speed or 0.15, guard=msg.push_guard,
+                                     hold_orientation=msg.push_hold_orientation)
         if msg.kind == "turn" or msg.turn_angle != 0.0:
             center, axis = self._turn_axis(msg)
             if msg.kind == "turn":

@@ -122,6 +122,10 @@ class PlanPush(Task):
     speed: float = number(0.15, minimum=0.01, maximum=1.0, unit="m/s")
     guard: float = number(0.0, minimum=0.0, maximum=0.2, unit="m",
                           doc="non-zero: a guarded move (the arm stiff, the plan stopped once the hand lags this far)")
+    hold_orientation: bool = False
+    """The hand's orientation kept on the path and held while compliant
+    (an object in hand pulled or pushed in along a line); else the wrist
+    is free to turn with what it pushes."""
     plan: str = "push"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -136,7 +140,7 @@ class PlanPush(Task):
         side, distance = self.value(ctx, "side"), float(self.value(ctx, "distance"))
         force = float(self.value(ctx, "force"))
         future = ctx.app.planner.push(state, side, direction, distance, force, float(self.value(ctx, "speed")),
-                                      float(self.value(ctx, "guard")))
+                                      float(self.value(ctx, "guard")), bool(self.value(ctx, "hold_orientation")))
         await planned(ctx, self.value(ctx, "plan"), future, state,
                        f"push {side} hand {100 * distance:.0f} cm along {affordance} {frame} {axis}, at most "
                        f"{force:.0f} N", float(self.value(ctx, "timeout")))

@@ -20,11 +20,11 @@ class joint_trajectory_t(object):
     the robot's current posture is refused with a reason on plan_status_t.
     """
 
-    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions", "push_side", "push_direction", "push_force", "push_guard"]
+    __slots__ = ["utime", "session_id", "state_utime", "plan_id", "num_joints", "joint_name", "num_knots", "times", "positions", "push_side", "push_direction", "push_force", "push_guard", "push_hold_orientation"]
 
-    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double", "string", "double", "double", "double"]
+    __typenames__ = ["int64_t", "int64_t", "int64_t", "int64_t", "int32_t", "string", "int32_t", "double", "double", "string", "double", "double", "double", "boolean"]
 
-    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"], None, [3], None, None]
+    __dimensions__ = [None, None, None, None, None, ["num_joints"], None, ["num_knots"], ["num_knots", "num_joints"], None, [3], None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -64,7 +64,9 @@ class joint_trajectory_t(object):
         push_guard > 0 makes it a guarded move instead: the arm stays as stiff
         as a plan's, and the plan stops, held back, once the hand lags
         push_guard [m] behind its path along the direction (a door swung by its
-        handle that is still latched).
+        handle that is still latched). push_hold_orientation: a compliant push
+        that holds the hand's orientation to the plan's (an object in hand
+        pulled or pushed in along a line); else the wrist is free.
         LCM Type: string
         """
 
@@ -74,6 +76,8 @@ class joint_trajectory_t(object):
         """ LCM Type: double """
         self.push_guard = 0.0
         """ LCM Type: double """
+        self.push_hold_orientation = False
+        """ LCM Type: boolean """
 
     def encode(self):
         buf = BytesIO()
@@ -97,7 +101,7 @@ class joint_trajectory_t(object):
         buf.write(__push_side_encoded)
         buf.write(b"\0")
         buf.write(struct.pack('>3d', *self.push_direction[:3]))
-        buf.write(struct.pack(">dd", self.push_force, self.push_guard))
+        buf.write(struct.pack(">ddb", self.push_force, self.push_guard, self.push_hold_orientation))
 
     @staticmethod
     def decode(data: bytes):
@@ -126,12 +130,13 @@ class joint_trajectory_t(object):
         self.push_side = buf.read(__push_side_len)[:-1].decode('utf-8', 'replace')
         self.push_direction = struct.unpack('>3d', buf.read(24))
         self.push_force, self.push_guard = struct.unpack(">dd", buf.read(16))
+        self.push_hold_orientation = bool(struct.unpack('b', buf.read(1))[0])
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if joint_trajectory_t in parents: return 0
-        tmphash = (0x397fc39ef54369d6) & 0xffffffffffffffff
+        tmphash = (0x3539e3eadc0e46c9) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -36,11 +36,11 @@ class planner_request_t(object):
     answer's trajectory goes from the request's state to the solution.
     """
 
-    __slots__ = ["utime", "client_id", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "num_surfaces", "surface_pose", "surface_size", "ground_allowed", "ground_z", "max_steps", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "push_direction", "push_distance", "push_force", "push_speed", "push_guard", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
+    __slots__ = ["utime", "client_id", "request_id", "kind", "side", "posture", "goal_position", "goal_quaternion", "goal_yaw", "base_mode", "standoff", "turn_center", "turn_axis", "turn_angle", "refine", "avoid_collisions", "min_distance", "num_boxes", "box_pose", "box_size", "pattern", "num_frames", "frame_pose", "num_surfaces", "surface_pose", "surface_size", "ground_allowed", "ground_z", "max_steps", "back_mode", "num_feet", "foot_side", "foot_mode", "num_hands", "hand_side", "hand_mode", "hand_pose", "hand_axis", "hand_distance", "num_locks", "joint_lock", "num_targets", "target_joint", "target_position", "balance", "com_margin", "push_direction", "push_distance", "push_force", "push_speed", "push_guard", "push_hold_orientation", "base_position", "base_quaternion", "num_joints", "joint_name", "joint_position"]
 
-    __typenames__ = ["int64_t", "string", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "int32_t", "double", "double", "boolean", "double", "int32_t", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "double", "double", "double", "double", "double", "int32_t", "string", "double"]
+    __typenames__ = ["int64_t", "string", "int64_t", "string", "string", "string", "double", "double", "double", "string", "double", "double", "double", "double", "boolean", "boolean", "double", "int32_t", "double", "double", "string", "int32_t", "double", "int32_t", "double", "double", "boolean", "double", "int32_t", "string", "int32_t", "string", "string", "int32_t", "string", "string", "double", "double", "double", "int32_t", "string", "int32_t", "string", "double", "boolean", "double", "double", "double", "double", "double", "double", "boolean", "double", "double", "int32_t", "string", "double"]
 
-    __dimensions__ = [None, None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, ["num_surfaces", 7], ["num_surfaces", 2], None, None, None, None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], None, None, None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
+    __dimensions__ = [None, None, None, None, None, None, [3], [4], None, None, None, [3], [3], None, None, None, None, None, ["num_boxes", 7], ["num_boxes", 3], None, None, ["num_frames", 8], None, ["num_surfaces", 7], ["num_surfaces", 2], None, None, None, None, None, ["num_feet"], ["num_feet"], None, ["num_hands"], ["num_hands"], ["num_hands", 7], ["num_hands", 3], ["num_hands"], None, ["num_locks"], None, ["num_targets"], ["num_targets"], None, None, [3], None, None, None, None, None, [3], [4], None, ["num_joints"], ["num_joints"]]
 
     def __init__(self):
         self.utime = 0
@@ -221,9 +221,15 @@ class planner_request_t(object):
         """ LCM Type: double """
         self.push_guard = 0.0
         """ LCM Type: double """
-        self.base_position = [ 0.0 for dim0 in range(3) ]
+        self.push_hold_orientation = False
         """
         m; > 0: a guarded move instead (joint_trajectory_t's push_guard)
+        LCM Type: boolean
+        """
+
+        self.base_position = [ 0.0 for dim0 in range(3) ]
+        """
+        the hand's orientation kept and held (joint_trajectory_t's)
         The robot state to plan from (as in robot_state_t).
         LCM Type: double[3]
         """
@@ -336,7 +342,7 @@ class planner_request_t(object):
         buf.write(struct.pack('>%dd' % self.num_targets, *self.target_position[:self.num_targets]))
         buf.write(struct.pack(">bd", self.balance, self.com_margin))
         buf.write(struct.pack('>3d', *self.push_direction[:3]))
-        buf.write(struct.pack(">dddd", self.push_distance, self.push_force, self.push_speed, self.push_guard))
+        buf.write(struct.pack(">ddddb", self.push_distance, self.push_force, self.push_speed, self.push_guard, self.push_hold_orientation))
         buf.write(struct.pack('>3d', *self.base_position[:3]))
         buf.write(struct.pack('>4d', *self.base_quaternion[:4]))
         buf.write(struct.pack(">i", self.num_joints))
@@ -445,6 +451,7 @@ class planner_request_t(object):
         self.com_margin = struct.unpack(">d", buf.read(8))[0]
         self.push_direction = struct.unpack('>3d', buf.read(24))
         self.push_distance, self.push_force, self.push_speed, self.push_guard = struct.unpack(">dddd", buf.read(32))
+        self.push_hold_orientation = bool(struct.unpack('b', buf.read(1))[0])
         self.base_position = struct.unpack('>3d', buf.read(24))
         self.base_quaternion = struct.unpack('>4d', buf.read(32))
         self.num_joints = struct.unpack(">i", buf.read(4))[0]
@@ -458,7 +465,7 @@ class planner_request_t(object):
     @staticmethod
     def _get_hash_recursive(parents):
         if planner_request_t in parents: return 0
-        tmphash = (0x8e98e85d174cd6b7) & 0xffffffffffffffff
+        tmphash = (0x8cda8f62c5a11b3e) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
