@@ -61,6 +61,12 @@ class Bench:
             self.controller.tick(self.t, self.x if x is None else x)
             self.t += PERIOD
 
+    def tick_torques(self, x: np.ndarray) -> np.ndarray:
+        """One tick on state ``x``: the torques it answers."""
+        tau = self.controller.tick(self.t, x).copy()
+        self.t += PERIOD
+        return tau
+
     def arm_plan(self, plan_id: int, duration: float = 0.5) -> JointTrajectoryCommand:
         return JointTrajectoryCommand(plan_id, ARM, np.array([0.0, duration]), np.array([self.q_arm, ARM_GOAL]))
 
@@ -202,3 +208,36 @@ def test_a_push_holds_the_hands_orientation_only_when_its_message_asks(bench):
         assert (mode.push.R_des is not None) == (hold and guard == 0.0), (plan_id, hold, guard)
         bench.controller.receive(StopCommand("operator"))
         bench.tick(0.2)
+
+
+def test_a_guarded_push_goes_on_from_a_held_load_with_the_arms_integral_action_undiluted(bench, standing):
+    """A guarded move (an insertion with a plug in hand) starts from an arm
+    whose integral action carries a load the model does not know: the push
+    must leave that action to carry it, not share the load with hand rows
+    that know nothing of it (they did, and the plug dropped 10 mm)."""
+    from drake_director.comms.lcmtypes import joint_trajectory_t
+    from drake_director.control.command_decoding import joint_trajectory_command
+
+    q_hold = bench.q_arm + 0.005
+    bench.controller.receive(JointTrajectoryCommand(31, ARM, np.array([0.0, 0.1]), np.array([bench.q_arm, q_hold])))
+    bench.tick(0.1 + 2.2)  # the joints never move: the plan fails, its joints held with integral action built up
+    assert isinstance(bench.mode, Standing) and bench.mode.held is not None
+    x_hold = bench.x.copy()  # the arm where its plan put it: no error left, the integral's load still carried
+    x_hold[[standing.joints.q_index[standing.joints.index[n]] for n in ARM]] = q_hold
+    tau_hold = bench.tick_torques(x_hold)
+
+    msg = joint_trajectory_t()
+    msg.plan_id, msg.num_joints, msg.joint_name = 32, len(ARM), list(ARM)
+    msg.num_knots, msg.times, msg.positions = 2, [0.0, 0.5], [list(q_hold), list(q_hold)]
+    msg.push_side, msg.push_direction, msg.push_force, msg.push_guard = "left", [1.0, 0.0, 0.0], 40.0, 0.02
+    bench.controller.receive(joint_trajectory_command(joint_trajectory_t.decode(msg.encode())))
+    tau_push = bench.tick_torques(x_hold)
+    assert isinstance(bench.mode, TrackingPlan) and bench.mode.plan_id == 32
+
+    bench.controller.receive(LoadChange())  # the integral from zero: what the arm does without it
+    tau_bare = bench.tick_torques(x_hold)
+    arm = [standing.joints.actuated.index(n) for n in ARM]
+    tau_hold, tau_push, tau_bare = tau_hold[arm], tau_push[arm], tau_bare[arm]
+    carried = np.linalg.norm(tau_hold - tau_bare)
+    assert carried > 1.0, carried  # the integral action carries a load worth newton-metres
+    assert np.linalg.norm(tau_push - tau_hold) < 0.1 * carried, (tau_push - tau_hold, carried)

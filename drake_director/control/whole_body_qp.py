@@ -437,7 +437,7 @@ class WholeBodyQp:
 
     def _push_rows(self, push: PushTarget, v: np.ndarray, h: np.ndarray):
         """The pushing hand's task rows (its Jacobian, the task's weight
-        matrix and target acceleration); adds the force expected back to the
+        matrix and target acceleration; None for a guarded move); adds the force expected back to the
         bias ``h`` in place (a known external force on the hand: the torques
         then push with it and the feet hold against it)."""
         s = self.settings.push
@@ -449,6 +449,11 @@ class WholeBodyQp:
         push.lag = float(e @ d)
         push.expected = min(push.force, max(0.0, push.force * push.lag / s.lag_at_limit))
         h += push.expected * (Jh.T @ d)  # the environment pushes back on the hand with -expected * d
+        if push.guard > 0.0:
+            # A guarded move's arm is stiff on its plan, its joints' integral action and all: hand rows
+            # beside them, blind to that action, would share the load with it and let the arm give (a
+            # held plug dropped 10 mm as its insertion began: measured).
+            return None
         along = np.outer(d, d)
         across = np.eye(3) - along
         # Along the push the hand is led by a spring that fades out as the
