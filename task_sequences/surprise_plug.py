@@ -85,7 +85,7 @@ def make_sequence() -> TaskSequence:
             *approve_and_execute("reach"),
             UserPrompt(name="confirm grasp", message="The hand is on the plug's grip. Close the gripper?"),
             Gripper(side=hand, action="close", settle=1.0),
-            HoldInHand(side=hand, affordance="plug"),
+            HoldInHand(side=hand, affordance="plug", pivot="tip"),  # its tip held in the bore as the hand closes
         ]),
         TaskGroup("pull it out", [
             # Straight out along the prong, the arm compliant along the pull, the hand's orientation held
@@ -109,18 +109,27 @@ def make_sequence() -> TaskSequence:
             # then takes it onto the plan's end: the insertion starts from where the hand is (measured: 1.7 cm
             # low, the plug met the socket's face).
             Delay(name="let the arm settle on the axis", seconds=Param("settle_time")),
-            # In to the bottom and a little past, with at most insert_force: the arm compliant across the
-            # axis, so that the chamfer guides a plug a few millimetres off it in (a stiff arm held it on the
-            # rim: measured), and the hand's orientation held (left free, the wrist turned and the plug's tip
-            # swung 4.6 cm off the axis: measured).
+            # It sags under the plug short of the axis (3.3 mm low after 6 s, measured): a second reach aims
+            # past it by that much, measured from the joints.
+            PlanApproveCommit(planner=PlanReach(name="plan the plug onto the axis again", side=hand,
+                                                affordance="socket", frame="pre_insert", holding="plug",
+                                                correct=True, plan="onto axis")),
+            WaitForExecution(plan="onto axis"),
+            Delay(name="let the arm settle again", seconds=Param("settle_time")),
+            # In to the bottom and a little past, with at most insert_force: a guarded move, the arm stiff on
+            # its plan and the plug's tip led in by the chamfer from a few millimetres off the axis (6.5 mm
+            # low went in: measured); compliant, the arm sagged 9 mm under the plug and it met the rim.
             PlanApproveCommit(planner=PlanPush(name="plan the insertion", side=hand, affordance="socket",
                                                frame="mouth", axis="-x", distance=Param("insert_distance"),
-                                               force=Param("insert_force"), speed=0.05, hold_orientation=True,
+                                               force=Param("insert_force"), speed=0.05, guard=0.015,
                                                plan="insert")),
             WaitForExecution(plan="insert", short_ok=True),
             FollowHand(affordance="plug"),
             CheckCarried(name="check the plug is in", affordance="plug", target="socket", frame="seated",
-                         depth=0.006, offset=0.004, short=NOT_SEATED, retry_from=TO_SOCKET),
+                         # At the bottom the bore holds the prong on its axis: across, the check sees only the
+                         # fits' and the grasp's errors (9 mm with the plug seated to 0.3 mm: measured), so the
+                         # depth decides; a plug on the face or the rim stops 5 cm short.
+                         depth=0.006, offset=0.015, short=NOT_SEATED, retry_from=TO_SOCKET),
         ]),
         TaskGroup("release", let_go("The plug is in. Open the gripper?")),
         stand(),

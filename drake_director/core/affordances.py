@@ -536,8 +536,10 @@ class PlugAffordance(Affordance):
     """A plug: a square prong and the grip behind it. Body origin at the
     prong's tip, x along the prong out of the tip (the way it goes in), z up.
 
-    Frames: ``grasp``/``pregrasp`` on the grip, approaching along x, the
-    fingers closing across it from above and below; ``tail`` where the cable
+    Frames: ``grasp``/``pregrasp`` on the grip (``grasp_back`` behind its
+    middle), approaching along x, the fingers closing across it from above
+    and below; ``tip`` the prong's tip
+    (the origin); ``tail`` where the cable
     leaves the grip's back; ``stance_left``/``stance_right`` where the robot
     stands on the floor (``height`` below the plug) to grasp it with that hand."""
 
@@ -546,8 +548,8 @@ class PlugAffordance(Affordance):
     dimensions = (
         ("prong", 0.028, _LENGTH), ("prong_length", 0.054, _LENGTH),
         ("grip_size", (0.07, 0.045, 0.04), dict(kind="vector", **_LENGTH)),
-        ("pregrasp_distance", 0.12, _LENGTH), ("stance_distance", 0.74, _LENGTH),
-        ("stance_offset", 0.2, _OFFSET), ("height", 1.1, _OFFSET),
+        ("grasp_back", 0.009, _OFFSET), ("pregrasp_distance", 0.12, _LENGTH),
+        ("stance_distance", 0.74, _LENGTH), ("stance_offset", 0.2, _OFFSET), ("height", 1.1, _OFFSET),
     )
 
     def geometries(self) -> list[tuple[RigidTransform, Shape]]:
@@ -562,10 +564,12 @@ class PlugAffordance(Affordance):
     def derived_frames(self) -> dict[str, RigidTransform]:
         pl, (gx, _, _) = self.dim("prong_length"), self.dim("grip_size")
         R = RotationMatrix(np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
-        grasp = np.array([-pl - gx / 2, 0.0, 0.0])
+        # Behind the grip's middle: the fingers reach further ahead of the grasp than half the grip, and
+        # there they met the socket's face with the prong 4.9 mm short of the bottom (measured).
+        grasp = np.array([-pl - gx / 2 - self.dim("grasp_back"), 0.0, 0.0])
         frames = {"grasp": RigidTransform(R, grasp),
                   "pregrasp": RigidTransform(R, grasp - [self.dim("pregrasp_distance"), 0.0, 0.0]),
-                  "tail": RigidTransform([-pl - gx, 0.0, 0.0])}
+                  "tail": RigidTransform([-pl - gx, 0.0, 0.0]), "tip": RigidTransform()}
         # Stance axes in the body: x toward the wall (the plug's x), z up; that hand's shoulder before the grip.
         for side, sign in (("left", -1.0), ("right", 1.0)):
             # the body's y is the robot's left (x into the wall, z up)

@@ -10,7 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import Task, TaskFailed, choice, number
@@ -40,6 +41,15 @@ def fingers_middle(ctx: TaskContext, side: str) -> tuple[np.ndarray, np.ndarray]
     return 0.5 * (p1 + p2), gap / np.linalg.norm(gap)
 
 
+def _turning(a: np.ndarray, b: np.ndarray) -> RotationMatrix:
+    """The least rotation taking direction ``a`` onto direction ``b``."""
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    axis = np.cross(a, b)
+    if np.linalg.norm(axis) < 1e-12:
+        return RotationMatrix()
+    return RotationMatrix(AngleAxis(float(np.arctan2(np.linalg.norm(axis), a @ b)), axis / np.linalg.norm(axis)))
+
+
 def held(ctx: TaskContext, affordance: str):
     """(side, X_HO): the hand holding ``affordance`` and the object's pose in its grasp frame."""
     found = ctx.store.held.get(affordance)
@@ -56,6 +66,10 @@ class HoldInHand(Task):
 
     side: str = choice("left", SIDES)
     affordance: str = ""
+    pivot: str = ""
+    """A frame of the object that stays put as the fingers close (a seated
+    plug's tip, held in its socket's bore): the fingers turn the object
+    about it rather than move it (empty: they move it)."""
     autonomous: bool = True  # it records, it does not move
 
     def default_name(self) -> str:
@@ -73,9 +87,21 @@ class HoldInHand(Task):
             # plug's fit was 3 mm off up and down, and the plug moved 3.5 mm in the hand as it came out of
             # its socket, measured).
             middle, closing = closed
-            shift = float((middle - held_object.frame_pose("grasp").translation()) @ closing)
-            X_WO = RigidTransform(shift * closing) @ X_WO
-            ctx.log(f"{affordance} centred between the fingers: moved {1000 * shift:+.1f} mm along their closing")
+            grasp = held_object.frame_pose("grasp").translation()
+            shift = float((middle - grasp) @ closing)
+            if pivot := self.value(ctx, "pivot"):
+                # A plug seated in its bore droops there (1.9 degrees, measured), and the fit carried it level:
+                # turned about its tip onto the fingers' middle it droops as it does (3.1 mm at its tip).
+                with as_task_failure():
+                    p = held_object.frame_pose(pivot).translation()
+                X_WO = RigidTransform(_turning(grasp - p, grasp - p + shift * closing), p) \
+                    @ RigidTransform(-p) @ X_WO
+                ctx.log(f"{affordance} centred between the fingers: turned about its {pivot}, its grasp moved "
+                        f"{1000 * shift:+.1f} mm along their closing")
+            else:
+                X_WO = RigidTransform(shift * closing) @ X_WO
+                ctx.log(f"{affordance} centred between the fingers: moved {1000 * shift:+.1f} mm along their "
+                        "closing")
         X_WH = hand_pose(ctx, side)
         X_HO = X_WH.inverse() @ X_WO
         ctx.store.held[affordance] = (side, X_HO)

@@ -38,6 +38,11 @@ class PlanReach(Task):
     """With turn_angle: the affordance's frame whose z is the turn's axis (empty: its body's)."""
     holding: str = ""
     """An affordance the hand holds (HoldInHand): the reach takes that object's frame to ``frame``, not the hand's."""
+    correct: bool = False
+    """A second reach to where the first went: the goal moved by how far the
+    hand (or what it holds) now is from ``frame``, measured from the joints,
+    since an arm sagging under a load ends short by about as much again
+    (the plug before its socket: 3.3 mm low after 6 s, measured)."""
     plan: str = "reach"
     timeout: float = number(60.0, minimum=0.1, unit="s")
 
@@ -55,6 +60,19 @@ class PlanReach(Task):
             if hand != self.value(ctx, "side"):
                 raise TaskFailed(f"the {hand} hand holds {carried}, not the {self.value(ctx, 'side')}")
             X = X @ X_HO.inverse()  # where the hand goes for the object to be at the frame
+        if self.value(ctx, "correct"):
+            from drake_director.tasks.holding import hand_pose
+
+            X_now = hand_pose(ctx, self.value(ctx, "side"))
+            if carried:
+                X_now = X_now @ X_HO
+            X_goal = affordance_frame(ctx, affordance, frame)
+            error = X_goal @ X_now.inverse()
+            X = error @ X
+            short = X_goal.translation() - X_now.translation()
+            ctx.log(f"aiming past where the {'held ' + carried if carried else 'hand'} is short of {affordance} "
+                    f"{frame}: {1000 * np.linalg.norm(short):.1f} mm and "
+                    f"{np.degrees(error.rotation().ToAngleAxis().angle()):.2f} deg")
         boxes = None
         if self.value(ctx, "avoid_collisions"):
             target = app.affordances.get(affordance)
