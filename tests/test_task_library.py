@@ -318,3 +318,33 @@ def test_the_head_is_pointed_at_an_affordance(desk):
     q[ik.q_index("neck_ay")] = plan.trajectory.positions[-1][names.index("neck_ay")]
     p_C = ik.frame_pose(q, desk.robot.sensors["head_camera"].frame).inverse() @ target
     assert p_C[2] > 0.5 and abs(math.atan2(p_C[1], p_C[2])) < math.radians(1.0)  # on the middle row
+
+
+def test_a_teleop_goal_is_solved_by_the_whole_body_ik_turned_as_asked_and_one_out_of_reach_pauses(desk):
+    from drake_director.tasks import PlanTeleopGoal
+
+    X_goal = RigidTransform(desk.X_grasp.rotation(), desk.X_grasp.translation() + [0.15, 0.0, 0.15])
+    for name, X in (("goal", X_goal), ("far", RigidTransform(X_goal.rotation(), X_goal.translation() + [2.0, 0, 0]))):
+        box = make_affordance("box", name, X, size=(0.05, 0.05, 0.05))
+        box.add_frame("grasp", RigidTransform())
+        desk.app.affordances.add(box)
+    teleop = desk.app.teleop
+    queue = desk.queue([PlanTeleopGoal(side="left", affordance="goal", frame="grasp", plan="at"),
+                        PlanTeleopGoal(side="left", affordance="goal", from_goal=True, angle=20.0, plan="turned")])
+    queue.start()
+    assert queue.wait(120) == "finished", queue.message
+    plans = queue.context.store.plans
+    for key in ("at", "turned"):  # the teleop panel's candidates, as the operator's would be
+        assert plans[key].state is PlanState.CANDIDATE and plans[key].feasible, plans[key].summary
+        assert plans[key].description.startswith("teleop")
+    # The second goal is the first turned 20 degrees about the box's z (its axis through its origin).
+    turned = teleop.settings.goals["left"]
+    assert np.allclose(turned.translation(), X_goal.translation())
+    angle = (X_goal.rotation().inverse() @ turned.rotation()).ToAngleAxis()
+    assert math.degrees(angle.angle()) == pytest.approx(20.0, abs=1e-6) and abs(angle.axis()[2]) == pytest.approx(1.0)
+    assert np.allclose(teleop.last_request.hands["left"].X_WG.GetAsMatrix4(), turned.GetAsMatrix4())
+
+    queue = desk.queue([PlanTeleopGoal(side="left", affordance="far", frame="grasp", plan="far")])
+    queue.start()
+    assert queue.wait(120) == "paused" and "teleop left hand goal" in queue.message, queue.message
+    assert "far" not in queue.context.store.plans

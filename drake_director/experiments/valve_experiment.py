@@ -29,9 +29,9 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_director.core.affordances import make_affordance
 from drake_director.core.object_model import ObjectModelError
-from drake_director.tasks import (FitAffordance, Gripper, PlanFootsteps, PlanLookAt, PlanPosture,
-                                              PlanReach, PlanRetract, PlanTurn, TurnInGrasps, UserPrompt,
-                                              approve_and_execute)
+from drake_director.tasks import (FitAffordance, Gripper, PlanFootsteps, PlanLookAt, PlanPosture, PlanReach,
+                                  PlanRetract, PlanTeleopGoal, PlanTurn, TeleopTurn, TurnInGrasps, UserPrompt,
+                                  approve_and_execute)
 from drake_director.core.task_sequence import TaskSequence, load_sequence
 from drake_director.core.tasks import Task, TaskGroup
 from drake_director.app.headless_run import HeadlessRun, Placement
@@ -94,32 +94,21 @@ def _manual(sequence: TaskSequence, place_valve: bool) -> TaskSequence:
 
 
 def _teleop(hand: str, angle: float) -> TaskSequence:
-    """Feature set 1: no affordance planners; goals placed by eye."""
-    steps = max(1, round(abs(angle) / TELEOP_TURN_STEP_DEG))
-    step = angle / steps
+    """Feature set 1: no affordance planners. The operator places a walking
+    goal and a goal ring on the wheel by eye, then works the teleop panel
+    (tasks/teleop.TeleopTurn: each hand goal solved by the whole-body IK,
+    approved and executed), turning about where they judge the axis."""
     tasks: list[Task] = [
         UserPrompt(name="operator: walking goal", message="Operator: place the walking goal in front of the valve"),
         PlanFootsteps(affordance="walk goal", frame="goal", plan="walk"), *approve_and_execute("walk", 120.0),
-        UserPrompt(name="operator: hand goal", message="Operator: place the hand goal before the rim"),
-        PlanReach(side=hand, affordance="hand goal", frame="pregrasp", plan="reach"), *approve_and_execute("reach"),
-        UserPrompt(name="operator: hand goal on the rim", message="Operator: move the hand goal onto the rim"),
-        PlanReach(side=hand, affordance="hand goal", frame="grasp", back="fixed", plan="approach"),
-        *approve_and_execute("approach"),
-        UserPrompt(name="confirm grasp", message="The hand is on the rim. Close the gripper?"),
-        Gripper(side=hand, action="close", settle=1.0),
-    ]
-    for k in range(steps):
-        tasks += [UserPrompt(name=f"operator: turn step {k + 1}",
-                             message=f"Operator: teleop the hand {step:+.0f} deg further round the rim"),
-                  PlanTurn(name=f"teleop turn {k + 1}", side=hand, affordance="hand goal", angle=step,
-                           plan="turn"),
-                  *approve_and_execute("turn", short_ok=True)]
-    tasks += [UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
-              Gripper(side=hand, action="open", settle=1.0),
-              UserPrompt(name="operator: retract", message="Operator: teleop the hand back out of the wheel"),
-              PlanRetract(side=hand, distance=0.25, plan="retract"), *approve_and_execute("retract"),
-              _command("go to the stand posture"),
-              PlanPosture(posture="hands_ready", plan="stand"), *approve_and_execute("stand")]
+        UserPrompt(name="operator: hand goal", message="Operator: place the hand goal ring on the wheel's rim"),
+        TeleopTurn(side=hand, affordance="hand goal", angle=angle, step=TELEOP_TURN_STEP_DEG),
+        UserPrompt(name="confirm release", message="The valve is turned. Open the gripper?"),
+        Gripper(side=hand, action="open", settle=1.0),
+        UserPrompt(name="operator: retract", message="Operator: teleop the hand back out of the wheel"),
+        PlanTeleopGoal(side=hand, from_goal=True, back=0.25, plan="retract"), *approve_and_execute("retract"),
+        _command("go to the stand posture"),
+        PlanPosture(posture="hands_ready", plan="stand"), *approve_and_execute("stand")]
     return TaskSequence("valve (feature set 1)", TaskGroup("valve", tasks))
 
 

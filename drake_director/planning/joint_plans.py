@@ -161,7 +161,10 @@ class JointPlanner:
               base: str = "fixed"):
         names = self.joint_names if base == "fixed" else self.body_joint_names
         index = self._indices(names)
-        qs = np.array([q_start[index]] + [k[index] for k in knots])
+        # From where the robot is, inside its limits: a joint pressed against its stop reads a hair past it
+        # in the sim, and the controller refuses a plan outside them (a wrist turned to its stop: measured).
+        lower, upper = self.ik.plant.GetPositionLowerLimits(), self.ik.plant.GetPositionUpperLimits()
+        qs = np.array([np.clip(q_start[index], lower[index], upper[index])] + [k[index] for k in knots])
         times = _time_knots(qs, self.velocity_limits(names), speed_fraction, min_segment)
         return JointPlan(names, times, qs, reports)
 

@@ -22,6 +22,8 @@ Planning and fitting run off the task loop's thread, so nothing blocks.
 - holding: HoldInHand (the object's pose in the grasp), FollowHand (the affordance where the
   hand carried it), CheckCarried (the held object at a frame: a plug seated)
 - robot: Gripper, StopRobot
+- teleop: PlanTeleopGoal (a hand's teleop goal where the operator puts it, the whole-body IK's
+  solution the plan), TeleopTurn (a turn in teleop steps and grasps: feature set 1)
 """
 
 from drake_director.tasks.execution import (ApprovePlan, CommitPlan, PlanApproveCommit, WaitForExecution,
@@ -33,11 +35,12 @@ from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stage_macros, stand
 from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush, PlanReach, PlanRetract
 from drake_director.tasks.robot import Gripper, StopRobot
+from drake_director.tasks.teleop import PlanTeleopGoal, TeleopTurn
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
 __all__ = ["ApprovePlan", "CheckCarried", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance",
            "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
-           "PlanRetract",
+           "PlanRetract", "PlanTeleopGoal", "TeleopTurn",
            "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
            "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",
            "planned_and_executed", "stage_macros", "stand"]
