@@ -1,6 +1,6 @@
 """The paper's valve experiment in simulation: four feature sets x N trials.
 
-    python tools/valve_experiment.py [--trials 10] [--feature-sets 1,2,3,4] [--jobs 2]
+    python tools/valve_experiment.py [--trials 10] [--feature-sets 1,2,3,4] [--angle 360] [--jobs 2]
 
 Each trial is a randomized valve scenario (drake_director/experiments/valve_scenarios.py:
 valve height, wall distance and yaw, LIDAR noise; trial k uses seed k, the
@@ -50,7 +50,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--trials", type=int, default=10, help="trials per feature set (seeds 1..N)")
     parser.add_argument("--feature-sets", default="1,2,3,4", help="comma-separated, of 1 2 3 4")
-    parser.add_argument("--angle", type=float, default=90.0, help="requested turn [deg]")
+    parser.add_argument("--angle", type=float, default=360.0, help="requested turn [deg] (360: the DRC's)")
     parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
     parser.add_argument("--out", default=str(ROOT / "docs"), help="where the figure and per-trial JSON go")
@@ -114,8 +114,8 @@ def main() -> int:
     (out / "valve_experiment.json").write_text(json.dumps({"trials": results, "summary": summary}, indent=1))
     from drake_director.ui.timing_plot import plot_feature_sets
     plot = plot_feature_sets(rows, out / "valve_experiment.png",
-                             f"valve task, {args.trials} randomized trials per feature set (simulated robot, "
-                             "modelled operator)")
+                             f"valve task, {args.angle:.0f}-degree turn, {args.trials} randomized trials per "
+                             "feature set (simulated robot, modelled operator)")
     print(f"figure: {plot}\ntrials: {out / 'valve_experiment.json'}")
     print(json.dumps(summary))
     return 0

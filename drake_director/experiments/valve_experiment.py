@@ -216,7 +216,7 @@ SUCCESS_TOLERANCE_DEG = 5.0
 """A trial succeeds when its queue finished with the valve within this of the requested turn."""
 
 
-def run_trial(number: int, seed: int, *, angle: float = 90.0, out_dir=None) -> TrialResult:
+def run_trial(number: int, seed: int, *, angle: float = 360.0, out_dir=None) -> TrialResult:
     from drake_director.config.scenario import load_scenario
     from drake_director.experiments.valve_support import VALVE_TURN, valve_run_support
 
