@@ -213,3 +213,43 @@ def test_a_retract_backs_the_hand_out_straight_with_small_joint_steps_and_the_ro
     assert status.status == plan_status_t.SUCCEEDED, status.reason
     X = robot.sim.plant.GetFrameByName("l_grasp").CalcPoseInWorld(robot.plant_context())
     assert np.linalg.norm(X.translation() - back.translation()) < 0.03
+
+
+# The robot after a valve trial's full turn in grasps (feature set 4, trial 8, measured): the IK's straight
+# back-out of the left hand from here swung its lower wrist 3.2 rad between knots, on every branch it tried.
+AFTER_A_FULL_TURN = {
+    "back_bkz": 0.000046, "back_bky": 0.006617, "back_bkx": -0.000014, "neck_ay": 0.793030, "l_arm_shz": -1.081305,
+    "l_arm_shx": -1.261156, "l_arm_ely": 0.010000, "l_arm_elx": 1.148960, "l_arm_uwy": -1.784996,
+    "l_arm_mwx": -0.494389, "l_arm_lwy": -1.834075, "r_arm_shz": 0.300012, "r_arm_shx": 1.300063,
+    "r_arm_ely": 1.850000, "r_arm_elx": -0.499984, "r_arm_uwy": 0.000002, "r_arm_mwx": 0.000005,
+    "r_arm_lwy": 0.000056, "l_leg_hpz": -0.000274, "l_leg_hpx": 0.011577, "l_leg_hpy": -0.502831,
+    "l_leg_kny": 1.003783, "l_leg_aky": -0.511634, "l_leg_akx": -0.015049, "r_leg_hpz": -0.001023,
+    "r_leg_hpx": 0.011996, "r_leg_hpy": -0.507500, "r_leg_kny": 1.011589, "r_leg_aky": -0.514570,
+    "r_leg_akx": -0.015214, "l_finger_1_joint": 0.0, "l_finger_2_joint": 0.000059, "r_finger_1_joint": 0.000030,
+    "r_finger_2_joint": 0.0}
+AFTER_A_FULL_TURN_BASE = ([1.120645, -0.20731, 0.862726], [0.99484642, 0.00130508, 0.00663863, 0.1011673])
+
+
+def test_a_retract_the_ik_would_swing_to_another_branch_backs_out_as_far_as_the_arm_reaches_on_its_own(robot):
+    from drake_director.comms.lcmtypes import robot_state_t
+
+    planner = planner_for(robot)
+    msg = robot_state_t()
+    msg.base_position, msg.base_quaternion = AFTER_A_FULL_TURN_BASE
+    msg.num_joints, msg.joint_name = len(AFTER_A_FULL_TURN), list(AFTER_A_FULL_TURN)
+    msg.joint_position = list(AFTER_A_FULL_TURN.values())
+    msg.joint_velocity = msg.joint_effort = [0.0] * msg.num_joints
+    q = planner.ik.q_from_state(msg)
+    X0 = planner.ik.frame_pose(q, "l_grasp")
+    back = RigidTransform(X0.rotation(), X0.translation() - 0.12 * X0.rotation().col(1))
+    plan = planner.retract(q, "left", back)
+    assert plan.feasible, plan.summary()
+    start = np.array([q[planner.ik.q_index(name)] for name in plan.joint_names])
+    steps = np.abs(np.diff(np.vstack([start, plan.positions]), axis=0))
+    assert steps.max() < 0.3  # small steps on the arm's own branch
+    q_end = q.copy()
+    for name, value in zip(plan.joint_names, plan.positions[-1]):
+        q_end[planner.ik.q_index(name)] = value
+    out = (planner.ik.frame_pose(q_end, "l_grasp").translation() - X0.translation()) @ -X0.rotation().col(1)
+    assert out > 0.08  # most of the way out of the palm, and the plan says how far if not all of it
+    assert out > 0.115 or "as far as the arm reaches" in plan.note, (out, plan.note)

@@ -185,7 +185,54 @@ class JointPlanner:
         (measured: a valve trial's retract jumped 3.2 rad between knots)."""
         out, reports = self._reach_knots(q_now, side, X_goal, 5, "fixed", "fixed", 0.005, 0.02, curved_ok=True,
                                          curved_step=MAX_KNOT_STEP)
-        return self._plan(np.array(q_now, dtype=float), out, reports, 0.2, 0.3, "fixed")
+        note = ""
+        if not all(r.feasible for r in reports) and (dragged := self._dragged_line(q_now, side, X_goal, 5)):
+            # Both jumped (measured: a valve trial's wrist 3.2 rad after a full turn): the line followed by
+            # the drag's differential IK instead, small steps from where the arm is, so it keeps its branch,
+            # as far as the arm reaches (there: 11 of 12 cm, 1.9 cm off the line, the shoulder at its limit).
+            out, reports, reached = dragged
+            distance = float(np.linalg.norm(X_goal.translation() - self.ik.frame_pose(
+                q_now, self.ik.robot.hands[side].grasp_frame).translation()))
+            if reached < distance - 0.005:
+                note = f"backs out {100 * reached:.0f} of {100 * distance:.0f} cm: as far as the arm reaches"
+        plan = self._plan(np.array(q_now, dtype=float), out, reports, 0.2, 0.3, "fixed")
+        plan.note = note or plan.note
+        return plan
+
+    def _dragged_line(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, knots: int, *,
+                      min_fraction: float = 2 / 3, off_line: float = 0.025, angle_tolerance: float = 0.1):
+        """Knots along the straight line to X_goal by differential IK of the
+        arm alone (planning/drag.ArmDrag, limits respected, 20 sub-steps a
+        knot), so no knot can leave the arm's branch, and how far along the
+        line the hand got [m]. None when it got less than ``min_fraction`` of
+        the way, or strayed ``off_line`` from it or ``angle_tolerance`` off
+        the goal's orientation."""
+        from drake_director.planning.drag import ArmDrag
+
+        drag = ArmDrag(self.ik, side, iterations=3)
+        frame = self.ik.robot.hands[side].grasp_frame
+        X0 = self.ik.frame_pose(q_now, frame)
+        line = X_goal.translation() - X0.translation()
+        length = float(np.linalg.norm(line))
+        if length < 1e-6:
+            return None
+        u = line / length
+        slerp = PiecewiseQuaternionSlerp([0.0, 1.0], [X0.rotation(), X_goal.rotation()])
+        q, out = np.array(q_now, dtype=float), []
+        for s in np.linspace(0.0, 1.0, 20 * knots + 1)[1:]:
+            q, _ = drag.update(q, RigidTransform(slerp.orientation(s), X0.translation() + s * line))
+            out.append(q.copy())
+        X = self.ik.frame_pose(q, frame)
+        moved = X.translation() - X0.translation()
+        reached = float(moved @ u)
+        stray = float(np.linalg.norm(moved - reached * u))
+        angle = float((X_goal.rotation().inverse() @ X.rotation()).ToAngleAxis().angle())
+        if reached < min_fraction * length or stray > off_line or angle > angle_tolerance:
+            return None
+        checks = [ConstraintCheck("hand off the line (differential IK)", stray, off_line, "m"),
+                  ConstraintCheck("hand orientation (differential IK)", angle, angle_tolerance, "rad")]
+        knots_q = out[19::20]
+        return knots_q, [IkResult(k, True, checks, "differential IK") for k in knots_q], reached
 
     def _reach_knots(self, q_now, side, X_goal, knots, base, back, position_tolerance, angle_tolerance,
                      curved_ok: bool = False, curved_step: float = np.inf):
