@@ -38,7 +38,7 @@ def test_the_approving_operator_moves_the_plug_into_the_empty_socket_and_the_rob
     finally:
         run.close()
     assert result.state == "finished", result.message
-    assert not first.socket and second.socket == TARGET  # out of the first socket, in the second
+    assert first.offset > 0.1 and second.socket == TARGET  # away from the first socket's axis, in the second
     assert second.seated(), second  # to the bottom, on the axis and square, let go
     assert result.change(PLUG_SEATED) == 1.0
     # Seated, standing, nothing but the hands and feet touching the wall, the sockets or the plug.
