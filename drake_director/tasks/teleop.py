@@ -11,8 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.common.eigen_geometry import AngleAxis
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 
 from drake_director.core.plan_lifecycle import PlanOutOfReach
 from drake_director.core.task_context import TaskContext
@@ -22,13 +21,7 @@ from drake_director.tasks.common import (REFUSALS, SIDES, OutOfReachFailure, aff
 from drake_director.tasks.execution import WaitForExecution, plan_approve_commit
 from drake_director.tasks.flow import UserPrompt
 from drake_director.tasks.robot import Gripper
-from drake_director.tasks.turning import _angle_between, _hand_about
-
-
-def turned_about(X: RigidTransform, center, axis, angle: float) -> RigidTransform:
-    """``X`` turned ``angle`` [rad] about the axis through ``center``."""
-    R = RotationMatrix(AngleAxis(angle, axis))
-    return RigidTransform(R @ X.rotation(), center + R.matrix() @ (X.translation() - center))
+from drake_director.tasks.turning import angle_between, hand_about, turned_about
 
 
 @dataclass(kw_only=True)
@@ -237,7 +230,7 @@ class TeleopTurn(Task):
         reaches no further; what the hand turned about the judged axis."""
         side, affordance = self.value(ctx, "side"), self.value(ctx, "affordance")
         center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
-        start = _hand_about(ctx, robot_state(ctx), side, center, axis)
+        start = hand_about(ctx, robot_state(ctx), side, center, axis)
         step, tolerance = math.radians(float(self.value(ctx, "step"))), math.radians(float(self.value(ctx, "tolerance")))
         turned, k = 0.0, 0
         while abs(remainder - turned) > tolerance:
@@ -253,7 +246,7 @@ class TeleopTurn(Task):
                 ctx.log(f"{self.name}: grasp {grasp} reaches no further ({error})")
                 break
             state = robot_state(ctx)
-            turned = _unwrapped(turned, _angle_between(start, _hand_about(ctx, state, side, center, axis), axis))
+            turned = _unwrapped(turned, angle_between(start, hand_about(ctx, state, side, center, axis), axis))
             if stop := _at_a_stop(ctx, state, side, float(self.value(ctx, "limit_margin"))):
                 ctx.log(f"{self.name}: grasp {grasp} reaches no further ({stop})")
                 break
@@ -275,4 +268,4 @@ def _unwrapped(previous: float, now: float) -> float:
     return now + 2 * math.pi * round((previous - now) / (2 * math.pi))
 
 
-__all__ = ["PlanTeleopGoal", "TeleopTurn", "turned_about"]
+__all__ = ["PlanTeleopGoal", "TeleopTurn"]

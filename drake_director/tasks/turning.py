@@ -53,11 +53,11 @@ class PlanTurn(Task):
         state = robot_state(ctx)
         affordance, side, angle = self.value(ctx, "affordance"), self.value(ctx, "side"), float(self.value(ctx, "angle"))
         center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
-        hand = _hand_about(ctx, state, side, center, axis)
+        hand = hand_about(ctx, state, side, center, axis)
         turn, what = math.radians(angle), f"turn {affordance} {angle:+.0f} deg with the {side} hand"
         if self.value(ctx, "from_rest"):
             start = ctx.store.turn_rests.setdefault((affordance, self.value(ctx, "axis_frame")), hand)
-            turn -= _angle_between(start, hand, axis)
+            turn -= angle_between(start, hand, axis)
             what = (f"turn {affordance} to {angle:+.0f} deg from its rest ({math.degrees(turn):+.0f} more) "
                     f"with the {side} hand")
         else:
@@ -70,6 +70,16 @@ class PlanTurn(Task):
         await planned(ctx, self.value(ctx, "plan"), future, state, what, float(self.value(ctx, "timeout")))
 
 
+def turned_about(X, center, axis, angle: float):
+    """The pose ``X`` turned ``angle`` [rad] about the axis through ``center``
+    (an affordance moved as the object turned; a teleop goal moved round a rim)."""
+    from pydrake.common.eigen_geometry import AngleAxis
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    R = RotationMatrix(AngleAxis(angle, axis))
+    return RigidTransform(R @ X.rotation(), center + R.matrix() @ (X.translation() - center))
+
+
 def _about(p: np.ndarray, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """A point's unit direction from the axis, in the plane normal to it."""
     p = p - center
@@ -77,12 +87,12 @@ def _about(p: np.ndarray, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
     return p / max(float(np.linalg.norm(p)), 1e-9)
 
 
-def _angle_between(start: np.ndarray, now: np.ndarray, axis: np.ndarray) -> float:
+def angle_between(start: np.ndarray, now: np.ndarray, axis: np.ndarray) -> float:
     """rad from ``start`` to ``now`` about ``axis`` (right-handed, within a half turn)."""
     return math.atan2(float(np.cross(start, now) @ axis), float(start @ now))
 
 
-def _hand_about(ctx: TaskContext, state, side: str, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
+def hand_about(ctx: TaskContext, state, side: str, center: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Where the grasp frame is about the axis: its unit direction from the
     axis, in the plane normal to it."""
     ik = ctx.app.kinematics
@@ -144,8 +154,8 @@ class FinishTurn(Task):
         for attempt in range(int(self.value(ctx, "attempts")) + 1):
             await ctx.sleep(float(self.value(ctx, "settle")))
             state = robot_state(ctx)
-            now = _hand_about(ctx, state, side, center, axis)
-            done = _angle_between(start, now, axis)
+            now = hand_about(ctx, state, side, center, axis)
+            done = angle_between(start, now, axis)
             if abs(wanted) > math.pi:  # past half a turn the direction alone is ambiguous
                 done += 2 * math.pi * round((wanted - done) / (2 * math.pi))
             remainder = wanted - done
@@ -187,19 +197,14 @@ class FollowTurn(Task):
         return f"move {self.affordance} as it turned"
 
     async def run(self, ctx: TaskContext) -> None:
-        from pydrake.common.eigen_geometry import AngleAxis
-        from pydrake.math import RigidTransform, RotationMatrix
-
         affordance = self.value(ctx, "affordance")
         done = ctx.store.turns_done.get(affordance)
         if done is None:
             raise TaskFailed(f"no finished turn of {affordance} to follow: run its FinishTurn first")
         center, axis = turn_axis(ctx, affordance, self.value(ctx, "axis_frame"))
-        R = RotationMatrix(AngleAxis(done, axis))
         with as_task_failure():
             item = ctx.app.affordances.get(affordance)
-            X = item.pose()
-            item.set_pose(RigidTransform(R @ X.rotation(), center + R.matrix() @ (X.translation() - center)))
+            item.set_pose(turned_about(item.pose(), center, axis, done))
         ctx.log(f"{affordance} moved {math.degrees(done):+.1f} deg about its {self.value(ctx, 'axis_frame') or 'axis'}")
 
 
@@ -375,4 +380,4 @@ class TurnInGrasps(Task):
                                  tolerance=tolerance, settle=1.0,
                                  timeout=float(self.value(ctx, "timeout"))), ctx)
 
-__all__ = ["FinishTurn", "FollowTurn", "PlanTurn", "TurnInGrasps"]
+__all__ = ["FinishTurn", "FollowTurn", "PlanTurn", "TurnInGrasps", "angle_between", "hand_about", "turned_about"]
