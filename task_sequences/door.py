@@ -13,18 +13,19 @@ held compliant along the push, at most ``push_force``); with the arms in,
 fit how far the door stands open, and walk through on the path the planner
 chooses to keep the shoulders and arms ``clearance`` from the frame and
 the door. Every motion is planned, shown and approved; ``hand`` switches
-every one-handed step (the push is the other hand's), and the push can be
-skipped when the door is open already.
+every one-handed step (the push is the other hand's, or the same hand's
+when the other's shoulder stands beside the door: ``push_hand``), and the
+push can be skipped when the door is open already.
 """
 
 from typing import TYPE_CHECKING
 
 from drake_director.core.task_sequence import TaskSequence
-from drake_director.core.tasks import Other, Param, TaskGroup
-from drake_director.tasks import (FinishTurn, FitAffordance, FollowTurn, Gripper, PlanApproveCommit, PlanFootsteps,
-                                  PlanPassage, PlanPosture, PlanPush, PlanReach, PlanTurn, UserPrompt,
-                                  add_stage_params, approve_and_execute, fit_walk_refit, let_go, planned_and_executed,
-                                  stage_macros, stand)
+from drake_director.core.tasks import Param, TaskGroup
+from drake_director.tasks import (PUSH_HANDS, ChoosePushHand, FinishTurn, FitAffordance, FollowTurn, Gripper,
+                                  PlanApproveCommit, PlanFootsteps, PlanPassage, PlanPosture, PlanPush, PlanReach,
+                                  PlanTurn, UserPrompt, add_stage_params, approve_and_execute, fit_walk_refit, let_go,
+                                  planned_and_executed, stage_macros, stand)
 
 if TYPE_CHECKING:
     from drake_director.app.headless_run import RunSupport
@@ -53,7 +54,7 @@ def _fit(name: str, sweep_after) -> list:
 
 
 def make_sequence() -> TaskSequence:
-    hand, other = Param("hand"), Other("hand")
+    hand, pusher = Param("hand"), Param("push_side")
     tasks = TaskGroup("door", [
         *fit_walk_refit("door", _fit),
         TaskGroup("fit the frame", [
@@ -100,21 +101,24 @@ def make_sequence() -> TaskSequence:
             *let_go("The door is ajar. Open the gripper?"),
         ]),
         TaskGroup("push it open", [
-            # The other hand's palm on the door's face, then a push along its approach (into the door)
+            # The other hand, or the handle's hand again when the other's shoulder stands beside the door
+            # (push_hand "auto": the right hand on a handle left of the middle; ChoosePushHand).
+            ChoosePushHand(affordance="door"),
+            # The pushing hand's palm on the door's face, then a push along its approach (into the door)
             # with the arm held compliant along it: the door swings on by itself once it is moving.
             # The arm alone (the back held): leaning and turning the torso toward the push put the CoM at
             # the heels and the robot fell back once the plan let go of the base (measured).
-            PlanReach(name="plan reach to the push", side=other, affordance="door", frame="push_approach",
+            PlanReach(name="plan reach to the push", side=pusher, affordance="door", frame="push_approach",
                       standoff=Param("standoff"), back="fixed", plan="reach to push"),
             *approve_and_execute("reach to push"),
-            *planned_and_executed(PlanPush(side=other, affordance="door", frame="push_approach",
+            *planned_and_executed(PlanPush(side=pusher, affordance="door", frame="push_approach",
                                            distance=Param("push_distance"), force=Param("push_force"),
                                            speed=Param("push_speed"), plan="push")),
             # Back out of the doorway the way it went in, to where the push started (the fitted door is
             # still the ajar one): an arm left reaching through the doorway caught the open door as it
             # came down for the walk, and the robot fell (measured).
             # Planned again if the arm settled while the operator looked (it is compliant after a push).
-            *planned_and_executed(PlanReach(name="plan the hand back", side=other, affordance="door",
+            *planned_and_executed(PlanReach(name="plan the hand back", side=pusher, affordance="door",
                                             frame="push_approach", back="fixed", plan="back off")),
         ]),
         TaskGroup("walk through", [
@@ -122,6 +126,11 @@ def make_sequence() -> TaskSequence:
             # (the elbows straighten) and, 0.54 m from the wall, into it (measured).
             PlanFootsteps(name="plan the step back", affordance="doorway", frame="before", plan="step back"),
             *approve_and_execute("step back", timeout=120.0),
+            # By way of the hands before the chest: an arm straight from where the push left it, reaching
+            # across to the door's middle, to hanging swung its hand down into the thigh (measured: the
+            # right hand, after a push with the handle's hand).
+            PlanPosture(name="plan the hands in", posture="hands_ready", plan="hands in"),
+            *approve_and_execute("hands in"),
             PlanPosture(name="plan the arms in", posture=Param("pass_posture"), plan="arms in"),
             *approve_and_execute("arms in"),
             FitAffordance(name="fit the door's swing", fitter="door_swing", affordance="door",
@@ -137,14 +146,20 @@ def make_sequence() -> TaskSequence:
     add_stage_params(params, hand_doc="the hand that presses the handle", what="handle")
     params.add("handle_turn", 60.0, minimum=10.0, maximum=68.0, step=5.0, decimals=0, unit="deg",
                doc="how far to press the handle down, to within 8 degrees (the latch lets go past 45)")
-    params.add("ajar", 12.0, minimum=5.0, maximum=40.0, step=5.0, decimals=0, unit="deg",
-               doc="how far to swing the door open with the handle held down")
+    params.add("ajar", 8.0, minimum=5.0, maximum=40.0, step=1.0, decimals=0, unit="deg",
+               doc="how far to swing the door open with the handle held down (past the latch's 1.5-degree "
+                   "throw; much past 8 the hand's back swings into the jamb beside the handle)")
     params.add("swing_force", 40.0, minimum=5.0, maximum=150.0, step=5.0, decimals=0, unit="N",
                doc="the most the hand pushes with as it swings the door (a latched door holds it back)")
     params.add("handle_up", -45.0, minimum=-68.0, maximum=0.0, step=5.0, decimals=0, unit="deg",
                doc="the handle let up this far before the hand lets go (the rest its spring takes)")
+    params.add("push_hand", "auto", choices=PUSH_HANDS,
+               doc="the hand that pushes the door wide: the other hand, the handle's hand again, or auto: the "
+                   "other when it is on the hinge's side, else the handle's (the other shoulder beside the door)")
+    params.add("push_side", "right", choices=("left", "right"), read_only=True,
+               doc="the hand that pushes, as chosen from push_hand when the push begins")
     params.add("push_distance", 0.36, minimum=0.1, maximum=0.6, step=0.02, decimals=2, unit="m",
-               doc="how far the other hand pushes, from PUSH_APPROACH off the door's face")
+               doc="how far the pushing hand pushes, from PUSH_APPROACH off the door's face")
     params.add("push_force", 40.0, minimum=5.0, maximum=150.0, step=5.0, decimals=0, unit="N",
                doc="the most the push presses with (the arm gives along the push beyond it)")
     params.add("push_speed", 0.45, minimum=0.05, maximum=0.8, step=0.05, decimals=2, unit="m/s",

@@ -79,18 +79,42 @@ def test_a_press_short_of_the_latch_pauses_at_the_swing_and_continuing_presses_a
 
 
 def test_one_hand_parameter_picks_the_hand_of_every_one_handed_step_and_the_stance():
-    from drake_director.core.tasks import Other, Param, Template
-    from drake_director.tasks import PlanFootsteps, PlanPush
+    from drake_director.core.tasks import Param, Template
+    from drake_director.tasks import ChoosePushHand, PlanFootsteps, PlanPush
 
     sequence = load_sequence("door")
     leaves = plain_and_planned_steps(sequence)
     handed = handed_steps(sequence)
-    assert len(handed) >= 10 and all(task.side in (Param("hand"), Other("hand")) for task in handed)
+    assert len(handed) >= 10 and all(task.side in (Param("hand"), Param("push_side")) for task in handed)
     (push,) = [task for task in leaves if isinstance(task, PlanPush)]
-    assert push.side == Other("hand")  # the push is the second hand's
+    assert push.side == Param("push_side")  # the pushing hand, chosen as the push begins
+    (choose,) = [task for task in leaves if isinstance(task, ChoosePushHand)]
+    assert leaves.index(choose) < leaves.index(push)
     walks = [task for task in leaves if isinstance(task, PlanFootsteps)]
     assert [walk.frame for walk in walks] == [Template("stance_{hand}"), "before"]  # to the handle; back from the wall
     assert sequence.params.property("hand").choices == ("left", "right")
-    for hand, other in (("left", "right"), ("right", "left")):
+    for hand in ("left", "right"):
         sides = {read_with(sequence, hand, task, "side") for task in handed if task.side == Param("hand")}
-        assert sides == {hand} and read_with(sequence, hand, push, "side") == other
+        assert sides == {hand}
+
+
+@pytest.mark.parametrize("hinge, hand, pusher", [
+    ("left", "left", "right"),  # the handle left of the middle: the right hand is on the hinge's side
+    ("left", "right", "right"),  # the left shoulder would stand beside the door: the right hand pushes again
+    ("right", "right", "left"),  # the mirrored door: the mirrored plan
+    ("right", "left", "left"),
+])
+def test_the_pushing_hand_is_the_one_on_the_hinges_side_unless_the_operator_says(hinge, hand, pusher):
+    from drake_director.tasks.planning import pushing_hand
+
+    assert pushing_hand(hand, "auto", hinge) == pusher
+    other = "right" if hand == "left" else "left"
+    assert pushing_hand(hand, "other", hinge) == other
+    assert pushing_hand(hand, "same", hinge) == hand
+
+
+def test_a_pushing_hand_asked_of_an_unknown_mode_says_what_it_takes():
+    from drake_director.tasks.planning import pushing_hand
+
+    with pytest.raises(ValueError, match="a mode in"):
+        pushing_hand("left", "both", "left")

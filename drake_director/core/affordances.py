@@ -307,6 +307,14 @@ PUSH_APPROACH = 0.06
 the fit errs, and close: the arm's reach is what the push has)."""
 
 
+HANDLE_GRASP_AT = 0.7
+"""How far along a door's lever its grasp is, from the pivot. The palm is 20 cm
+across: pressed down, it reaches 11 cm to either side of the grasp, and from
+the lever's middle (0.5) its side struck the jamb's edge as the door swung
+(measured: 240-330 N with the left hand, and the right hand held back at
+3 degrees); at 0.7 it clears by about 4 cm with the fingers still on the lever."""
+
+
 class DoorAffordance(Affordance):
     """A door with a lever handle. Body origin at the middle of the door's
     bottom edge on the handle side's face; x out of that face, y along the
@@ -352,8 +360,10 @@ class DoorAffordance(Affordance):
     def derived_frames(self) -> dict[str, RigidTransform]:
         handle = self._handle_point()
         side = 1.0 if self.dim("hinge") == "left" else -1.0
-        # On the lever's middle, where the hand has a lever arm to turn it.
-        frames = _lever_frames(handle, side, self.dim("handle_length"), 0.5, self.dim("pregrasp_distance"))
+        # Out along the lever (HANDLE_GRASP_AT), where the hand has a lever arm to turn it and its
+        # palm stays clear of the jamb as the door swings.
+        frames = _lever_frames(handle, side, self.dim("handle_length"), HANDLE_GRASP_AT,
+                               self.dim("pregrasp_distance"))
         facing = RotationMatrix.MakeZRotation(math.pi)  # x toward the door, z up
         stance = RigidTransform(facing, [self.dim("stance_distance"), handle[1], 0.0])
         # stance_<hand>: that hand's shoulder before the handle's grasp (the

@@ -33,13 +33,14 @@ from drake_director.tasks.flow import Delay, RunSequence, SetParameter, UserProm
 from drake_director.tasks.holding import CheckCarried, FollowHand, HoldInHand
 from drake_director.tasks.perception import FitAffordance, place_fit
 from drake_director.tasks.stages import add_stage_params, fit_walk_refit, let_go, stage_macros, stand
-from drake_director.tasks.planning import PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush, PlanReach, PlanRetract
+from drake_director.tasks.planning import (PUSH_HANDS, ChoosePushHand, PlanFootsteps, PlanLookAt, PlanPassage, PlanPosture, PlanPush,
+                                          PlanReach, PlanRetract)
 from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.teleop import PlanTeleopGoal, TeleopTurn
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
-__all__ = ["ApprovePlan", "CheckCarried", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn", "FitAffordance",
-           "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
+__all__ = ["PUSH_HANDS", "ApprovePlan", "CheckCarried", "ChoosePushHand", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn",
+           "FitAffordance", "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
            "PlanRetract", "PlanTeleopGoal", "TeleopTurn",
            "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
            "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",

@@ -164,6 +164,57 @@ class PlanPush(Task):
                        f"{force:.0f} N", float(self.value(ctx, "timeout")))
 
 
+PUSH_HANDS = ("auto", "other", "same")
+
+
+def pushing_hand(hand: str, mode: str, hinge: str) -> str:
+    """The hand that pushes a door wide once ``hand`` has let go of its
+    handle: "other" or "same" as said, or "auto": the other hand when it is
+    on the hinge's side of ``hand`` (the door's face before its shoulder),
+    else ``hand`` again. ``hinge`` is the door affordance's (its "left" is
+    the hinge to the right of a robot facing the handle side: the door's +y).
+    At a stance for the right hand on a handle left of the opening's middle,
+    the left shoulder stands before the wall beside the door and its hand
+    came 0.36 m short of the door's middle (measured: door trials 3 and 7)."""
+    if hand not in SIDES or mode not in PUSH_HANDS or hinge not in SIDES:
+        raise ValueError(f"a pushing hand is chosen for a hand in {SIDES}, a mode in {PUSH_HANDS} and a hinge "
+                         f"in {SIDES}, not {hand!r}, {mode!r}, {hinge!r}")
+    other = "right" if hand == "left" else "left"
+    if mode == "auto":
+        toward_hinge = "right" if hinge == "left" else "left"
+        return other if other == toward_hinge else hand
+    return other if mode == "other" else hand
+
+
+@dataclass(kw_only=True)
+class ChoosePushHand(Task):
+    """Sets the parameter ``into`` to the hand that pushes the door wide
+    (pushing_hand: ``hand`` and ``mode`` are parameters' names, the hinge is
+    the fitted door's), and says which and why."""
+
+    affordance: str = "door"
+    hand: str = "hand"
+    mode: str = "push_hand"
+    into: str = "push_side"
+    autonomous: bool = True  # it sets a parameter, nothing moves
+
+    def default_name(self) -> str:
+        return "choose the pushing hand"
+
+    async def run(self, ctx: TaskContext) -> None:
+        if ctx.params is None:
+            raise TaskFailed("choosing the pushing hand needs the sequence's parameters")
+        with as_task_failure():
+            hinge = ctx.app.affordances.get(self.value(ctx, "affordance")).dim("hinge")
+            hand, mode = ctx.params.get(self.value(ctx, "hand")), ctx.params.get(self.value(ctx, "mode"))
+            side = pushing_hand(hand, mode, hinge)
+            ctx.params.set(self.value(ctx, "into"), side, force=True)
+        why = {"other": "the other hand", "same": f"the {hand} hand again, as set"}.get(mode) or (
+            "the other hand: it is on the hinge's side" if side != hand else
+            f"the {hand} hand again: the other's shoulder is beside the door, not before it")
+        ctx.log(f"the {side} hand pushes the door ({why})")
+
+
 @dataclass(kw_only=True)
 class PlanLookAt(Task):
     """Plans the neck so that the head camera looks at an affordance (its
@@ -344,4 +395,4 @@ def support_surface(ctx: TaskContext, name: str, here: np.ndarray):
     raise TaskFailed(f"'{name}' is a {affordance.type_name}; footstep patterns step on boxes and platforms")
 
 
-__all__ = ["PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach", "PlanRetract"]
+__all__ = ["ChoosePushHand", "PUSH_HANDS", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach", "PlanRetract", "pushing_hand"]

@@ -72,6 +72,11 @@ postures:
     # degrees, measured 2026-12-22). The back straight too: with the torso
     # turned (a reach for a door's handle leaves it at 0.65 rad) one
     # hanging hand comes down on a thigh and the robot falls (measured).
+    # The wrists straight: left free, they stay where the last reach left
+    # them (after a door's push, -2.9, -0.9 and -3.0 rad), and that hand,
+    # turned across, came down on the thigh and held the arm up (measured:
+    # 120-170 N); straight, each hand is 11 cm or more from its leg and the
+    # robot 0.86 m across.
     back_bkz: 0.0
     back_bky: 0.0
     back_bkx: 0.0
@@ -83,3 +88,9 @@ postures:
     r_arm_shx: 1.5
     r_arm_ely: 0.0
     r_arm_elx: 0.0
+    l_arm_uwy: 0.0
+    l_arm_mwx: 0.0
+    l_arm_lwy: 0.0
+    r_arm_uwy: 0.0
+    r_arm_mwx: 0.0
+    r_arm_lwy: 0.0
