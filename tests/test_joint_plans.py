@@ -253,3 +253,60 @@ def test_a_retract_the_ik_would_swing_to_another_branch_backs_out_as_far_as_the_
     out = (planner.ik.frame_pose(q_end, "l_grasp").translation() - X0.translation()) @ -X0.rotation().col(1)
     assert out > 0.08  # most of the way out of the palm, and the plan says how far if not all of it
     assert out > 0.115 or "as far as the arm reaches" in plan.note, (out, plan.note)
+
+
+def hand_to_leg_distances(robot_config, q) -> dict[str, float]:
+    """The least distance between each hand (palm and fingers) and its own
+    leg's thigh and shin, in posture q."""
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_director.robot.plant import add_robot
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    add_robot(plant, robot_config)
+    plant.Finalize()
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), q)
+    query = scene_graph.get_query_output_port().Eval(scene_graph.GetMyContextFromRoot(context))
+
+    def geometries(*links):
+        return [g for link in links for g in plant.GetCollisionGeometriesForBody(plant.GetBodyByName(link))]
+
+    out = {}
+    for side in ("left", "right"):
+        s = side[0]
+        hand = geometries(f"{s}_hand_force_torque", f"{s}_finger_1", f"{s}_finger_2")
+        leg = geometries(f"{s}_uleg", f"{s}_lleg")
+        out[side] = min(query.ComputeSignedDistancePairClosestPoints(a, b).distance for a in hand for b in leg)
+    return out
+
+
+def test_the_arms_come_down_for_the_doorway_with_straight_wrists_and_the_hands_clear_of_the_legs():
+    """Where a door's push left the wrists (measured: the right at -2.87,
+    -0.88, -2.97 rad), arms_down does not keep them: a hand turned across
+    came down on its thigh and held the arm up."""
+    from drake_director.config.robot_config import load_robot_config
+
+    robot = load_robot_config(ROOT / "models" / "atlas" / "robot.yaml")
+    planner = JointPlanner(IkSolver(robot), exclude={j for h in robot.hands.values() for j in h.gripper_joints})
+    ik = planner.ik
+    q = ik.plant.GetPositions(ik.plant.CreateDefaultContext())
+    postures = load_postures(POSTURES, robot.joint_names)
+    for joint, value in postures["hands_ready"].items():
+        q[ik.q_index(joint)] = value
+    for joint, value in {"r_arm_uwy": -2.87, "r_arm_mwx": -0.88, "r_arm_lwy": -2.97,
+                         "l_arm_uwy": 0.24, "l_arm_mwx": 1.59, "l_arm_lwy": 1.88}.items():
+        q[ik.q_index(joint)] = value
+    plan = planner.posture(q, postures["arms_down"])
+    assert plan.feasible, plan.summary()
+    q_end = q.copy()
+    for name, value in zip(plan.joint_names, plan.positions[-1]):
+        q_end[ik.q_index(name)] = value
+    for side in ("l", "r"):
+        for wrist in ("uwy", "mwx", "lwy"):
+            assert q_end[ik.q_index(f"{side}_arm_{wrist}")] == pytest.approx(0.0, abs=0.05)
+    clear = hand_to_leg_distances(robot, q_end)
+    assert min(clear.values()) > 0.08, clear
