@@ -115,6 +115,37 @@ def test_plan_approve_commit_and_wait_with_a_recommit(desk):
     assert "Approve plan" in operator.answered[0][0] and "feasible" in operator.answered[0][0]
 
 
+def test_a_plan_whose_arm_moved_while_it_was_approved_is_made_again_once_the_arm_is_still(desk):
+    """The arm still settling (as after a push, its joints compliant): the
+    first plan's start is left behind by the time it is committed; it is
+    made again only once the arm has come still, from where it stopped, and
+    that one is sent."""
+    from drake_director.tasks import PlanApproveCommit
+
+    joint = desk.state.joint_name.index("r_arm_elx")
+    queue = desk.queue([PlanApproveCommit(planner=PlanPosture(posture="hands_ready", plan="p"))])
+    lines = []
+    queue.connect(lambda event: lines.append(event.message) if event.kind == "log" else None)
+    queue.start()
+    wait_until(lambda: queue.prompt is not None)  # the first plan, made with the arm still, asks for approval
+    start = desk.state.joint_position[joint]
+    for _ in range(6):  # the elbow bends at 1 rad/s while the operator looks, and goes on as they accept
+        desk.state.joint_velocity[joint] = -1.0
+        desk.state.joint_position[joint] -= 0.05
+        time.sleep(0.05)
+    queue.answer("accept")
+    for _ in range(14):
+        desk.state.joint_position[joint] -= 0.05
+        time.sleep(0.05)
+    desk.state.joint_velocity[joint] = 0.0  # still, 1 rad on
+    wait_until(lambda: queue.prompt is not None and "Approve" in queue.prompt.message)
+    queue.answer("accept")
+    assert queue.wait(30) == "finished", queue.message
+    assert any("planning it again" in line for line in lines), lines
+    (sent,) = desk.sent["plan"].messages
+    assert sent.positions[0][list(sent.joint_name).index("r_arm_elx")] == pytest.approx(start - 1.0, abs=1e-6)
+
+
 def test_a_rejected_plan_pauses_and_replanning_continues(desk):
     tasks = [PlanPosture(posture="hands_ready", plan="p"), ApprovePlan(plan="p"), CommitPlan(plan="p")]
     queue = desk.queue(tasks)

@@ -3,13 +3,13 @@ robot, and the robot's end of it is awaited and judged."""
 
 from __future__ import annotations
 
-from collections.abc import Awaitable, Callable
+from collections.abc import Awaitable, Callable, Sequence
 from dataclasses import dataclass
 
 from drake_director.core.plan_lifecycle import Plan, PlanStartMoved, PlanState, ReasonCode
 from drake_director.core.task_context import TaskContext
 from drake_director.core.tasks import Task, TaskFailed, execute, number
-from drake_director.tasks.common import REFUSALS, as_task_failure
+from drake_director.tasks.common import REFUSALS, as_task_failure, robot_state
 
 
 @dataclass(kw_only=True)
@@ -110,13 +110,37 @@ def check_ended(ctx: TaskContext, plan: Plan, short_ok: bool) -> None:
     raise TaskFailed(f"{plan.description} {plan.state.value}: {plan.reason or 'no reason given'}")
 
 
+SETTLED_SPEED = 0.05
+"""rad/s: a plan's joints moving slower than this are still (made again from there, it starts there)."""
+SETTLE_WAIT = 2.0
+"""s: the most a plan made again waits for its joints to come still."""
+
+
+async def settled(ctx: TaskContext, joints: Sequence[str] | None = None) -> None:
+    """Until ``joints`` (every joint: None) move slower than SETTLED_SPEED,
+    at most SETTLE_WAIT: an arm held compliant by a push goes on settling for
+    a while after it (measured: a plan made again 0.02 s after the first,
+    the wrist still 0.056 rad on from its start)."""
+    deadline = ctx.clock.now() + SETTLE_WAIT
+    while ctx.clock.now() < deadline:
+        state = robot_state(ctx)
+        speeds = [abs(v) for n, v in zip(state.joint_name, state.joint_velocity) if joints is None or n in joints]
+        if not speeds or max(speeds) < SETTLED_SPEED:
+            return
+        await ctx.sleep(0.1)
+
+
 async def plan_approve_commit(ctx: TaskContext, plan: str, make: Callable[[], Awaitable[object]], *,
                               by: str, approval: str = "") -> None:
     """Plans (``make()``, which stores ``plan``), asks for its approval and
     commits it; when the robot moved since it was made (a closing grasp or a
-    sprung handle settling the wrist while the operator looked), makes it
-    once more from here and asks again."""
+    sprung handle settling the wrist while the operator looked), waits for
+    the plan's joints to come still, makes it once more from there and asks
+    again."""
     for attempt in (1, 2):
+        if attempt == 2:
+            made = ctx.store.plan(plan).trajectory
+            await settled(ctx, set(made.joint_name) if made is not None else None)
         await make()
         await execute(ApprovePlan(name=approval or f"approve {plan} plan", plan=plan), ctx)
         try:
