@@ -1,6 +1,7 @@
 """The tasks' experiment: N randomized trials of a task's sequence.
 
     python tools/task_experiment.py TASK [TASK ...] [--trials 10] [--jobs 2] [--hands alternate]
+    python tools/task_experiment.py --figure    (redraw docs/task_experiment.png from docs/*.json)
 
 TASK is terrain, stairs, egress, valve, door, surprise_lever or surprise_plug (several may be
 given). Trial k runs the
@@ -77,11 +78,29 @@ def _experiment_file(out: Path, task: str) -> Path:
     return out / (f"{task}_task_experiment.json" if task == "valve" else f"{task}_experiment.json")
 
 
+def _figure(out: Path, trials: int) -> Path:
+    """docs/task_experiment.png: every task's latest run (the JSON files in ``out``)."""
+    from drake_director.experiments.course_experiment import TASKS
+    from drake_director.ui.timing_plot import plot_feature_sets
+
+    rows = []
+    for task in TASKS:
+        if not _experiment_file(out, task).exists():
+            continue
+        mine = json.loads(_experiment_file(out, task).read_text())["trials"]
+        done = [r for r in mine if r["sim_time"] is not None]
+        rows.append({"feature_set": task, "label": task, "robot_times": [r["sim_time"] for r in done],
+                     "operator_times": [r["operator_time"] for r in done],
+                     "successes": [bool(r["success"]) for r in done]})
+    return plot_feature_sets(rows, out / "task_experiment.png",
+                             f"tasks, {trials} randomized trials each (simulated robot, modelled operator)")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     from drake_director.experiments.course_experiment import TASKS
 
-    parser.add_argument("tasks", nargs="+", choices=TASKS, metavar="TASK", help=", ".join(TASKS))
+    parser.add_argument("tasks", nargs="*", choices=TASKS, metavar="TASK", help=", ".join(TASKS))
     parser.add_argument("--trials", type=int, default=10, help="trials per task (seeds 1..N)")
     parser.add_argument("--jobs", type=int, default=2, help="trials run at once (one process each)")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds a trial may take")
@@ -92,6 +111,8 @@ def main() -> int:
     parser.add_argument("--hands", choices=("operator", "alternate"), default="operator",
                         help="operator: the operator file's hand; alternate: the right hand on odd trials, the "
                         "left on even ones")
+    parser.add_argument("--figure", action="store_true",
+                        help="only redraw the figure from the JSON files in --out (no trials)")
     parser.add_argument("--one", nargs=2, metavar=("TASK", "SEED"), help=argparse.SUPPRESS)
     if "--one" in sys.argv:
         i = sys.argv.index("--one")
@@ -100,6 +121,11 @@ def main() -> int:
         _one(sys.argv[i + 1], int(sys.argv[i + 2]), operator, hands)
         return 0
     args = parser.parse_args()
+    if args.figure:
+        print(f"figure: {_figure(Path(args.out), args.trials)}")
+        return 0
+    if not args.tasks:
+        parser.error(f"name a TASK ({', '.join(TASKS)}), or give --figure")
     if args.trials < 1:
         parser.error("--trials must be >= 1")
     started = time.monotonic()
@@ -110,7 +136,7 @@ def main() -> int:
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    summary, rows = {}, []
+    summary = {}
     print(f"task experiment: {args.trials} randomized trials per task, operator '{args.operator}', hands "
           f"'{args.hands}'; "
           f"{time.monotonic() - started:.0f} s wall")
@@ -130,21 +156,7 @@ def main() -> int:
         summary[f"{task}_operator_actions"] = actions
         _experiment_file(out, task).write_text(json.dumps({"trials": mine, "hands": args.hands, "summary": {
             k: v for k, v in summary.items() if k.startswith(task)}}, indent=1))
-    # The figure shows every task's latest run (this one's and the files of earlier ones).
-    for task in TASKS:
-        if not _experiment_file(out, task).exists():
-            continue
-        mine = json.loads(_experiment_file(out, task).read_text())["trials"]
-        done = [r for r in mine if r["sim_time"] is not None]
-        rows.append({"feature_set": task, "label": task, "robot_times": [r["sim_time"] for r in done],
-                     "operator_times": [r["operator_time"] for r in done],
-                     "successes": [bool(r["success"]) for r in done]})
-    from drake_director.ui.timing_plot import plot_feature_sets
-
-    plot = plot_feature_sets(rows, out / "task_experiment.png",
-                             f"tasks, {args.trials} randomized trials each (simulated robot, modelled "
-                             "operator)")
-    print(f"figure: {plot}")
+    print(f"figure: {_figure(out, args.trials)}")
     print(json.dumps(summary))
     return 0
 
