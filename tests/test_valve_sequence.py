@@ -189,24 +189,36 @@ def test_the_same_run_repeats_step_for_step():
     np.testing.assert_allclose(state_a.base_position, state_b.base_position, rtol=0.0, atol=1e-9)
 
 
-@pytest.mark.slow
-def test_the_demo_turns_the_valve_from_its_own_start_with_an_operator_who_only_approves(tmp_path):
+def run_the_demo(tmp_path, turn_angle: float):
     """What `drake-director demo valve` starts (its scenario, its default
-    sequence), run headless by the approvals-only operator file."""
+    sequence), run headless by the approvals-only operator file, turning
+    ``turn_angle``."""
     from conftest import ROOT
     from drake_director.app.demo import default_sequences, demo_scenario
 
     scenario = demo_scenario("valve")
     (sequence,) = default_sequences("valve")
     script = load_operator_script(ROOT / "task_sequences" / "operators" / "valve_approve.yaml")
+    script.params["turn_angle"] = turn_angle
     run = HeadlessRun(scenario, script, out_dir=tmp_path / "demo")
     try:
         result = run.run(sequence, sim_limit=240.0)
     finally:
         run.close()
     assert result.state == "finished", result.message
-    assert abs(result.change(VALVE_TURN) - 360.0) <= TURN_TOLERANCE_DEG, result.measured  # the DRC's full turn
-    grasps = [e.message for e in result.events if e.kind == "log" and re.search(r"grasp \d turned", e.message)]
-    assert len(grasps) == 3, grasps  # in three grasps: let go and grasped again twice
+    assert abs(result.change(VALVE_TURN) - turn_angle) <= TURN_TOLERANCE_DEG, result.measured
     # Only approvals: every prompt accepted, nothing clicked, nudged or resumed.
     assert result.actions["click"] == result.actions["nudge"] == result.actions["resume"] == 0
+    return [e.message for e in result.events if e.kind == "log" and re.search(r"grasp \d turned", e.message)]
+
+
+@pytest.mark.long  # 150-220 s; the default suite turns the demo's first grasp (below)
+def test_the_demo_turns_the_valve_from_its_own_start_with_an_operator_who_only_approves(tmp_path):
+    grasps = run_the_demo(tmp_path, 360.0)  # the DRC's full turn
+    assert len(grasps) == 3, grasps  # in three grasps: let go and grasped again twice
+
+
+@pytest.mark.slow
+def test_the_demo_turns_the_valve_a_quarter_in_one_grasp_with_an_operator_who_only_approves(tmp_path):
+    grasps = run_the_demo(tmp_path, 90.0)
+    assert len(grasps) == 1, grasps  # within one grasp: no regrasp
