@@ -395,4 +395,5 @@ def support_surface(ctx: TaskContext, name: str, here: np.ndarray):
     raise TaskFailed(f"'{name}' is a {affordance.type_name}; footstep patterns step on boxes and platforms")
 
 
-__all__ = ["ChoosePushHand", "PUSH_HANDS", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach", "PlanRetract", "pushing_hand"]
+__all__ = ["ChoosePushHand", "PUSH_HANDS", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush",
+           "PlanReach", "PlanRetract", "pushing_hand"]
