@@ -39,9 +39,9 @@ from drake_director.tasks.robot import Gripper, StopRobot
 from drake_director.tasks.teleop import PlanTeleopGoal, TeleopTurn
 from drake_director.tasks.turning import FinishTurn, FollowTurn, PlanTurn, TurnInGrasps
 
-__all__ = ["PUSH_HANDS", "ApprovePlan", "CheckCarried", "ChoosePushHand", "CommitPlan", "CrossSurfaces", "Delay", "FinishTurn",
-           "FitAffordance", "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit", "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach",
-           "PlanRetract", "PlanTeleopGoal", "TeleopTurn",
-           "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps", "UserPrompt", "WaitFor",
-           "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit", "let_go", "place_fit",
-           "planned_and_executed", "stage_macros", "stand"]
+__all__ = ["PUSH_HANDS", "ApprovePlan", "CheckCarried", "ChoosePushHand", "CommitPlan", "CrossSurfaces", "Delay",
+           "FinishTurn", "FitAffordance", "FollowHand", "FollowTurn", "Gripper", "HoldInHand", "PlanApproveCommit",
+           "PlanFootsteps", "PlanLookAt", "PlanPassage", "PlanPosture", "PlanPush", "PlanReach", "PlanRetract",
+           "PlanTeleopGoal", "TeleopTurn", "PlanTurn", "RunSequence", "SetParameter", "StopRobot", "TurnInGrasps",
+           "UserPrompt", "WaitFor", "WaitForExecution", "add_stage_params", "approve_and_execute", "fit_walk_refit",
+           "let_go", "place_fit", "planned_and_executed", "stage_macros", "stand"]
