@@ -312,7 +312,9 @@ HANDLE_GRASP_AT = 0.7
 across: pressed down, it reaches 11 cm to either side of the grasp, and from
 the lever's middle (0.5) its side struck the jamb's edge as the door swung
 (measured: 240-330 N with the left hand, and the right hand held back at
-3 degrees); at 0.7 it clears by about 4 cm with the fingers still on the lever."""
+3 degrees). At 0.7, the fingers still on the lever, and swung 8 degrees, the
+left hand stays clear; the right, whose press ends nearer 67 degrees, still
+brushes the jamb's edge (50-80 N at 5-7 degrees, measured) and the swing goes on."""
 
 
 class DoorAffordance(Affordance):
