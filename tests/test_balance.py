@@ -246,3 +246,23 @@ def test_a_plan_that_would_carry_a_foot_is_refused_and_the_robot_stays_up(robot)
     assert status.reason_code == plan_status_t.REASON_REFUSED
     assert np.max(np.abs(robot.joints_now(names) - q0)) < 0.02
     assert_standing(robot)
+
+
+def test_a_tick_the_limits_leave_without_an_answer_is_solved_with_the_contacts_alone(robot_inline):
+    """A stance knee straightening fast just past its stop: no torque within
+    the limits both stops it within the look-ahead and holds the feet still.
+    The QP is solved again with the dynamics and contacts alone; the torques
+    come out clipped to the limits, not a failed tick."""
+    robot_inline.advance(0.3)
+    core = robot_inline.sim.controller.core
+    qp = core.qp
+    plant = qp.plant
+    x = plant.GetPositionsAndVelocities(qp.context).copy()
+    knee = plant.GetJointByName("l_leg_kny")
+    x[knee.position_start()] = knee.position_lower_limits()[0] - 0.005
+    x[plant.num_positions() + knee.velocity_start()] = -10.0
+    qp.set_state(x[:plant.num_positions()], x[plant.num_positions():])
+    result = qp.solve(core.references)  # (without the retry: QpSolveError, primal infeasible)
+    assert qp.retries == 1
+    assert np.all(np.isfinite(result.torque))
+    assert np.all(np.abs(result.torque) <= qp.effort_limit + 1e-9)

@@ -285,6 +285,8 @@ class WholeBodyQp:
         self.limit_margin = 0.15
         self.solve_ms: collections.deque[float] = collections.deque(maxlen=TIMINGS_KEPT)
         """Wall time of each solver call (not the assembly), for benchmarks."""
+        self.retries = 0
+        """Ticks solved again with the dynamics and the contacts alone (see solve)."""
         self._gravity = plant.gravity_field().gravity_vector()
         self._check_model_layout()
         # Everything per tick is laid out in velocity order: numpy's cost at
@@ -652,7 +654,20 @@ class WholeBodyQp:
         lb[6:nv][far] = -np.inf
         ub[6:nv][far] = np.inf
         start = time.perf_counter()
-        x = L.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
+        try:
+            x = L.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
+        except QpSolveError:
+            # The joint-limit look-ahead and the torque limits can leave no
+            # answer that also holds the stance feet still (a stance ankle
+            # at its limit on a tilted block, a knee straightening fast):
+            # solved again with the dynamics and the contacts alone, the
+            # torques clipped below, the joints' own stops holding them.
+            # (Measured on terrain trial 19: 191 failed ticks and a fall;
+            # with the joint limits dropped, none failed and it crossed.)
+            self.retries += 1
+            lb[6:nv], ub[6:nv] = -np.inf, np.inf
+            lower[:], upper[:] = -np.inf, np.inf
+            x = L.solver.solve(QpData(H, g, A, b, C, lower, upper, lb, ub))
         self.solve_ms.append(1e3 * (time.perf_counter() - start))
         vdot, beta = x[:nv], x[nv:]
         tau_v = M_act @ vdot + h_act - JcW_act @ beta
