@@ -12,6 +12,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from conftest import ROOT
 from drake_director.comms.lcmtypes import plan_status_t
 from drake_director.control.modes import Standing, Walking
+from drake_director.control.walking import Footstep, plan_walking
 from drake_director.app.in_process import InProcessSystem
 from drake_director.robot.sole_frames import yaw_and_normal
 from drake_director.experiments.course_truth import course_outcome, course_truth
@@ -420,3 +421,27 @@ def test_stepping_off_a_running_board_the_trailing_foot_rolls_onto_its_toes():
     assert heel_lift > 8.0, f"the trailing heel rose only {heel_lift:.1f} deg"
     outcome = course_outcome("egress", plant, run.plant_context(), robot=run.sim.robot)
     assert outcome.success, outcome.reasons
+
+
+def test_off_a_top_rising_to_the_stance_toe_the_body_lowers_half_in_the_swing_and_half_after():
+    """The stance foot on a top rising 14 degrees toward its toe has its ankle
+    bent by the tilt already: stepping 0.15 m down beside it, the CoM makes
+    half its descent while that one leg carries it, the rest with both feet
+    down. Beside a level top the whole descent comes in the swing."""
+    def descent(pitch_deg: float) -> tuple[float, float]:
+        R = RollPitchYaw(0.0, np.radians(pitch_deg), 0.0).ToRotationMatrix()
+        soles = {"left": RigidTransform(R, [0.62, 0.11, 0.15]), "right": RigidTransform(R, [0.5, -0.11, 0.15])}
+        steps = [Footstep("right", RigidTransform([0.82, -0.11, 0.0]), 0.1, 1.0, 0.8),
+                 Footstep("left", RigidTransform([0.82, 0.11, 0.0]), 0.1, 1.0, 0.8)]
+        walk = plan_walking(1, steps, soles, {s: RigidTransform() for s in soles}, np.array([0.56, 0.0, 1.0]),
+                            np.zeros(3), 0.0, 1.0)
+        swing = next(p for p in walk.phases if p.step == 0)
+        after = walk.phases[walk.phases.index(swing) + 1]  # the next weight transfer, both feet down
+        z = lambda t: float(walk.com_z.value(t)[0, 0])  # noqa: E731
+        return z(swing.start) - z(swing.end), z(swing.start) - z(after.end)
+
+    in_swing, by_transfer = descent(-14.0)
+    level_in_swing, _ = descent(0.0)
+    assert level_in_swing == pytest.approx(0.8 * 0.15, abs=0.005)  # CLIMB_SHARE of the way above the lower foot
+    assert in_swing == pytest.approx(0.5 * level_in_swing, abs=0.005)
+    assert by_transfer == pytest.approx(level_in_swing, abs=0.005)

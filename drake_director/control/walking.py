@@ -77,6 +77,16 @@ TOE_OFF_TILTED_DROP = 0.12
 the trailing ankle by its tilt already (measured: a 0.15 m drop off a
 block tilted 12 degrees held that ankle at its limit through the weight
 transfer)."""
+DESCENT_SHARE = 0.5
+"""Stepping down more than PELVIC_DROP_DEPTH off a top that rises toward
+the stance foot's toe, the share of the descent the CoM makes during the
+swing; the rest it makes in the weight transfer after, on both feet. The
+rising top has bent the stance ankle by its tilt already, and lowered the
+whole way on that one leg the ankle reaches its limit and the foot rocks
+(measured on the valley fields' last row, tops 12-15 degrees toes-up:
+with the whole descent in the swing 2 of 8 trials crossed, the stance
+ankle at -0.99 of its -1.0 rad and the knee at 76 degrees; with half,
+5 of 8)."""
 TOUCHDOWN_HOVER = 0.03
 """How far [m] above its foothold (along the surface's normal) a swinging
 foot arrives before it comes straight down: it lands where planned, not
@@ -273,6 +283,11 @@ def _yaw(R: RotationMatrix) -> float:
     return yaw_and_normal(R)[0]
 
 
+def _rises_to_toe(R: RotationMatrix) -> bool:
+    """Whether a sole on a tilted surface has its toe higher than its heel."""
+    return float(R.col(0)[2]) > np.sin(TILTED_SURFACE)
+
+
 def _tilt(R: RotationMatrix) -> float:
     """How far [rad] a sole is tilted from level."""
     return float(np.arccos(np.clip(R.matrix()[2, 2], -1.0, 1.0)))
@@ -439,9 +454,13 @@ def plan_walking(
         t += T
         zmp_t.append(t)
         zmp_p.append(stance_xy.copy())
+        before = floor()
         where[step.side] = step.X_WS
         floor_t.append(t)
-        floor_z.append(floor())
+        after = floor()
+        if deep and _rises_to_toe(stance_X.rotation()) and after < before:
+            after = before - DESCENT_SHARE * (before - after)  # the rest in the next weight transfer
+        floor_z.append(after)
         yaw_t.append(t)
         yaw_v.append(yaw_v[-1] + _wrap(np.mean([_yaw(X.rotation()) for X in where.values()]) - yaw_v[-1]))
     # Back to double support, centred between the feet.
@@ -454,7 +473,7 @@ def plan_walking(
     planner = ZmpPlanner()
     planner.Plan(zmp, np.concatenate([com[:2], com_velocity[:2]]), height)
     floor_t.append(t_mid + settle)
-    floor_z.append(floor_z[-1])
+    floor_z.append(floor())
     yaw_t.append(t_mid + settle)
     yaw_v.append(yaw_v[-1])
     com_z = PiecewisePolynomial.CubicShapePreserving(
