@@ -128,7 +128,7 @@ def test_a_closed_gripper_holds_a_cube_and_an_open_one_drops_it(tmp_path, side, 
         assert np.linalg.norm(p_GC) < 0.03, f"cube is {np.linalg.norm(p_GC):.3f} m from the {side} grasp frame"
         assert np.linalg.norm(p_GC - held_at_1s) < 0.002
         fingers = [plant.GetJointByName(j).get_translation(context) for j in hand.gripper_joints]
-        assert all(0.04 < q < hand.gripper_closed for q in fingers)  # stopped by the cube
+        assert all(0.04 < q < hand.gripper_closed for q in fingers), fingers  # stopped by the cube
     else:
         assert p_WC[2] < 0.05  # fell to the ground
 

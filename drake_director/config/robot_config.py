@@ -37,6 +37,10 @@ class Hand:
     gripper_closed: float
     arm_group: str | None = None
     """The joint group that carries this hand; None: ``<side>_arm``."""
+    grip_gains: Gains | None = None
+    """What the closed gripper's servo adds to its joints' ``pd_gains``
+    (about the closed position, within the same effort limit): a grip that
+    holds hard while the open fingers stay as soft as their gains."""
 
 
 @dataclass

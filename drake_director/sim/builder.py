@@ -29,7 +29,7 @@ from pydrake.multibody.plant import (
 )
 from pydrake.multibody.tree import JointActuatorIndex, ModelInstanceIndex, PdControllerGains
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import Adder, ConstantVectorSource
 from pydrake.geometry import DrakeVisualizer, DrakeVisualizerParams
 
 from drake_director.comms.lcm_handle import LcmMessagePublisher, LcmPump
@@ -45,6 +45,7 @@ from drake_director.comms.lcmtypes import robot_state_t
 from drake_director.config.robot_config import RobotConfig, load_robot_config
 from drake_director.config.scenario import Scenario, make_package_map
 from drake_director.sim.disturbance import PushDisturbance
+from drake_director.sim.gripper_squeeze import GripperSqueeze
 from drake_director.sim.mechanisms import Mechanisms
 from drake_director.sim.robot_interface import (
     JointCommandReceiver,
@@ -230,9 +231,10 @@ def build_sim(
         controller = builder.AddSystem(JointControllerSystem(robot, joints, lcm, X_WB, q_nominal, account=account,
                                                              **screening))
         controller.set_name("joint_controller")
+    actuation = []
     if controller is not None:
         builder.Connect(plant.get_state_output_port(instance), controller.GetInputPort("state"))
-        builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
+        actuation.append(controller.GetOutputPort("actuation"))
     servo_targets = None
     if lcm is not None:
         receiver = _add_lcm_interface(builder, plant, scenario, robot, instance, joints,
@@ -240,6 +242,20 @@ def build_sim(
                                       commanded, account, controller,
                                       _DRIVEN_BY.get(control, _DRIVEN_BY["balance"]), refusals, session_id)
         servo_targets = receiver.GetOutputPort("desired_state")
+        if GripperSqueeze.needed(robot):  # a closed gripper's squeeze beside the controller's torques
+            squeeze = builder.AddSystem(GripperSqueeze(robot, joints))
+            squeeze.set_name("gripper_squeeze")
+            builder.Connect(plant.get_state_output_port(instance), squeeze.GetInputPort("state"))
+            builder.Connect(servo_targets, squeeze.GetInputPort("desired_state"))
+            actuation.append(squeeze.GetOutputPort("actuation"))
+    if len(actuation) == 1:
+        builder.Connect(actuation[0], plant.get_actuation_input_port(instance))
+    elif actuation:
+        total = builder.AddSystem(Adder(len(actuation), plant.num_actuated_dofs(instance)))
+        total.set_name("actuation_sum")
+        for k, port in enumerate(actuation):
+            builder.Connect(port, total.get_input_port(k))
+        builder.Connect(total.get_output_port(), plant.get_actuation_input_port(instance))
     elif control != "limp":
         act = joints.actuated_to_joint
         hold = builder.AddSystem(

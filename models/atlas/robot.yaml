@@ -26,8 +26,12 @@ pd_gains:
   right_arm: {kp: 1500.0, kd: 30.0}
   left_leg: {kp: 5000.0, kd: 100.0}
   right_leg: {kp: 5000.0, kd: 100.0}
-  left_gripper: {kp: 8000.0, kd: 40.0}
-  right_gripper: {kp: 8000.0, kd: 40.0}
+  # The fingers' gains stay soft: in arms_tucked the hands meet and the
+  # fingers rest on each other while the robot walks, and stiffer (kp 8000)
+  # they turned two terrain crossings into falls (bisected, 2026-12-25). A
+  # closed gripper adds its grip_gains (hands, below) instead.
+  left_gripper: {kp: 2000.0, kd: 20.0}
+  right_gripper: {kp: 2000.0, kd: 20.0}
 
 # Slightly crouched stance with the arms down and forward, as on the DRC field.
 nominal_posture:
@@ -56,6 +60,7 @@ hands:
     gripper_joints: [l_finger_1_joint, l_finger_2_joint]
     gripper_open: 0.0
     gripper_closed: 0.08
+    grip_gains: {kp: 6000.0, kd: 20.0}  # closed: kp 8000, kd 40 in all, to the 80 N limit (atlas.urdf)
   right:
     link: r_hand
     palm_frame: r_palm
@@ -63,6 +68,7 @@ hands:
     gripper_joints: [r_finger_1_joint, r_finger_2_joint]
     gripper_open: 0.0
     gripper_closed: 0.08
+    grip_gains: {kp: 6000.0, kd: 20.0}  # closed: kp 8000, kd 40 in all, to the 80 N limit (atlas.urdf)
 
 feet:
   left:
