@@ -68,12 +68,34 @@ class CollisionReach:
 
     def distance(self, q: np.ndarray) -> float:
         """The smallest signed distance between any two unfiltered geometries."""
+        return self.closest(q)[0]
+
+    def closest(self, q: np.ndarray, max_distance: float = 1.0,
+                involving: frozenset[str] | None = None) -> tuple[float, str]:
+        """The smallest signed distance between any two unfiltered geometries
+        (inf beyond ``max_distance``; with ``involving``, only pairs with one
+        of those bodies) and the bodies it is between ("a|b")."""
         self.plant.SetPositions(self.plant_context, q)
         query = self.plant.get_geometry_query_input_port().Eval(self.plant_context)
-        pairs = query.ComputeSignedDistancePairwiseClosestPoints(max_distance=1.0)
-        return min((p.distance for p in pairs), default=np.inf)
+        inspector = query.inspector()
 
-    def _knot(self, seed, lock, hand_frame, target, goal_rotation, exact: bool):
+        def bodies(pair) -> list[str]:
+            return [self.plant.GetBodyFromFrameId(inspector.GetFrameId(g)).name() for g in (pair.id_A, pair.id_B)]
+
+        pairs = [(p.distance, bodies(p)) for p in query.ComputeSignedDistancePairwiseClosestPoints(max_distance)]
+        if involving is not None:
+            pairs = [(d, names) for d, names in pairs if involving.intersection(names)]
+        if not pairs:
+            return np.inf, ""
+        distance, names = min(pairs, key=lambda p: p[0])
+        return float(distance), "|".join(names)
+
+    def arm_bodies(self, side: str) -> frozenset[str]:
+        """The bodies the arm of ``side`` moves (its links, the hand and its fingers)."""
+        joints = [self.plant.GetJointByName(n).index() for n in self.robot.arm_joints(side)]
+        return frozenset(self.plant.get_body(b).name() for b in self.plant.GetBodiesKinematicallyAffectedBy(joints))
+
+    def _knot(self, seed, lock, hand_frame, target, goal_rotation, exact: bool, angle_tolerance: float = 0.05):
         plant = self.plant
         ik = InverseKinematics(plant, self.plant_context, with_joint_limits=True)
         q = ik.q()
@@ -85,7 +107,7 @@ class CollisionReach:
         ik.AddMinimumDistanceLowerBoundConstraint(self.min_distance + 0.01, 0.05)
         if exact:
             ik.AddPositionConstraint(G, np.zeros(3), plant.world_frame(), target - 0.0025, target + 0.0025)
-            ik.AddOrientationConstraint(G, RotationMatrix(), plant.world_frame(), goal_rotation, 0.05)
+            ik.AddOrientationConstraint(G, RotationMatrix(), plant.world_frame(), goal_rotation, angle_tolerance)
         else:
             ik.AddPositionCost(G, np.zeros(3), plant.world_frame(), target, 10.0 * np.eye(3))
         prog.AddQuadraticErrorCost(np.eye(len(seed)), seed, q)
@@ -94,9 +116,10 @@ class CollisionReach:
         return result.GetSolution(q), result.is_success()
 
     def reach(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, *, knots: int = 10,
-              duration: float = 4.0, samples: int = 200) -> tuple[JointPlan, float]:
+              duration: float = 4.0, samples: int = 200, angle_tolerance: float = 0.05) -> tuple[JointPlan, float]:
         """An arm-only reach around the obstacles; returns the plan and the
-        smallest distance found when checking it densely."""
+        smallest distance found when checking it densely (the last knot's
+        hand within ``angle_tolerance`` [rad] of the goal's orientation)."""
         plant = self.plant
         robot = self.robot
         arm = robot.arm_joints(side)
@@ -113,7 +136,8 @@ class CollisionReach:
         for k in range(1, knots + 1):
             s = k / knots
             target = (1 - s) * p0 + s * X_goal.translation()
-            q, ok = self._knot(path[-1], lock, frame, target, X_goal.rotation(), exact=(k == knots))
+            q, ok = self._knot(path[-1], lock, frame, target, X_goal.rotation(), exact=(k == knots),
+                               angle_tolerance=angle_tolerance)
             feasible &= ok
             path.append(q)
         for _ in range(10):  # refine the segments that cut a corner

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.math import RigidTransform
-from pydrake.trajectories import PiecewiseQuaternionSlerp
+from pydrake.trajectories import PiecewisePolynomial, PiecewiseQuaternionSlerp
 
 from drake_director.control.commands import HandPush
 from drake_director.robot.joint_map import joints_between
@@ -37,6 +37,11 @@ TURN_GUARD = 0.02
 its path (a door swung freely lags under 5 mm)."""
 HELD_ANGLE = 0.03
 """rad: how far a push that holds the hand's orientation may turn it along its path."""
+SELF_CLEARANCE = 0.01
+"""m: the least a reach may leave between two of the robot's links that
+were further apart at its start (the planner's collision model). Measured:
+a plug carried across the body by the right hand, the straight reach's
+forearm planned 3.8 cm into the pelvis, and the robot knocked over."""
 
 
 @dataclass
@@ -148,6 +153,91 @@ class JointPlanner:
         self.body_joint_names = [n for n in robot.joint_names if n not in exclude]
         self.joint_names = [n for n in self.body_joint_names if n not in legs]
         self._q_index = self._indices(self.joint_names)
+        self._self_model = None
+
+    def self_model(self):
+        """The robot's collision model with nothing around it (built on first use: a second plant)."""
+        if self._self_model is None:
+            from drake_director.planning.collision import CollisionReach
+
+            self._self_model = CollisionReach(self.ik.robot, [], min_distance=2 * SELF_CLEARANCE)
+        return self._self_model
+
+    def self_clearance(self, q_start: np.ndarray, plan: JointPlan, samples: int = 40,
+                       side: str | None = None) -> tuple[float, str, float]:
+        """The smallest distance between two of the robot's links along
+        ``plan`` as the controller interpolates it (with ``side``, only
+        distances from the links of that arm), between which links ("a|b"),
+        and when [s]."""
+        model = self.self_model()
+        involving = model.arm_bodies(side) if side else None
+        q = self._normalized(q_start)
+        index = [model.plant.GetJointByName(n).position_start() for n in plan.joint_names]
+        trajectory = PiecewisePolynomial.CubicShapePreserving(plan.times, plan.positions.T, True)
+        worst = (np.inf, "", 0.0)
+        for t in np.linspace(plan.times[0], plan.times[-1], samples):
+            q[index] = trajectory.value(t).ravel()
+            distance, pair = model.closest(q, max_distance=0.1, involving=involving)
+            if distance < worst[0]:
+                worst = (distance, pair, float(t))
+        return worst
+
+    def _normalized(self, q: np.ndarray) -> np.ndarray:
+        q = np.array(q, dtype=float)
+        if self.ik.robot.floating_base:
+            q[:4] /= np.linalg.norm(q[:4])
+        return q
+
+    def _clash(self, q_now: np.ndarray, side: str, plan: JointPlan) -> tuple[float, str, float] | None:
+        """Where ``plan`` brings a link of the reaching arm closer to another
+        of the robot's than SELF_CLEARANCE and than they were at its start:
+        the distance, the links ("a|b") and when; None where it does not."""
+        model = self.self_model()
+        start, _ = model.closest(self._normalized(q_now), max_distance=0.1, involving=model.arm_bodies(side))
+        worst = self.self_clearance(q_now, plan, side=side)
+        return worst if worst[0] < min(SELF_CLEARANCE, start - 1e-3) else None
+
+    def _around(self, q_now: np.ndarray, side: str, X_goal: RigidTransform, angle_tolerance: float):
+        """The arm alone to X_goal around the robot's own links
+        (CollisionReach): its knots (whole q) and their report, or None."""
+        around, closest = self.self_model().reach(self._normalized(q_now), side, X_goal,
+                                                  angle_tolerance=angle_tolerance)
+        if not around.collision_free:
+            return None
+        knots = []
+        for row in around.positions[1:]:
+            q = np.array(q_now, dtype=float)
+            for name, value in zip(around.joint_names, row):
+                q[self.ik.q_index(name)] = value
+            knots.append(q)
+        X = self.ik.frame_pose(knots[-1], self.ik.robot.hands[side].grasp_frame)
+        miss = float(np.linalg.norm(X.translation() - X_goal.translation()))
+        turn = float((X_goal.rotation().inverse() @ X.rotation()).ToAngleAxis().angle())
+        checks = [ConstraintCheck("self clearance", max(0.0, SELF_CLEARANCE - closest), 1e-3, "m"),
+                  ConstraintCheck(f"{side} hand position", miss, 0.005, "m"),
+                  ConstraintCheck(f"{side} hand orientation", turn, angle_tolerance + 1e-3, "rad")]
+        report = IkResult(knots[-1], all(c.satisfied for c in checks), checks, "arm around the robot")
+        return (knots, [report]) if report.feasible else None
+
+    def _clear_of_itself(self, q_now: np.ndarray, side: str, plan: JointPlan, around, timing) -> JointPlan:
+        """``plan``, or where it passes a link of the robot through another
+        the plan ``around()`` gives (the arm led around the robot), or,
+        failing that, ``plan`` with the clearance as a violated check."""
+        if not plan.feasible or (clash := self._clash(q_now, side, plan)) is None:
+            return plan
+        worst, pair, when = clash
+        if (detour := around()) is not None:
+            other = self._plan(np.array(q_now, dtype=float), *detour, *timing)
+            if other.feasible and self._clash(q_now, side, other) is None:
+                a, b = pair.split("|")
+                other.note = (f"the straight reach brought {a} and {b} to {100 * worst:+.1f} cm: the arm goes "
+                              "around the robot instead")
+                return other
+        last = plan.reports[-1]
+        plan.reports[-1] = dataclasses.replace(last, feasible=False, checks=[
+            *last.checks, ConstraintCheck(f"self clearance ({pair} at {when:.1f} s)", SELF_CLEARANCE - worst,
+                                          0.0, "m")])
+        return plan
 
     def _indices(self, names: list[str]) -> np.ndarray:
         return np.array([self.ik.q_index(n) for n in names], dtype=int)
@@ -175,7 +265,9 @@ class JointPlanner:
         the torso stays, e.g. going in to a grasp chosen with the arm alone)."""
         out, reports = self._reach_knots(q_now, side, X_goal, knots, base, back, position_tolerance,
                                          angle_tolerance)
-        return self._plan(np.array(q_now, dtype=float), out, reports, speed_fraction, min_segment, base)
+        plan = self._plan(np.array(q_now, dtype=float), out, reports, speed_fraction, min_segment, base)
+        return self._clear_of_itself(q_now, side, plan, lambda: self._around(q_now, side, X_goal, angle_tolerance),
+                                     (speed_fraction, min_segment))
 
     def retract(self, q_now: np.ndarray, side: str, X_goal: RigidTransform) -> JointPlan:
         """The hand's grasp frame straight back to X_goal, base and back
@@ -306,8 +398,18 @@ class JointPlanner:
         first, first_reports = self._reach_knots(q_now, side, X_pre, knots, base, back, *tolerances, curved_ok=True)
         second, second_reports = self._reach_knots(first[-1], side, X_grasp, approach_knots, base, back,
                                                    *tolerances)
-        return self._plan(np.array(q_now, dtype=float), first + second, first_reports + second_reports,
+        plan = self._plan(np.array(q_now, dtype=float), first + second, first_reports + second_reports,
                           speed_fraction, min_segment, base)
+
+        def around():  # to the pregrasp around the robot, then straight in from there
+            if (detour := self._around(q_now, side, X_pre, angle_tolerance)) is None:
+                return None
+            knots, reports = detour
+            approach, approach_reports = self._reach_knots(knots[-1], side, X_grasp, approach_knots, "fixed",
+                                                           "fixed", *tolerances)
+            return knots + approach, reports + approach_reports
+
+        return self._clear_of_itself(q_now, side, plan, around, (speed_fraction, min_segment))
 
     # --- turns (wheels, cranks) ---------------------------------------------------
     def _arm_only(self, q_seed: np.ndarray, side: str) -> IkRequest:
