@@ -72,8 +72,10 @@ def make_sequence() -> TaskSequence:
         TaskGroup("fit from afar", [*_fit_plug("fit plug", -1.0), *_fit_socket("fit socket", -1.0)]),
         TaskGroup("walk to the sockets", [
             # Halfway between the plug's stance and the socket's: the hand works both from there, so the
-            # plug is never carried on a walk.
-            PlanFootsteps(affordance="plug", frame=Template("stance_{hand}"), midway="socket", plan="walk"),
+            # plug is never carried on a walk. Turned toward the point between them, both are in the head
+            # camera's view (facing the wall, the right hand's stance left the plug's grip outside it).
+            PlanFootsteps(affordance="plug", frame=Template("stance_{hand}"), midway="socket", face_between=True,
+                          plan="walk"),
             *approve_and_execute("walk", timeout=120.0),
         ]),
         TaskGroup("refit from the stance", [

@@ -5,7 +5,7 @@ halfway, refit, grasp, pull the plug out, refit the socket, bring the plug
 onto its axis, push it in, let go, stand; the plug's place is read from the
 simulation. And the sequence's structure: one toggle picks the hand of
 every one-handed step, the walk goes halfway between the plug's and the
-socket's stances, and a failed insertion names the step continuing goes
+socket's stances, facing between them, and a failed insertion names the step continuing goes
 back to."""
 
 from __future__ import annotations
@@ -61,6 +61,6 @@ def test_the_plug_is_never_carried_on_a_walk_and_a_failed_insertion_goes_back_to
     grasp = names.index("close {hand} gripper")
     assert walks and all(k < grasp for k in walks)  # every walk comes before the hand closes on the plug
     (walk,) = [task for _, task in sequence.tasks.leaves() if type(task).__name__ == "PlanFootsteps"]
-    assert walk.affordance == "plug" and walk.midway == "socket"
+    assert walk.affordance == "plug" and walk.midway == "socket" and walk.face_between
     (check,) = [task for _, task in sequence.tasks.leaves() if type(task).__name__ == "CheckCarried"]
     assert check.retry_from in names and names.index(check.retry_from) < names.index(check.name)

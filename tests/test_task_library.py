@@ -205,6 +205,25 @@ def test_footsteps_to_an_affordance_stance_frame(desk):
     mid = (np.array(steps.position[-1]) + np.array(steps.position[-2])) / 2
     np.testing.assert_allclose(mid[:2], stance.translation()[:2], atol=0.05)
 
+def test_a_stance_between_two_objects_can_face_the_point_between_them(desk):
+    # A plug in its socket on a wall 1.5 m ahead and the empty socket 0.4 m to its left: the right hand's
+    # stance between the two stands left of both, and turned toward the point between them it sees both.
+    wall = RotationMatrix.MakeZRotation(math.pi)  # a socket's and a plug's x point out of the wall
+    plug = desk.app.affordances.add(make_affordance("plug", "plug", RigidTransform([1.5, 0.0, 1.1])))
+    desk.app.affordances.add(make_affordance("socket", "socket", RigidTransform(wall, [1.5, 0.4, 1.1])))
+    square = plug.frame_pose("stance_right")
+    queue = desk.queue([PlanFootsteps(affordance="plug", frame="stance_right", midway="socket", face_between=True,
+                                      plan="walk"), CommitPlan(plan="walk", autonomous=True)])
+    queue.start()
+    assert queue.wait(30) == "finished", queue.message
+    wait_until(lambda: desk.sent["footsteps"].last is not None)
+    steps = desk.sent["footsteps"].last
+    mid = (np.array(steps.position[-1]) + np.array(steps.position[-2])) / 2
+    np.testing.assert_allclose(mid[1], square.translation()[1] + 0.2, atol=0.05)  # halfway along the wall
+    between = np.array([1.5, 0.2]) - mid[:2]
+    assert abs(steps.yaw[-1] - math.atan2(between[1], between[0])) < 0.03  # turned right, toward the point between
+    assert steps.yaw[-1] < -0.2
+
 
 def test_fitting_places_or_updates_the_affordance_and_refuses_a_poor_fit(desk):
     def fitter(app, hints):

@@ -287,13 +287,17 @@ class PlanFootsteps(Task):
     With ``midway`` (another affordance with a frame of the same name) the
     goal is halfway between the two frames, facing as the first: a stance
     from which one hand works both objects (a plug carried from one socket
-    to the next, without a walk while it is in hand)."""
+    to the next, without a walk while it is in hand). With ``face_between``
+    too it turns toward the point between the two objects, so that both are
+    in the head camera's view and the hand's reach is shared between them
+    (the head only pitches)."""
 
     plans_motion = True
 
     affordance: str = ""
     frame: str = "stance"
     midway: str = ""
+    face_between: bool = False
     pattern: str = ""
     goal_x: float = 0.0
     goal_y: float = 0.0
@@ -328,6 +332,13 @@ class PlanFootsteps(Task):
             if other := self.value(ctx, "midway"):
                 goal = 0.5 * (goal + affordance_frame(ctx, other, frame).translation()[:2])
                 what = f"between {affordance} and {other} {frame}"
+                if self.value(ctx, "face_between"):
+                    with as_task_failure():
+                        objects = [ctx.app.affordances.get(name).pose().translation()[:2]
+                                   for name in (affordance, other)]
+                    ahead = 0.5 * (objects[0] + objects[1]) - goal
+                    yaw = math.atan2(ahead[1], ahead[0])
+                    what += ", facing between the two"
         else:
             goal = (float(self.value(ctx, "goal_x")), float(self.value(ctx, "goal_y")))
             yaw, what = float(self.value(ctx, "goal_yaw")), f"({goal[0]:.2f}, {goal[1]:.2f})"
