@@ -142,6 +142,7 @@ def test_a_plan_whose_arm_moved_while_it_was_approved_is_made_again_once_the_arm
     queue.answer("accept")
     assert queue.wait(30) == "finished", queue.message
     assert any("planning it again" in line for line in lines), lines
+    wait_until(lambda: desk.sent["plan"].messages)  # delivered by the LCM thread
     (sent,) = desk.sent["plan"].messages
     assert sent.positions[0][list(sent.joint_name).index("r_arm_elx")] == pytest.approx(start - 1.0, abs=1e-6)
 
